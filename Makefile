@@ -1,0 +1,29 @@
+# Everything sets itself up: the first target that needs Python creates .venv with pinned packages.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test bench venv clean
+
+$(STAMP): requirements.txt
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+## make run: the paper's cart: static torques, thresholds, Table II and the figures into out/
+run: $(STAMP)
+	$(PY) -m pysim run --out out
+
+## make test: the full test suite
+test: $(STAMP)
+	$(PY) -m pytest -q
+
+## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
+bench: $(STAMP)
+	$(PY) -m pysim bench --json
+
+clean:
+	rm -rf out .pytest_cache

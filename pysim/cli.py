@@ -1,0 +1,224 @@
+"""Command line: ``python -m pysim COMMAND ...`` (``--help`` on any command).
+
+Every command prints one JSON object with ``--json``.  Bad input: one line on stderr, exit 2.
+A simulation or solver that does not converge: one line on stderr, exit 3, and no verdict.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .errors import InputError, SimulationError
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):          # one line, exit 2 (argparse prints usage + message)
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        raise SystemExit(2)
+
+
+def _finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+def _common(p: argparse.ArgumentParser, height: bool = True):
+    p.add_argument("--robot", metavar="FILE.toml", help="cart parameters (default: the wilhelm2007 preset)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="override one parameter (SI units; repeatable), e.g. --param k_v=8e4 --param K=500")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    if height:
+        p.add_argument("--step-height", type=_finite_float, required=True, metavar="H",
+                       help="step height h in metres (0 < h < r)")
+
+
+def _input_args(p: argparse.ArgumentParser):
+    p.add_argument("--input", choices=["step", "ramp"], default="step",
+                   help="torque input: step from T0 at t_step, or capped ramp from T0 at t_step (default step)")
+    p.add_argument("--rate", type=_finite_float, default=None, metavar="R",
+                   help="ramp rate in N m/s (required for --input ramp)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = _Parser(prog="python -m pysim",
+                 description="Step climbing of a cart with an elastic driven wheel (Wilhelm et al. 2007): "
+                             "rigid statics, dynamic simulation with CasADi/IDAS, torque thresholds. SI units.")
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("static", help="rigid static torque to hold the cart at the base of the step")
+    _common(p)
+
+    p = sub.add_parser("climb", help="simulate one climb from the preload equilibrium")
+    _common(p)
+    p.add_argument("--torque", type=_finite_float, required=True, metavar="T",
+                   help="final torque in N m: the step target, or the ramp cap")
+    _input_args(p)
+    p.add_argument("--t-max", type=_finite_float, default=None, metavar="S",
+                   help="give up (verdict undecided) at this time in s (default: constant torque + 10 s)")
+    p.add_argument("--csv", metavar="FILE", help="write the time series (SI units) to a CSV file")
+
+    p = sub.add_parser("min-torque", help="minimum torque that climbs (bisection on a verified bracket)")
+    _common(p)
+    _input_args(p)
+    p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bracket width in N m (default 1e-3)")
+
+    p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
+    _common(p)
+    p.add_argument("--target", type=_finite_float, required=True, metavar="T",
+                   help="target step-input threshold in N m (the paper: 3.91 at 0.016 m)")
+
+    p = sub.add_parser("run", help="the paper's results: Table II, Figs. 2 and 4-7, out/results.json")
+    _common(p, height=False)
+    p.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
+
+    p = sub.add_parser("bench", help="timings of a climb and a threshold search against a scipy baseline")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--repeat", type=int, default=5, help="repetitions per figure (median is reported)")
+    return ap
+
+
+def _params(args):
+    from .params import load_toml, parse_overrides, preset, with_overrides
+    base = load_toml(args.robot) if args.robot else preset("wilhelm2007")
+    changes = parse_overrides(args.param)
+    return with_overrides(base, changes, source="--param") if changes else base
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    return obj
+
+
+def emit(args, data: dict, text_lines: list[str]):
+    if getattr(args, "json", False):
+        print(json.dumps(_jsonable(data)))
+    else:
+        print("\n".join(text_lines))
+
+
+def write_csv_atomic(path: str, columns: dict[str, np.ndarray], units: dict[str, str]):
+    path = Path(path)
+    if path.parent and not path.parent.exists():
+        raise InputError(f"cannot write {path}: folder {path.parent} does not exist")
+    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=".tmp_", suffix=".csv")
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            w = csv.writer(fh)
+            keys = list(columns)
+            w.writerow([f"{k} [{units.get(k, '')}]" for k in keys])
+            for row in zip(*(columns[k] for k in keys)):
+                w.writerow([f"{v:.12g}" for v in row])
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+# --- commands --------------------------------------------------------------------------------
+def cmd_static(args):
+    from .statics import rigid_static
+    P = _params(args)
+    res = rigid_static(P, args.step_height)
+    res["params"] = P.to_dict()
+    emit(args, res, [
+        f"rigid static torque at the base of a {args.step_height * 1e3:.2f} mm step: {res['torque']:.4f} N m",
+        f"peak along the climb: {res['torque_peak']:.4f} N m at th = {res['theta_peak_deg']:.3f} deg",
+        f"initial contact angle th_init = {res['theta_init_deg']:.3f} deg, T/(m g b) = {res['torque_nd']:.5f}",
+    ])
+
+
+def cmd_climb(args):
+    from .simulate import SERIES_UNITS, simulate
+    from .thresholds import make_input
+    P = _params(args)
+    tin = make_input(P, args.input, args.torque, args.rate)
+    res = simulate(P, args.step_height, tin, t_max=args.t_max)
+    out = res.summary()
+    if args.csv:
+        write_csv_atomic(args.csv, res.series(), SERIES_UNITS)
+        out["csv"] = args.csv
+    lines = [f"verdict: {res.verdict}"]
+    if res.t_liftoff is not None:
+        lines.append(f"ground lift-off at {res.t_liftoff:.4f} s")
+    if res.t_top is not None:
+        lines.append(f"top of the step at {res.t_top:.4f} s")
+    lines += [f"peak radial compression c_max = {out['c_max'] * 1e3:.3f} mm",
+              f"largest required corner friction mu_c = {out['mu_max']:.3g} (F_N min {out['F_N_min']:.3g} N)"]
+    emit(args, out, lines)
+
+
+def cmd_min_torque(args):
+    from .thresholds import min_torque
+    P = _params(args)
+    res = min_torque(P, args.step_height, args.input, args.rate, tol=args.tol)
+    emit(args, res, [f"minimum {args.input} torque to climb {args.step_height * 1e3:.2f} mm: "
+                     f"{res['torque']:.4f} N m (bracket {res['bracket'][0]:.4f} .. {res['bracket'][1]:.4f} N m, "
+                     f"{res['simulations']} simulations)"])
+
+
+def cmd_calibrate(args):
+    from .thresholds import calibrate_kv
+    P = _params(args)
+    res = calibrate_kv(P, args.step_height, args.target)
+    emit(args, res, [f"k_v = {res['k_v']:.6g} N/m gives a step threshold of {res['threshold']:.5f} N m "
+                     f"at h = {args.step_height} m ({len(res['trials'])} threshold searches)"])
+
+
+def cmd_run(args):
+    from .report import run_all
+    P = _params(args)
+    res = run_all(P, args.out)
+    emit(args, {"out": args.out, "results": str(Path(args.out) / "results.json")},
+         res["summary_lines"] + [f"wrote {args.out}/ (results.json, table2.csv, fig*.png)"])
+
+
+def cmd_bench(args):
+    from .bench import run_bench
+    res = run_bench(repeat=args.repeat)
+    emit(args, res, [f"{k}: {v}" for k, v in res.items()])
+
+
+COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torque,
+            "calibrate-kv": cmd_calibrate, "run": cmd_run, "bench": cmd_bench}
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        COMMANDS[args.command](args)
+    except InputError as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return 2
+    except SimulationError as exc:
+        sys.stderr.write(f"simulation failed: {exc}\n")
+        return 3
+    except KeyboardInterrupt:
+        sys.stderr.write("interrupted\n")
+        return 130
+    return 0

@@ -1,0 +1,510 @@
+"""Hybrid simulation of the elastic-wheel cart with CasADi/IDAS.
+
+The equations of motion from `model` are posed as a semi-explicit index-1 DAE, x = (th, c, th',
+c'), z = (th'', c''), 0 = Lagrange residual, and integrated with IDAS (compiled with gcc when
+available).  The ground contact is a mode: the integration runs in windows, each window's dense
+output is scanned for the events
+
+* lift-off / touch-down: the ground penetration d changes sign (located by Hermite interpolation
+  on the output grid, then integrated exactly up to the event, the mode flipped, and restarted);
+* top: th reaches 90 deg (the climb succeeded);
+* failure proven: while the torque is constant the total energy H = K + U - T (al - th) can only
+  fall; once H is below the lowest-possible effective potential at some wheel angle between the
+  cart and the top, that angle can never be passed.  This never mistakes a slow climb for a
+  failure; if neither happens before ``t_max`` the verdict is "undecided".
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from . import model
+from .errors import InputError, SimulationError
+from .inputs import TorqueInput
+from .params import CartParams
+
+HALF_PI = 0.5 * math.pi
+DEFAULT_RTOL = 1e-8
+DEFAULT_ATOL = 1e-10
+DEFAULT_DT_OUT = 1e-3          # s, output grid (and event-detection grid)
+DEFAULT_WINDOW = 0.2           # s, integration window between restarts
+N_OUT = 200                    # output points per window (the grid is window / N_OUT)
+
+
+def _param_vector(params: CartParams, h: float) -> list[float]:
+    return params.vector() + [float(h)]
+
+
+def check_step_height(params: CartParams, h) -> float:
+    if isinstance(h, bool) or not isinstance(h, (int, float)) or not math.isfinite(h):
+        raise InputError(f"step height must be a finite number of metres, got {h!r}")
+    if h <= 0:
+        raise InputError(f"step height must be > 0 m, got {h!r}")
+    if h >= params.r:
+        raise InputError(f"step height h = {h} m must be below the wheel radius r = {params.r} m")
+    return float(h)
+
+
+# ----------------------------------------------------------------------------------------------
+# Integrators (built once per torque expression and cached)
+# ----------------------------------------------------------------------------------------------
+@dataclass
+class _Integrator:
+    F: ca.Function           # IDAS, N_OUT outputs on the normalised window (0, 1]
+    tau: np.ndarray          # normalised output times
+    dae: dict
+    opts: dict
+    _fallback: ca.Function | None = None
+
+    def fallback(self) -> ca.Function:
+        """The same DAE without IDACalcIC: z0 is consistent already and IDAS corrects x' itself."""
+        if self._fallback is None:
+            self._fallback = ca.integrator(self.F.name() + "_noic", "idas", self.dae, 0.0, list(self.tau),
+                                           {**self.opts, "calc_ic": False})
+        return self._fallback
+
+
+def _build(torque_of_t, name: str, rtol: float, atol: float) -> _Integrator:
+    S = model.symbols()
+    E = S.e
+    tau = ca.SX.sym("tau")
+    a0, a1, t0, span = (ca.SX.sym(n) for n in ("a0", "a1", "t0", "span"))
+    t = t0 + tau * span
+    torque = torque_of_t(t, a0, a1)
+    subst = lambda expr: ca.substitute(expr, S.torque, torque)
+    x = ca.vertcat(S.q, S.qd)
+    p_full = ca.vertcat(S.p, S.contact, a0, a1, t0, span)
+    dae = {
+        "x": x, "z": S.qdd, "p": p_full, "t": tau,
+        "ode": span * ca.vertcat(S.qd, S.qdd),
+        "alg": subst(E["residual"]),
+        "quad": span * ca.vertcat(subst(E["power_in"]), 2 * E["D"]),
+    }
+    grid = np.linspace(0, 1, N_OUT + 1)[1:]
+    opts = {"reltol": rtol, "abstol": atol, "suppress_algebraic": True, "max_num_steps": 100000,
+            "disable_internal_warnings": True, **model.jit_options()}
+    return _Integrator(F=ca.integrator(name, "idas", dae, 0.0, list(grid), opts), tau=grid, dae=dae, opts=opts)
+
+
+@lru_cache(maxsize=8)
+def _builtin_integrator(rtol: float, atol: float) -> _Integrator:
+    return _build(lambda t, a0, a1: a0 + a1 * t, "climb_affine", rtol, atol)
+
+
+def _callable_integrator(fn, rtol: float, atol: float) -> _Integrator:
+    key = (id(fn), rtol, atol)
+    if key not in _CALLABLE_CACHE:
+        def torque(t, a0, a1):
+            try:
+                expr = fn(t)
+                return ca.SX(expr) if not isinstance(expr, ca.SX) else expr
+            except Exception as exc:  # noqa: BLE001 - report what the user's function did
+                raise InputError(f"the torque callable must accept a CasADi symbol t and return an "
+                                 f"expression ({type(exc).__name__}: {exc})") from None
+        _CALLABLE_CACHE[key] = (fn, _build(torque, "climb_user", rtol, atol))
+    return _CALLABLE_CACHE[key][1]
+
+
+_CALLABLE_CACHE: dict = {}
+
+
+# ----------------------------------------------------------------------------------------------
+# Equilibrium and energy barrier
+# ----------------------------------------------------------------------------------------------
+def theta_init_rigid(r: float, h: float) -> float:
+    """Contact angle of the rigid wheel touching ground and corner, eq. (2)."""
+    return math.pi - math.acos(math.sqrt(h * (2 * r - h)) / r)
+
+
+@lru_cache(maxsize=512)
+def equilibrium(params: CartParams, h: float, torque: float) -> tuple[np.ndarray, int]:
+    """Static equilibrium (th, c) of the elastic cart at the base of the step under ``torque``.
+
+    Returns the coordinates and the contact mode (1: the tyre rests on the lower ground).
+    """
+    f = {"static": model.compiled("static"), "static_jac": model.compiled("static_jac"),
+         "geometry": model.functions()["geometry"]}
+    p = _param_vector(params, h)
+    for contact in (1, 0):
+        q = np.array([theta_init_rigid(params.r, h), 0.0])
+        ok = False
+        for _ in range(60):
+            res = np.array(f["static"](q, p, contact, torque)).ravel()
+            J = np.array(f["static_jac"](q, p, contact, torque)[0])
+            try:
+                dq = np.linalg.solve(J, -res)
+            except np.linalg.LinAlgError:
+                break
+            step = 1.0
+            while step > 1e-6:       # damped Newton: keep th inside (90 deg, 180 deg)
+                cand = q + step * dq
+                if HALF_PI < cand[0] < math.pi and abs(cand[1]) < params.r:
+                    break
+                step *= 0.5
+            q = cand
+            if np.max(np.abs(step * dq)) < 1e-14:
+                ok = True
+                break
+        if not ok:
+            continue
+        d = float(f["geometry"](q, p)[0])
+        if (contact == 1 and d > 0) or (contact == 0 and d <= 0):
+            q.setflags(write=False)
+            return q, contact
+    raise SimulationError(f"no static equilibrium at the base of the step under the preload "
+                          f"{torque} N m (h = {h} m)")
+
+
+@dataclass
+class Barrier:
+    """Running maximum of V*(th) = min_c V(th, c) on a grid of wheel angles between 90 deg and th0."""
+    th: np.ndarray
+    Vmax: np.ndarray         # max of V* over grid angles <= th[i]
+    margin: float
+
+    def proves_failure(self, th_now: np.ndarray, H: np.ndarray) -> np.ndarray:
+        idx = np.searchsorted(self.th, th_now, side="left") - 1
+        bound = np.where(idx >= 0, self.Vmax[np.clip(idx, 0, None)], -np.inf)
+        return H < bound - self.margin
+
+
+BARRIER_POINTS = 256
+
+
+def energy_barrier(params: CartParams, h: float, torque: float, th0: float) -> Barrier:
+    n = BARRIER_POINTS
+    p = _param_vector(params, h)
+    th = np.linspace(HALF_PI, th0, n)
+    fm = model.compiled("landscape", n)
+    c = np.zeros(n)
+    P = np.array(p)                        # broadcast over the mapped columns
+    for it in range(50):
+        V, Vc, Vcc = (np.array(a).ravel() for a in fm(np.vstack([th, c]), P, torque))
+        if np.any(Vcc <= 0):
+            raise SimulationError("effective potential not convex in the tyre compression")
+        dc = -Vc / Vcc
+        c = c + dc
+        if np.max(np.abs(dc)) < 1e-13 * params.r:
+            break
+    V, Vc, Vcc = (np.array(a).ravel() for a in fm(np.vstack([th, c]), P, torque))
+    if np.max(np.abs(Vc)) > 1e-9 * params.k_c * params.r:
+        raise SimulationError("energy barrier: minimisation over the compression did not converge")
+    margin = 1e-6 * params.m * params.g * params.r
+    return Barrier(th=th, Vmax=np.maximum.accumulate(V), margin=margin)
+
+
+# ----------------------------------------------------------------------------------------------
+# Result
+# ----------------------------------------------------------------------------------------------
+@dataclass
+class ClimbResult:
+    verdict: str                     # "climbed", "failed" or "undecided"
+    params: CartParams
+    h: float
+    torque_input: TorqueInput
+    events: list = field(default_factory=list)
+    t: np.ndarray = None             # s
+    x: np.ndarray = None             # rows: th (rad), c (m), th' (rad/s), c' (m/s)
+    xdd: np.ndarray = None           # th'' (rad/s^2), c'' (m/s^2)
+    contact: np.ndarray = None       # 1 while on the lower ground
+    work_in: np.ndarray = None       # J, work of the drive torque since t = 0
+    dissipated: np.ndarray = None    # J, energy dissipated by the dampers since t = 0
+    t_end: float = math.nan
+    stats: dict = field(default_factory=dict)
+    backend: str = "casadi"
+    _series: dict = None
+
+    @property
+    def climbed(self) -> bool | None:
+        return {"climbed": True, "failed": False}.get(self.verdict)
+
+    def event_time(self, kind: str) -> float | None:
+        for ev in self.events:
+            if ev["kind"] == kind:
+                return ev["t"]
+        return None
+
+    @property
+    def t_liftoff(self):
+        return self.event_time("lift-off")
+
+    @property
+    def t_top(self):
+        return self.event_time("top")
+
+    def series(self) -> dict[str, np.ndarray]:
+        """Time series with units in the key names' documentation (see SERIES_UNITS)."""
+        if self._series is None:
+            self._series = derived_series(self)
+        return self._series
+
+    def summary(self) -> dict:
+        s = self.series()
+        mu = s["mu_c"]
+        return {
+            "backend": self.backend,
+            "verdict": self.verdict,
+            "climbed": self.climbed,
+            "step_height": self.h,
+            **self.torque_input.describe(),
+            "t_liftoff": self.t_liftoff,
+            "t_top": self.t_top,
+            "t_end": self.t_end,
+            "c_max": float(np.max(s["c"])),
+            "mu_max": float(np.max(mu)) if np.all(s["F_N"] > 0) else math.inf,
+            "F_N_min": float(np.min(s["F_N"])),
+            "events": self.events,
+            "stats": self.stats,
+        }
+
+
+SERIES_UNITS = {
+    "t": "s", "th": "rad", "al": "rad", "c": "m", "th_dot": "rad/s", "al_dot": "rad/s", "c_dot": "m/s",
+    "d": "m", "F_ground": "N", "F_N": "N", "F_T": "N", "mu_c": "1", "F_ground_vert": "N",
+    "F_N_vert": "N", "F_T_vert": "N", "E_kin": "J", "E_corner": "J", "E_ground": "J", "E_gravity": "J",
+    "W_torque": "J", "E_dissipated": "J", "torque": "N m", "contact": "1",
+}
+
+
+def derived_series(res: ClimbResult) -> dict[str, np.ndarray]:
+    f = model.functions()["outputs"]
+    n = res.t.size
+    p = np.tile(np.array(_param_vector(res.params, res.h))[:, None], (1, n))
+    T = np.array([res.torque_input.value(t) for t in res.t])
+    out = f.map(n)(res.x[:2], res.x[2:], p, res.contact[None, :], T[None, :])
+    o = dict(zip(f.name_out(), (np.array(a).ravel() for a in out)))
+    yB0 = o["yB"][0]
+    return {
+        "t": res.t, "th": res.x[0], "al": o["al"], "c": res.x[1], "th_dot": res.x[2], "al_dot": o["al_d"],
+        "c_dot": res.x[3], "d": o["d"], "F_ground": o["F_ground"], "F_N": o["F_N"], "F_T": o["F_T"],
+        "mu_c": o["F_T"] / o["F_N"], "F_ground_vert": o["F_ground"], "F_N_vert": o["F_N_vert"],
+        "F_T_vert": o["F_T_vert"], "E_kin": o["kinetic"], "E_corner": o["U_corner"], "E_ground": o["U_ground"],
+        "E_gravity": res.params.m * res.params.g * (o["yB"] - yB0), "W_torque": res.work_in,
+        "E_dissipated": res.dissipated, "torque": T, "contact": res.contact,
+    }
+
+
+# ----------------------------------------------------------------------------------------------
+# The hybrid loop
+# ----------------------------------------------------------------------------------------------
+def _hermite_root(t0, t1, g0, g1, dg0, dg1) -> float:
+    """Root of the cubic Hermite interpolant of g on [t0, t1] (g0, g1 of opposite sign or g1 = 0)."""
+    hstep = t1 - t0
+
+    def g(s):
+        h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+        h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+        return h00 * g0 + h10 * hstep * dg0 + h01 * g1 + h11 * hstep * dg1
+
+    lo, hi = 0.0, 1.0
+    glo = g0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        gm = g(mid)
+        if (gm > 0) == (glo > 0) and gm != 0:
+            lo, glo = mid, gm
+        else:
+            hi = mid
+    return t0 + hi * hstep
+
+
+def _hermite_state(t0, t1, x0, x1, v0, v1, t):
+    hstep = t1 - t0
+    s = (t - t0) / hstep
+    h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+    h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+    return h00 * x0 + h10 * hstep * v0 + h01 * x1 + h11 * hstep * v1
+
+
+def _advance(integ: _Integrator, x, z, p_mode: list, t: float, span: float):
+    """One IDAS call over [t, t + span] from a consistent (x, z).
+
+    IDAS's consistent-initialisation line search (IDACalcIC) fails on rare states although z is
+    consistent already; the call is then repeated without it (IDAS corrects x' in its first steps).
+    Returns the outputs and the integrator that produced them.
+    """
+    try:
+        return integ.F(x0=x, z0=z, p=p_mode + [t, span]), integ.F
+    except RuntimeError:
+        pass
+    try:
+        F = integ.fallback()
+        return F(x0=x, z0=z, p=p_mode + [t, span]), F
+    except RuntimeError as exc:
+        if os.environ.get("PYSIM_DEBUG"):
+            np.save("/tmp/idas_fail.npy", np.concatenate([x, z, p_mode, [t, span]]))
+        raise SimulationError(f"IDAS failed at t = {t:.6g} s: {str(exc).splitlines()[-1]}") from None
+
+
+def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
+             rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, window: float = DEFAULT_WINDOW,
+             max_events: int = 200) -> ClimbResult:
+    """Simulate the climb from the preload equilibrium; see the module docstring for the events."""
+    h = check_step_height(params, h)
+    wall0 = time.perf_counter()
+    tin = torque_input
+    if tin.kind == "callable":
+        integ = _callable_integrator(tin.fn, rtol, atol)
+    else:
+        integ = _builtin_integrator(rtol, atol)
+    fm = model.functions()
+    p = _param_vector(params, h)
+    q0, contact = equilibrium(params, h, tin.T0)
+    t_const = tin.t_const
+    if t_max is None:
+        t_max = (t_const if math.isfinite(t_const) else tin.t_on) + 10.0
+    if t_max <= tin.t_start:
+        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    barrier = energy_barrier(params, h, tin.T1, float(q0[0])) if math.isfinite(t_const) else None
+
+    x = np.array([q0[0], q0[1], 0.0, 0.0])
+    t = tin.t_start
+    T_cols, X_cols, Z_cols, C_cols, W_cols, D_cols = [], [], [], [], [], []
+    W_acc = D_acc = 0.0
+    events: list[dict] = []
+    n_steps = n_calls = n_fallback = 0
+
+    def record(tt, xx, zz, cc, ww, dd):
+        """Append output columns: times tt (n,), states xx (4, n), accelerations zz (2, n)."""
+        T_cols.append(np.atleast_1d(tt))
+        X_cols.append(xx)
+        Z_cols.append(zz)
+        C_cols.append(np.full(np.size(tt), cc))
+        W_cols.append(np.atleast_1d(ww))
+        D_cols.append(np.atleast_1d(dd))
+
+    accel = model.compiled("accel")
+    if t > 0:          # the cart rests in the preload equilibrium before the torque changes
+        z0 = np.array(accel(x[:2], x[2:], p, contact, tin.T0)).ravel()
+        record(np.array([0.0]), x[:, None], z0[:, None], contact, 0.0, 0.0)
+
+    if tin.kind == "callable":
+        segments = [(0.0, t_max, 0.0, 0.0)]
+    else:
+        segments = tin.segments(t_max)
+
+    verdict = "undecided"
+    monitor = model.compiled("monitor", N_OUT + 1)
+    P_cols = np.array(p)                   # broadcast over the mapped columns
+
+    def torque_at(a0, a1, tt):
+        return tin.value(tt) if tin.kind == "callable" else a0 + a1 * tt
+
+    for (ta, tb, a0, a1) in segments:
+        first_window = True
+        while t < tb - 1e-12 and verdict == "undecided":
+            span = min(window, tb - t)
+            z0 = np.array(accel(x[:2], x[2:], p, contact, torque_at(a0, a1, t))).ravel()
+            if barrier is not None and t >= t_const - 1e-12:
+                H_now = float(fm["monitor"](x[:2], x[2:], p, tin.T1)[2])
+                if barrier.proves_failure(np.array([x[0]]), np.array([H_now]))[0]:
+                    if first_window:
+                        record(np.array([t]), x[:, None], z0[:, None], contact, W_acc, D_acc)
+                    events.append({"t": float(t), "kind": "failure proven"})
+                    verdict = "failed"
+                    break
+            if first_window:
+                record(np.array([t]), x[:, None], z0[:, None], contact, W_acc, D_acc)
+                first_window = False
+            out, used = _advance(integ, x, z0, p + [contact, a0, a1], t, span)
+            n_fallback += used is not integ.F
+            n_calls += 1
+            n_steps += int(used.stats()["nsteps"])
+            X = np.hstack([x[:, None], np.array(out["xf"])])
+            Z = np.hstack([z0[:, None], np.array(out["zf"])])
+            Qd = np.hstack([np.zeros((2, 1)), np.array(out["qf"])])
+            tg = np.concatenate([[t], t + span * integ.tau])
+            mon = monitor(X[:2], X[2:], P_cols, tin.T1)
+            d, d_d, H = (np.array(a).ravel() for a in mon)
+
+            # first event in this window
+            cand = []
+            sgn = d > 0
+            flip = np.nonzero(sgn[1:] != bool(contact))[0]
+            if flip.size:
+                cand.append((flip[0] + 1, "contact"))
+            below = np.nonzero(X[0, 1:] <= HALF_PI)[0]
+            if below.size:
+                cand.append((below[0] + 1, "top"))
+            if barrier is not None:
+                active = tg >= t_const - 1e-12
+                fail = np.nonzero(active & barrier.proves_failure(X[0], H))[0]
+                if fail.size:
+                    cand.append((max(fail[0], 0), "failure"))
+            cand.sort(key=lambda c: (c[0], {"failure": 0, "contact": 1, "top": 2}[c[1]]))
+
+            if not cand:
+                record(tg[1:], X[:, 1:], Z[:, 1:], contact, W_acc + Qd[0, 1:], D_acc + Qd[1, 1:])
+                x = X[:, -1].copy()
+                W_acc += Qd[0, -1]
+                D_acc += Qd[1, -1]
+                t = tg[-1]
+                continue
+
+            k, kind = cand[0]
+            if kind == "failure":
+                record(tg[1:k + 1], X[:, 1:k + 1], Z[:, 1:k + 1], contact, W_acc + Qd[0, 1:k + 1], D_acc + Qd[1, 1:k + 1])
+                t = tg[k]
+                events.append({"t": float(t), "kind": "failure proven"})
+                verdict = "failed"
+                break
+            if kind == "top":        # (a contact switch in the same interval is handled first)
+                xdot0 = np.concatenate([X[2:, k - 1], Z[:, k - 1]])
+                xdot1 = np.concatenate([X[2:, k], Z[:, k]])
+                t_top = _hermite_root(tg[k - 1], tg[k], X[0, k - 1] - HALF_PI, X[0, k] - HALF_PI,
+                                      X[2, k - 1], X[2, k])
+                x_top = _hermite_state(tg[k - 1], tg[k], X[:, k - 1], X[:, k], xdot0, xdot1, t_top)
+                s = (t_top - tg[k - 1]) / (tg[k] - tg[k - 1])
+                z_top = Z[:, k - 1] + s * (Z[:, k] - Z[:, k - 1])
+                wq = Qd[:, k - 1] + s * (Qd[:, k] - Qd[:, k - 1])
+                record(tg[1:k], X[:, 1:k], Z[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k])
+                record(np.array([t_top]), x_top[:, None], z_top[:, None], contact, W_acc + wq[0], D_acc + wq[1])
+                t = t_top
+                events.append({"t": float(t_top), "kind": "top"})
+                verdict = "climbed"
+                break
+            # contact switch in (tg[k-1], tg[k]]: locate, integrate exactly to it, flip the mode
+            te = _hermite_root(tg[k - 1], tg[k], d[k - 1], d[k], d_d[k - 1], d_d[k])
+            record(tg[1:k], X[:, 1:k], Z[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k])
+            xk, zk = X[:, k - 1], Z[:, k - 1]
+            W_acc += Qd[0, k - 1]
+            D_acc += Qd[1, k - 1]
+            sub = te - tg[k - 1]
+            if sub > 1e-12:
+                out, used = _advance(integ, xk, zk, p + [contact, a0, a1], tg[k - 1], sub)
+                n_fallback += used is not integ.F
+                n_calls += 1
+                n_steps += int(used.stats()["nsteps"])
+                xk = np.array(out["xf"])[:, -1]
+                W_acc += float(out["qf"][0, -1])
+                D_acc += float(out["qf"][1, -1])
+            z_pre = np.array(accel(xk[:2], xk[2:], p, contact, torque_at(a0, a1, te))).ravel()
+            record(np.array([te]), xk[:, None], z_pre[:, None], contact, W_acc, D_acc)
+            contact = 1 - contact
+            events.append({"t": float(te), "kind": "touch-down" if contact else "lift-off"})
+            if len(events) > max_events:
+                raise SimulationError(f"more than {max_events} contact events (chattering) by t = {te:.6g} s")
+            x = xk
+            t = te
+            first_window = True
+        if verdict != "undecided":
+            break
+
+    res = ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, events=events)
+    res.t = np.concatenate(T_cols)
+    res.x = np.hstack(X_cols)
+    res.xdd = np.hstack(Z_cols)
+    res.contact = np.concatenate(C_cols).astype(float)
+    res.work_in = np.concatenate(W_cols)
+    res.dissipated = np.concatenate(D_cols)
+    res.t_end = float(res.t[-1])
+    res.stats = {"idas_steps": n_steps, "idas_calls": n_calls, "idas_calls_without_calc_ic": n_fallback, "wall_s": time.perf_counter() - wall0,
+                 "rtol": rtol, "atol": atol}
+    return res
