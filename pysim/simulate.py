@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 import time
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -176,28 +177,65 @@ class Barrier:
 
 
 BARRIER_POINTS = 256
-
-
-def energy_barrier(params: CartParams, h: float, torque: float, th0: float) -> Barrier:
-    n = BARRIER_POINTS
-    p = _param_vector(params, h)
-    th = np.linspace(HALF_PI, th0, n)
-    fm = model.compiled("landscape", n)
-    c = np.zeros(n)
-    P = np.array(p)                        # broadcast over the mapped columns
-    for it in range(50):
-        V, Vc, Vcc = (np.array(a).ravel() for a in fm(np.vstack([th, c]), P, torque))
+def _min_over_c(params: CartParams, p: list, torque: float, th: np.ndarray, fm) -> np.ndarray:
+    """V*(th) = min over the compression c of the effective potential, by Newton (V is convex in c)."""
+    c = np.zeros(th.size)
+    for _ in range(50):
+        V, Vc, Vcc = (np.array(a).ravel() for a in fm(np.vstack([th, c]), np.array(p), torque))
         if np.any(Vcc <= 0):
             raise SimulationError("effective potential not convex in the tyre compression")
         dc = -Vc / Vcc
         c = c + dc
         if np.max(np.abs(dc)) < 1e-13 * params.r:
             break
-    V, Vc, Vcc = (np.array(a).ravel() for a in fm(np.vstack([th, c]), P, torque))
+    V, Vc, _ = (np.array(a).ravel() for a in fm(np.vstack([th, c]), np.array(p), torque))
     if np.max(np.abs(Vc)) > 1e-9 * params.k_c * params.r:
         raise SimulationError("energy barrier: minimisation over the compression did not converge")
-    margin = 1e-6 * params.m * params.g * params.r
-    return Barrier(th=th, Vmax=np.maximum.accumulate(V), margin=margin)
+    return V
+
+
+def energy_barrier(params: CartParams, h: float, torque: float, th0: float) -> Barrier:
+    """Barrier for a constant torque: V*(th) on a grid, with every local maximum refined by golden
+    section (near the quasi-static threshold the barrier is a narrow, low fold)."""
+    n = BARRIER_POINTS
+    p = _param_vector(params, h)
+    fm = model.compiled("landscape", n)
+    th = np.linspace(HALF_PI, th0, n)
+    V = _min_over_c(params, p, torque, th, fm)
+    peaks = [i for i in range(1, n - 1) if V[i] >= V[i - 1] and V[i] >= V[i + 1]]
+    peaks = sorted(peaks, key=lambda i: -V[i])[: n // 2]
+    extra_th, extra_V = [], []
+    if peaks:
+        # golden-section refinement of all peaks at once (vectorised, padded to n columns)
+        lo = np.array([th[i - 1] for i in peaks])
+        hi = np.array([th[i + 1] for i in peaks])
+        g = (math.sqrt(5) - 1) / 2
+        pad = n - len(peaks)
+
+        def evaluate(x):
+            return _min_over_c(params, p, torque, np.concatenate([x, np.full(pad, th0)]), fm)[: len(peaks)]
+
+        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
+        fa, fb = evaluate(a), evaluate(b)
+        for _ in range(40):
+            left = fa > fb                      # the maximum lies in [lo, b]
+            hi = np.where(left, b, hi)
+            lo = np.where(left, lo, a)
+            b_new = np.where(left, a, lo + g * (hi - lo))
+            a_new = np.where(left, hi - g * (hi - lo), b)
+            fb_new = np.where(left, fa, np.nan)
+            fa_new = np.where(left, np.nan, fb)
+            a, b = a_new, b_new
+            fresh = evaluate(np.where(left, a, b))
+            fa = np.where(left, fresh, fa_new)
+            fb = np.where(left, fb_new, fresh)
+        xs = np.concatenate([a, b])
+        extra_th, extra_V = list(xs), list(np.concatenate([fa, fb]))
+    th_all = np.concatenate([th, extra_th])
+    V_all = np.concatenate([V, extra_V])
+    order = np.argsort(th_all)
+    margin = 1e-8 * params.m * params.g * params.r
+    return Barrier(th=th_all[order], Vmax=np.maximum.accumulate(V_all[order]), margin=margin)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -323,6 +361,27 @@ def _hermite_state(t0, t1, x0, x1, v0, v1, t):
     return h00 * x0 + h10 * hstep * v0 + h01 * x1 + h11 * hstep * v1
 
 
+class _quiet_stderr:
+    """Silence the C-level stderr (SUNDIALS messages) for the duration of one call."""
+
+    def __enter__(self):
+        try:
+            sys.stderr.flush()
+            self.saved = os.dup(2)
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 2)
+            os.close(devnull)
+        except OSError:
+            self.saved = None
+        return self
+
+    def __exit__(self, *exc):
+        if self.saved is not None:
+            os.dup2(self.saved, 2)
+            os.close(self.saved)
+        return False
+
+
 def _advance(integ: _Integrator, x, z, p_mode: list, t: float, span: float):
     """One IDAS call over [t, t + span] from a consistent (x, z).
 
@@ -331,7 +390,8 @@ def _advance(integ: _Integrator, x, z, p_mode: list, t: float, span: float):
     Returns the outputs and the integrator that produced them.
     """
     try:
-        return integ.F(x0=x, z0=z, p=p_mode + [t, span]), integ.F
+        with _quiet_stderr():      # IDAS prints its line-search complaint before we fall back
+            return integ.F(x0=x, z0=z, p=p_mode + [t, span]), integ.F
     except RuntimeError:
         pass
     try:

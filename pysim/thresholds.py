@@ -25,10 +25,15 @@ def make_input(params: CartParams, kind: str, torque: float, rate: float | None 
 
 
 def _verdict(run: Callable, T: float) -> bool:
+    """True if the cart climbs with T; a run that is undecided is repeated once with a 4x longer
+    horizon (near the quasi-static threshold the cart can hang close to a very low barrier)."""
     res = run(T)
     if res.verdict == "undecided":
+        horizon = res.t_end - res.torque_input.t_start
+        res = run(T, t_max=res.torque_input.t_start + 4 * horizon)
+    if res.verdict == "undecided":
         raise SimulationError(f"the simulation at T = {T:.6g} N m neither climbed nor proved a failure "
-                              f"by t = {res.t_end:.3g} s; raise t_max")
+                              f"by t = {res.t_end:.3g} s")
     return res.verdict == "climbed"
 
 
@@ -45,10 +50,10 @@ def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | N
         raise InputError(f"tolerance must be > 0 N m, got {tol!r}")
     n = 0
 
-    def run(T):
+    def run(T, **extra):
         nonlocal n
         n += 1
-        return simulate_fn(params, h, make_input(params, kind, T, rate), **sim_kw)
+        return simulate_fn(params, h, make_input(params, kind, T, rate), **{**sim_kw, **extra})
 
     lo = params.T0
     if _verdict(run, lo):
