@@ -353,14 +353,6 @@ def _hermite_root(t0, t1, g0, g1, dg0, dg1) -> float:
     return t0 + hi * hstep
 
 
-def _hermite_state(t0, t1, x0, x1, v0, v1, t):
-    hstep = t1 - t0
-    s = (t - t0) / hstep
-    h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
-    h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
-    return h00 * x0 + h10 * hstep * v0 + h01 * x1 + h11 * hstep * v1
-
-
 class _quiet_stderr:
     """Silence the C-level stderr (SUNDIALS messages) for the duration of one call."""
 
@@ -401,6 +393,16 @@ def _advance(integ: _Integrator, x, z, p_mode: list, t: float, span: float):
         if os.environ.get("PYSIM_DEBUG"):
             np.save("/tmp/idas_fail.npy", np.concatenate([x, z, p_mode, [t, span]]))
         raise SimulationError(f"IDAS failed at t = {t:.6g} s: {str(exc).splitlines()[-1]}") from None
+
+
+def _integrate_to(integ: _Integrator, x, z, p_mode: list, t0: float, t1: float, W: float, D: float):
+    """Integrate exactly from a grid point to an located event time; returns x(t1) and the
+    accumulated work and dissipation."""
+    if t1 - t0 <= 1e-12:
+        return np.array(x, dtype=float), W, D, integ.F
+    out, used = _advance(integ, x, z, p_mode, t0, t1 - t0)
+    q = np.array(out["qf"])[:, -1]
+    return np.array(out["xf"])[:, -1], W + float(q[0]), D + float(q[1]), used
 
 
 def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
@@ -516,16 +518,16 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
                 verdict = "failed"
                 break
             if kind == "top":        # (a contact switch in the same interval is handled first)
-                xdot0 = np.concatenate([X[2:, k - 1], Z[:, k - 1]])
-                xdot1 = np.concatenate([X[2:, k], Z[:, k]])
                 t_top = _hermite_root(tg[k - 1], tg[k], X[0, k - 1] - HALF_PI, X[0, k] - HALF_PI,
                                       X[2, k - 1], X[2, k])
-                x_top = _hermite_state(tg[k - 1], tg[k], X[:, k - 1], X[:, k], xdot0, xdot1, t_top)
-                s = (t_top - tg[k - 1]) / (tg[k] - tg[k - 1])
-                z_top = Z[:, k - 1] + s * (Z[:, k] - Z[:, k - 1])
-                wq = Qd[:, k - 1] + s * (Qd[:, k] - Qd[:, k - 1])
                 record(tg[1:k], X[:, 1:k], Z[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k])
-                record(np.array([t_top]), x_top[:, None], z_top[:, None], contact, W_acc + wq[0], D_acc + wq[1])
+                x_top, W_acc, D_acc, used = _integrate_to(integ, X[:, k - 1], Z[:, k - 1], p + [contact, a0, a1],
+                                                          tg[k - 1], t_top, W_acc + Qd[0, k - 1], D_acc + Qd[1, k - 1])
+                n_calls += 1
+                n_fallback += used is not integ.F
+                n_steps += int(used.stats()["nsteps"])
+                z_top = np.array(accel(x_top[:2], x_top[2:], p, contact, torque_at(a0, a1, t_top))).ravel()
+                record(np.array([t_top]), x_top[:, None], z_top[:, None], contact, W_acc, D_acc)
                 t = t_top
                 events.append({"t": float(t_top), "kind": "top"})
                 verdict = "climbed"
@@ -533,18 +535,11 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
             # contact switch in (tg[k-1], tg[k]]: locate, integrate exactly to it, flip the mode
             te = _hermite_root(tg[k - 1], tg[k], d[k - 1], d[k], d_d[k - 1], d_d[k])
             record(tg[1:k], X[:, 1:k], Z[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k])
-            xk, zk = X[:, k - 1], Z[:, k - 1]
-            W_acc += Qd[0, k - 1]
-            D_acc += Qd[1, k - 1]
-            sub = te - tg[k - 1]
-            if sub > 1e-12:
-                out, used = _advance(integ, xk, zk, p + [contact, a0, a1], tg[k - 1], sub)
-                n_fallback += used is not integ.F
-                n_calls += 1
-                n_steps += int(used.stats()["nsteps"])
-                xk = np.array(out["xf"])[:, -1]
-                W_acc += float(out["qf"][0, -1])
-                D_acc += float(out["qf"][1, -1])
+            xk, W_acc, D_acc, used = _integrate_to(integ, X[:, k - 1], Z[:, k - 1], p + [contact, a0, a1],
+                                                   tg[k - 1], te, W_acc + Qd[0, k - 1], D_acc + Qd[1, k - 1])
+            n_calls += 1
+            n_fallback += used is not integ.F
+            n_steps += int(used.stats()["nsteps"])
             z_pre = np.array(accel(xk[:2], xk[2:], p, contact, torque_at(a0, a1, te))).ravel()
             record(np.array([te]), xk[:, None], z_pre[:, None], contact, W_acc, D_acc)
             contact = 1 - contact
