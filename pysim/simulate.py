@@ -177,60 +177,64 @@ class Barrier:
 
 
 BARRIER_POINTS = 256
+PEAKS_REFINED = 4
 def _min_over_c(params: CartParams, p: list, torque: float, th: np.ndarray, fm) -> np.ndarray:
-    """V*(th) = min over the compression c of the effective potential, by Newton (V is convex in c)."""
+    """V*(th) = min over the compression c of the effective potential (convex in c).
+
+    Safeguarded Newton on V_c = 0 inside a sign-change bracket: the ground term makes V_c kinked
+    at d = 0, where plain Newton can cycle.
+    """
+    P = np.array(p)
+    lo = np.full(th.size, -0.5 * params.r)
+    hi = np.full(th.size, 0.9 * params.r)
     c = np.zeros(th.size)
-    for _ in range(50):
-        V, Vc, Vcc = (np.array(a).ravel() for a in fm(np.vstack([th, c]), np.array(p), torque))
+    tol = 1e-14 * params.r
+    for _ in range(100):
+        V, Vc, Vcc = (np.array(a).ravel() for a in fm(np.vstack([th, c]), P, torque))
         if np.any(Vcc <= 0):
             raise SimulationError("effective potential not convex in the tyre compression")
-        dc = -Vc / Vcc
-        c = c + dc
-        if np.max(np.abs(dc)) < 1e-13 * params.r:
+        lo = np.where(Vc < 0, c, lo)
+        hi = np.where(Vc >= 0, c, hi)
+        new = c - Vc / Vcc
+        new = np.where((new < lo) | (new > hi), 0.5 * (lo + hi), new)
+        done = (np.abs(new - c) < tol) | (hi - lo < tol)
+        c = new
+        if np.all(done):
             break
-    V, Vc, _ = (np.array(a).ravel() for a in fm(np.vstack([th, c]), np.array(p), torque))
-    if np.max(np.abs(Vc)) > 1e-9 * params.k_c * params.r:
+    else:
         raise SimulationError("energy barrier: minimisation over the compression did not converge")
+    V, Vc, _ = (np.array(a).ravel() for a in fm(np.vstack([th, c]), P, torque))
     return V
 
 
 def energy_barrier(params: CartParams, h: float, torque: float, th0: float) -> Barrier:
-    """Barrier for a constant torque: V*(th) on a grid, with every local maximum refined by golden
-    section (near the quasi-static threshold the barrier is a narrow, low fold)."""
+    """Barrier for a constant torque: V*(th) on a grid, the highest local maxima refined by three
+    levels of zoom (near the quasi-static threshold the barrier is a narrow, low fold).  Every
+    evaluated point is a valid barrier, so the refinement can only sharpen the proof."""
     n = BARRIER_POINTS
     p = _param_vector(params, h)
     fm = model.compiled("landscape", n)
     th = np.linspace(HALF_PI, th0, n)
     V = _min_over_c(params, p, torque, th, fm)
     peaks = [i for i in range(1, n - 1) if V[i] >= V[i - 1] and V[i] >= V[i + 1]]
-    peaks = sorted(peaks, key=lambda i: -V[i])[: n // 2]
+    peaks = sorted(peaks, key=lambda i: -V[i])[:PEAKS_REFINED]
     extra_th, extra_V = [], []
-    if peaks:
-        # golden-section refinement of all peaks at once (vectorised, padded to n columns)
-        lo = np.array([th[i - 1] for i in peaks])
-        hi = np.array([th[i + 1] for i in peaks])
-        g = (math.sqrt(5) - 1) / 2
-        pad = n - len(peaks)
-
-        def evaluate(x):
-            return _min_over_c(params, p, torque, np.concatenate([x, np.full(pad, th0)]), fm)[: len(peaks)]
-
-        a, b = hi - g * (hi - lo), lo + g * (hi - lo)
-        fa, fb = evaluate(a), evaluate(b)
-        for _ in range(40):
-            left = fa > fb                      # the maximum lies in [lo, b]
-            hi = np.where(left, b, hi)
-            lo = np.where(left, lo, a)
-            b_new = np.where(left, a, lo + g * (hi - lo))
-            a_new = np.where(left, hi - g * (hi - lo), b)
-            fb_new = np.where(left, fa, np.nan)
-            fa_new = np.where(left, np.nan, fb)
-            a, b = a_new, b_new
-            fresh = evaluate(np.where(left, a, b))
-            fa = np.where(left, fresh, fa_new)
-            fb = np.where(left, fb_new, fresh)
-        xs = np.concatenate([a, b])
-        extra_th, extra_V = list(xs), list(np.concatenate([fa, fb]))
+    m = n // PEAKS_REFINED
+    lo = np.array([th[i - 1] for i in peaks])
+    hi = np.array([th[i + 1] for i in peaks])
+    for _ in range(3 if peaks else 0):       # zoom in on each peak: 64 points a level, 3 levels
+        grid = np.concatenate([np.linspace(a, b, m) for a, b in zip(lo, hi)] +
+                              [np.full(n - m * len(peaks), th0)])
+        Vg = _min_over_c(params, p, torque, grid, fm)
+        extra_th.append(grid[: m * len(peaks)])
+        extra_V.append(Vg[: m * len(peaks)])
+        for j in range(len(peaks)):
+            seg = Vg[j * m:(j + 1) * m]
+            k = int(np.argmax(seg))
+            gseg = grid[j * m:(j + 1) * m]
+            lo[j], hi[j] = gseg[max(k - 1, 0)], gseg[min(k + 1, m - 1)]
+    extra_th = np.concatenate(extra_th) if extra_th else np.array([])
+    extra_V = np.concatenate(extra_V) if extra_V else np.array([])
     th_all = np.concatenate([th, extra_th])
     V_all = np.concatenate([V, extra_V])
     order = np.argsort(th_all)

@@ -1,0 +1,110 @@
+"""Benchmark: CasADi/IDAS against a baseline of scipy's solve_ivp on the same model, in one run.
+
+The baseline integrates the same equations (the CasADi function of the model's accelerations,
+evaluated from Python) with ``solve_ivp`` (LSODA, same tolerances), the same contact and top
+events (terminal, located by scipy) and the same energy-barrier failure test, so that both sides
+answer the same question.  Every figure is the median of ``repeat`` runs.
+"""
+
+from __future__ import annotations
+
+import math
+import platform
+import statistics
+import time
+
+import numpy as np
+
+from . import model
+from .params import WILHELM2007
+from .simulate import HALF_PI, DEFAULT_ATOL, DEFAULT_RTOL, energy_barrier, equilibrium, simulate
+from .thresholds import make_input, min_torque
+
+H = 0.016
+T_CLIMB = 3.92
+
+
+def baseline_simulate(params, h, tin, t_max=None):
+    """solve_ivp version of `simulate` for step inputs; returns an object with .verdict."""
+    from scipy.integrate import solve_ivp
+
+    p = params.vector() + [h]
+    accel = model.compiled("accel")
+    mon = model.compiled("monitor")
+    q0, contact = equilibrium(params, h, tin.T0)
+    T = tin.T1
+    barrier = energy_barrier(params, h, T, float(q0[0]))
+    t, y = tin.t_on, np.array([q0[0], q0[1], 0.0, 0.0])
+    t_max = t_max or tin.t_on + 10.0
+
+    def rhs(_t, yy, contact):
+        return np.concatenate([yy[2:], np.array(accel(yy[:2], yy[2:], p, contact, T)).ravel()])
+
+    def ev_contact(_t, yy, contact):
+        return float(mon(yy[:2], yy[2:], p, T)[0])
+
+    def ev_top(_t, yy, contact):
+        return yy[0] - HALF_PI
+
+    def ev_fail(_t, yy, contact):
+        Hn = float(mon(yy[:2], yy[2:], p, T)[2])
+        return -1.0 if barrier.proves_failure(np.array([yy[0]]), np.array([Hn]))[0] else 1.0
+
+    for ev in (ev_contact, ev_top, ev_fail):
+        ev.terminal = True
+    ev_top.direction = -1
+    ev_fail.direction = -1
+    ev_contact.direction = -1 if contact else 1
+    verdict = "undecided"
+    if ev_fail(t, y, contact) < 0:
+        return type("R", (), {"verdict": "failed"})
+    while t < t_max:
+        sol = solve_ivp(rhs, (t, t_max), y, method="LSODA", rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL,
+                        events=(ev_contact, ev_top, ev_fail), args=(contact,))
+        if sol.status == -1:
+            raise RuntimeError(sol.message)
+        t, y = sol.t[-1], sol.y[:, -1]
+        if sol.status == 0:
+            break
+        if sol.t_events[1].size:
+            verdict = "climbed"
+            break
+        if sol.t_events[2].size:
+            verdict = "failed"
+            break
+        contact = 1 - contact
+        ev_contact.direction = -1 if contact else 1        # lift-off: d falls; touch-down: d rises
+        y = sol.y_events[0][0]
+        t = sol.t_events[0][0]
+    return type("R", (), {"verdict": verdict})
+
+
+def _median_time(fn, repeat):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def run_bench(repeat: int = 5) -> dict:
+    P = WILHELM2007
+    tin = make_input(P, "step", T_CLIMB)
+    simulate(P, H, tin)                      # compile / warm up
+    assert baseline_simulate(P, H, tin).verdict == "climbed"
+    climb = _median_time(lambda: simulate(P, H, tin), repeat)
+    base_climb = _median_time(lambda: baseline_simulate(P, H, tin), repeat)
+    thr = _median_time(lambda: min_torque(P, H, "step"), repeat)
+    base_thr = _median_time(lambda: min_torque(P, H, "step", simulate_fn=lambda pp, hh, ti, **kw:
+                                               baseline_simulate(pp, hh, ti)), max(1, repeat // 2))
+    return {
+        "climb_s": climb, "threshold_s": thr,
+        "baseline_climb_s": base_climb, "baseline_threshold_s": base_thr,
+        "speedup_climb": base_climb / climb, "speedup_threshold": base_thr / thr,
+        "target_climb_s": 0.005, "target_threshold_s": 0.1,
+        "repeat": repeat, "case": f"h = {H} m, step {P.T0} -> {T_CLIMB} N m at t_step, until the top",
+        "jit": model.jit_enabled(),
+        "machine": {"cpu": platform.processor() or platform.machine(), "python": platform.python_version(),
+                    "cores": __import__("os").cpu_count()},
+    }
