@@ -521,31 +521,28 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
                 events.append({"t": float(t), "kind": "failure proven"})
                 verdict = "failed"
                 break
-            if kind == "top":        # (a contact switch in the same interval is handled first)
-                t_top = _hermite_root(tg[k - 1], tg[k], X[0, k - 1] - HALF_PI, X[0, k] - HALF_PI,
-                                      X[2, k - 1], X[2, k])
+            def advance_to_event(te):
+                """Keep the grid up to tg[k-1], integrate exactly to te, record and return x(te)."""
+                nonlocal W_acc, D_acc, n_calls, n_fallback, n_steps
                 record(tg[1:k], X[:, 1:k], Z[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k])
-                x_top, W_acc, D_acc, used = _integrate_to(integ, X[:, k - 1], Z[:, k - 1], p + [contact, a0, a1],
-                                                          tg[k - 1], t_top, W_acc + Qd[0, k - 1], D_acc + Qd[1, k - 1])
+                xe, W_acc, D_acc, used = _integrate_to(integ, X[:, k - 1], Z[:, k - 1], p + [contact, a0, a1],
+                                                       tg[k - 1], te, W_acc + Qd[0, k - 1], D_acc + Qd[1, k - 1])
                 n_calls += 1
                 n_fallback += used is not integ.F
                 n_steps += int(used.stats()["nsteps"])
-                z_top = np.array(accel(x_top[:2], x_top[2:], p, contact, torque_at(a0, a1, t_top))).ravel()
-                record(np.array([t_top]), x_top[:, None], z_top[:, None], contact, W_acc, D_acc)
-                t = t_top
-                events.append({"t": float(t_top), "kind": "top"})
+                ze = np.array(accel(xe[:2], xe[2:], p, contact, torque_at(a0, a1, te))).ravel()
+                record(np.array([te]), xe[:, None], ze[:, None], contact, W_acc, D_acc)
+                return xe
+
+            if kind == "top":        # (a contact switch in the same interval is handled first)
+                t = _hermite_root(tg[k - 1], tg[k], X[0, k - 1] - HALF_PI, X[0, k] - HALF_PI, X[2, k - 1], X[2, k])
+                advance_to_event(t)
+                events.append({"t": float(t), "kind": "top"})
                 verdict = "climbed"
                 break
             # contact switch in (tg[k-1], tg[k]]: locate, integrate exactly to it, flip the mode
             te = _hermite_root(tg[k - 1], tg[k], d[k - 1], d[k], d_d[k - 1], d_d[k])
-            record(tg[1:k], X[:, 1:k], Z[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k])
-            xk, W_acc, D_acc, used = _integrate_to(integ, X[:, k - 1], Z[:, k - 1], p + [contact, a0, a1],
-                                                   tg[k - 1], te, W_acc + Qd[0, k - 1], D_acc + Qd[1, k - 1])
-            n_calls += 1
-            n_fallback += used is not integ.F
-            n_steps += int(used.stats()["nsteps"])
-            z_pre = np.array(accel(xk[:2], xk[2:], p, contact, torque_at(a0, a1, te))).ravel()
-            record(np.array([te]), xk[:, None], z_pre[:, None], contact, W_acc, D_acc)
+            xk = advance_to_event(te)
             contact = 1 - contact
             events.append({"t": float(te), "kind": "touch-down" if contact else "lift-off"})
             if len(events) > max_events:
