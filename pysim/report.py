@@ -92,7 +92,7 @@ def fig7(P: CartParams) -> dict:
     return out
 
 
-def plot_all(P: CartParams, outdir: Path, climb, rigid, f7, thr16):
+def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     plt = _plt()
     # Fig. 2: non-dimensional static torque map (c_x = b/2 as in eq. 3)
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -198,7 +198,7 @@ def run_all(P: CartParams, out: str) -> dict:
     rigid = simulate(stiff, 0.016, make_input(stiff, "step", T_rigid))
     climb_392 = simulate(P, 0.016, make_input(P, "step", 3.92))
     f7 = fig7(P)
-    plot_all(P, outdir, climb, rigid, f7, row16["step"])
+    plot_all(P, outdir, climb, rigid, f7)
 
     with open(outdir / "table2.csv", "w") as fh:
         fh.write("step_height_m,static_Nm,quasi_static_elastic_Nm,step_threshold_Nm,ramp_threshold_Nm,ramp_rate_Nm_per_s,"

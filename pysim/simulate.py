@@ -394,8 +394,6 @@ def _advance(integ: _Integrator, x, z, p_mode: list, t: float, span: float):
         F = integ.fallback()
         return F(x0=x, z0=z, p=p_mode + [t, span]), F
     except RuntimeError as exc:
-        if os.environ.get("PYSIM_DEBUG"):
-            np.save("/tmp/idas_fail.npy", np.concatenate([x, z, p_mode, [t, span]]))
         raise SimulationError(f"IDAS failed at t = {t:.6g} s: {str(exc).splitlines()[-1]}") from None
 
 
