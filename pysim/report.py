@@ -42,6 +42,15 @@ def _plt():
     return plt
 
 
+def _label(ax, xlabel: str, ylabel: str, title: str, legend: dict | None = None, grid_which: str = "major"):
+    """Axis labels (with units), title, legend and grid: the same finish for every figure."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(**(legend or {}))
+    ax.grid(alpha=0.3, which=grid_which)
+
+
 def _save(fig, path: Path):
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -99,11 +108,8 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     hr = np.linspace(0.01, 0.9, 90)
     for br in (2, 4, P.b / P.r, 10, 20):
         ax.plot(hr, [nondimensional_static(x, br) for x in hr], label=f"b/r = {br:.3g}")
-    ax.set_xlabel("step height / wheel radius h/r [-]")
-    ax.set_ylabel("peak static torque T/(m g b) [-]")
-    ax.set_title("Fig. 2: rigid static torque, c_x = b/2 (eq. 3)")
-    ax.legend()
-    ax.grid(alpha=0.3)
+    _label(ax, "step height / wheel radius h/r [-]", "peak static torque T/(m g b) [-]",
+           "Fig. 2: rigid static torque, c_x = b/2 (eq. 3)")
     _save(fig, outdir / "fig2_static_map.png")
 
     s, sr = climb.series(), rigid.series()
@@ -116,11 +122,8 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     ax.plot(sr["t"], sr["E_gravity"], "k--", label="stiff wheel: gravity (rise)")
     ax.plot(sr["t"], sr["W_torque"], "k:", label="stiff wheel: work of the torque")
     ax.set_xlim(P.t_step - 0.05, max(s["t"][-1], sr["t"][-1]) + 0.02)
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel("energy [J]")
-    ax.set_title(f"Fig. 4: energy, 16 mm step, torque step to {climb.torque_input.T1:.3f} N m")
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
+    _label(ax, "time t [s]", "energy [J]",
+           f"Fig. 4: energy, 16 mm step, torque step to {climb.torque_input.T1:.3f} N m", legend={"fontsize": 7})
     _save(fig, outdir / "fig4_energy.png")
 
     # Fig. 5: compression
@@ -130,11 +133,8 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     if climb.t_liftoff:
         ax.axvline(climb.t_liftoff, color="gray", ls="--", label=f"lift-off {climb.t_liftoff:.3f} s")
     ax.set_xlim(P.t_step - 0.05, s["t"][-1] + 0.02)
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel("compression [mm]")
-    ax.set_title(f"Fig. 5: tyre compression, 16 mm step, torque {P.T0} -> {climb.torque_input.T1:.3f} N m at {P.t_step} s")
-    ax.legend()
-    ax.grid(alpha=0.3)
+    _label(ax, "time t [s]", "compression [mm]",
+           f"Fig. 5: tyre compression, 16 mm step, torque {P.T0} -> {climb.torque_input.T1:.3f} N m at {P.t_step} s")
     _save(fig, outdir / "fig5_compression.png")
 
     # Fig. 6: vertical forces
@@ -146,11 +146,8 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     ax.plot(sr["t"], sr["F_ground_vert"] + sr["F_N_vert"] + sr["F_T_vert"], "k--",
             label=f"stiff wheel ({rigid.torque_input.T1:.3f} N m): total")
     ax.set_xlim(P.t_step - 0.05, max(s["t"][-1], sr["t"][-1]) + 0.02)
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel("vertical force on the front wheel [N]")
-    ax.set_title("Fig. 6: vertical force components at the front wheel, 16 mm step")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    _label(ax, "time t [s]", "vertical force on the front wheel [N]",
+           "Fig. 6: vertical force components at the front wheel, 16 mm step", legend={"fontsize": 8})
     _save(fig, outdir / "fig6_vertical_forces.png")
 
     # required friction at the corner
@@ -158,11 +155,8 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     ax.semilogy(s["t"], np.where(s["F_N"] > 0, s["mu_c"], np.nan), label="elastic wheel")
     ax.semilogy(sr["t"], np.where(sr["F_N"] > 0, sr["mu_c"], np.nan), "--", label="stiff wheel")
     ax.set_xlim(P.t_step - 0.05, max(s["t"][-1], sr["t"][-1]) + 0.02)
-    ax.set_xlabel("time t [s]")
-    ax.set_ylabel("required corner friction mu_c = F_T/F_N [-]")
-    ax.set_title("Friction needed at the corner for rolling without slip (eq. 37)")
-    ax.legend()
-    ax.grid(alpha=0.3, which="both")
+    _label(ax, "time t [s]", "required corner friction mu_c = F_T/F_N [-]",
+           "Friction needed at the corner for rolling without slip (eq. 37)", grid_which="both")
     _save(fig, outdir / "fig_friction.png")
 
     # Fig. 7
@@ -170,11 +164,8 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     ax.plot(f7["h_over_r"], f7["static"], "k-", lw=2, label="rigid static")
     for K, vals in f7["dynamic"].items():
         ax.plot(f7["h_over_r"], vals, "o-", label=f"dynamic, step input, K = {float(K):g}")
-    ax.set_xlabel("step height / wheel radius h/r [-]")
-    ax.set_ylabel("threshold torque T/(m g b) [-]")
-    ax.set_title("Fig. 7: non-dimensional static and dynamic thresholds (K = k_c b/(m g))")
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    _label(ax, "step height / wheel radius h/r [-]", "threshold torque T/(m g b) [-]",
+           "Fig. 7: non-dimensional static and dynamic thresholds (K = k_c b/(m g))", legend={"fontsize": 8})
     _save(fig, outdir / "fig7_nondimensional.png")
 
 
