@@ -1,0 +1,35 @@
+within WheelGround.Parts;
+model Body "Rigid body with mass and inertia in uniform gravity"
+  parameter WheelGround.Units.SI.Mass m "mass";
+  parameter WheelGround.Units.SI.MomentOfInertia I "moment of inertia about the centre of mass (z axis)";
+  parameter WheelGround.Units.SI.Acceleration g = 9.81 "gravitational acceleration, acting along -y";
+  parameter StateSelect stateSelect = StateSelect.default "state selection of position and angle";
+  WheelGround.Interfaces.Frame_a frame_a "frame at the centre of mass";
+  WheelGround.Units.SI.Position x(stateSelect = stateSelect) "x of the centre of mass";
+  WheelGround.Units.SI.Position y(stateSelect = stateSelect) "y of the centre of mass";
+  WheelGround.Units.SI.Angle phi(stateSelect = stateSelect) "angle of the body";
+  WheelGround.Units.SI.Velocity vx(stateSelect = stateSelect) "velocity of the centre of mass, x";
+  WheelGround.Units.SI.Velocity vy(stateSelect = stateSelect) "velocity of the centre of mass, y";
+  WheelGround.Units.SI.AngularVelocity w(stateSelect = stateSelect) "angular velocity";
+  WheelGround.Units.SI.Acceleration ax "acceleration, x";
+  WheelGround.Units.SI.Acceleration ay "acceleration, y";
+  WheelGround.Units.SI.AngularAcceleration z "angular acceleration";
+  WheelGround.Units.SI.Energy E_kin "kinetic energy";
+  WheelGround.Units.SI.Energy E_pot "potential energy in gravity, zero at y = 0";
+equation
+  x = frame_a.x;
+  y = frame_a.y;
+  phi = frame_a.phi;
+  vx = der(x);
+  vy = der(y);
+  w = der(phi);
+  ax = der(vx);
+  ay = der(vy);
+  z = der(w);
+  m * ax = frame_a.fx;
+  m * ay = frame_a.fy - m * g;
+  I * z = frame_a.t;
+  E_kin = 0.5 * m * (vx ^ 2 + vy ^ 2) + 0.5 * I * w ^ 2;
+  E_pot = m * g * y;
+  annotation (Documentation(info = "<html><p>Newton-Euler equations of a planar rigid body whose frame sits at its centre of mass. Gravity acts along the world's -y axis. The body's energies are outputs for energy-balance checks.</p></html>"));
+end Body;

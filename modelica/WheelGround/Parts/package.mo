@@ -1,0 +1,4 @@
+within WheelGround;
+package Parts "Rigid parts: fixed frame, fixed translation, body"
+  annotation (Documentation(info = "<html><p>Rigid elements of planar multibody models.</p></html>"));
+end Parts;

@@ -1,0 +1,4 @@
+within WheelGround;
+package Sources "Drive torques"
+  annotation (Documentation(info = "<html><p>Torques between two frames (a motor between a cart and its wheel) as functions of time.</p></html>"));
+end Sources;

@@ -1,0 +1,10 @@
+within WheelGround;
+package Tyres "Elastic tyre elements for step climbing"
+  annotation (Documentation(info = "<html>
+<p>The elastic-tyre model of Wilhelm et al. (2007): while the wheel rolls over a step corner the
+tyre is a radial spring-damper between the corner and the wheel centre
+(<a href=\"modelica://WheelGround.Tyres.CornerCrank\">CornerCrank</a>), and while it still presses
+on the lower ground a vertical spring-damper acts between the tyre and the ground
+(<a href=\"modelica://WheelGround.Tyres.GroundContact\">GroundContact</a>). Both are massless.</p>
+</html>"));
+end Tyres;
