@@ -51,6 +51,17 @@ def _input_args(p: argparse.ArgumentParser):
                    help="torque input: step from T0 at t_step, or capped ramp from T0 at t_step (default step)")
     p.add_argument("--rate", type=_finite_float, default=None, metavar="R",
                    help="ramp rate in N m/s (required for --input ramp)")
+    p.add_argument("--backend", choices=["casadi", "modelica"], default="casadi",
+                   help="casadi: the CasADi model integrated by IDAS (default); modelica: the Modelica "
+                        "library modelica/WheelGround compiled and simulated by rumoca")
+
+
+def _simulate_fn(backend: str):
+    if backend == "modelica":
+        from .modelica import simulate as simulate_modelica
+        return simulate_modelica
+    from .simulate import simulate
+    return simulate
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -75,6 +86,13 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     _input_args(p)
     p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bracket width in N m (default 1e-3)")
+
+    p = sub.add_parser("modelica", help="check the Modelica library with rumoca, or rewrite its reference trajectories")
+    p.add_argument("action", choices=["check", "references", "list"],
+                   help="check: compile every class, check balance, compare each example with its reference "
+                        "CSV (exit 1 on a finding); references: re-simulate the examples and rewrite "
+                        "Examples/<Example>_ref.csv; list: the library's classes")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
     _common(p)
@@ -153,11 +171,11 @@ def cmd_static(args):
 
 
 def cmd_climb(args):
-    from .simulate import SERIES_UNITS, simulate
+    from .simulate import SERIES_UNITS
     from .thresholds import make_input
     P = _params(args)
     tin = make_input(P, args.input, args.torque, args.rate)
-    res = simulate(P, args.step_height, tin, t_max=args.t_max)
+    res = _simulate_fn(args.backend)(P, args.step_height, tin, t_max=args.t_max)
     out = res.summary()
     if args.csv:
         write_csv_atomic(args.csv, res.series(), SERIES_UNITS)
@@ -175,7 +193,9 @@ def cmd_climb(args):
 def cmd_min_torque(args):
     from .thresholds import min_torque
     P = _params(args)
-    res = min_torque(P, args.step_height, args.input, args.rate, tol=args.tol)
+    res = min_torque(P, args.step_height, args.input, args.rate, tol=args.tol,
+                     simulate_fn=_simulate_fn(args.backend))
+    res["backend"] = args.backend
     emit(args, res, [f"minimum {args.input} torque to climb {args.step_height * 1e3:.2f} mm: "
                      f"{res['torque']:.4f} N m (bracket {res['bracket'][0]:.4f} .. {res['bracket'][1]:.4f} N m, "
                      f"{res['simulations']} simulations)"])
@@ -187,6 +207,32 @@ def cmd_calibrate(args):
     res = calibrate_kv(P, args.step_height, args.target)
     emit(args, res, [f"k_v = {res['k_v']:.6g} N/m gives a step threshold of {res['threshold']:.5f} N m "
                      f"at h = {args.step_height} m ({len(res['trials'])} threshold searches)"])
+
+
+def cmd_modelica(args):
+    from . import modelica
+    if args.action == "list":
+        classes = modelica.library_classes()
+        emit(args, {"classes": [{"class": c.name, "kind": c.kind, "partial": c.partial,
+                                 "example": c.has_experiment} for c in classes]},
+             [f"{c.kind:9s} {c.name}{' (partial)' if c.partial else ''}" for c in classes])
+        return 0
+    if args.action == "references":
+        paths = [str(modelica.write_reference(c)) for c in modelica.examples()]
+        emit(args, {"written": paths}, [f"wrote {p}" for p in paths])
+        return 0
+    rep = modelica.check_library()
+    lines = [f"rumoca {rep['rumoca']}: {len(rep['classes'])} classes"]
+    for c in rep["classes"]:
+        if c["errors"] or not c.get("balanced", True):
+            lines.append(f"  FAIL {c['class']}: {'; '.join(c['errors']) or 'not balanced'}")
+    for e in rep["examples"]:
+        worst = max(e["deviation"].values(), default=math.nan)
+        lines.append(f"  {'ok  ' if e['ok'] else 'FAIL'} {e['example']}: t_end {e['t_end']:.6f} s "
+                     f"(reference {e['t_end_ref']:.6f} s), largest deviation {worst:.2e} of range")
+    lines.append("all checks passed" if rep["ok"] else "some checks FAILED")
+    emit(args, rep, lines)
+    return 0 if rep["ok"] else 1
 
 
 def cmd_run(args):
@@ -204,14 +250,14 @@ def cmd_bench(args):
 
 
 COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torque,
-            "calibrate-kv": cmd_calibrate, "run": cmd_run, "bench": cmd_bench}
+            "calibrate-kv": cmd_calibrate, "modelica": cmd_modelica, "run": cmd_run, "bench": cmd_bench}
 
 
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        COMMANDS[args.command](args)
+        status = COMMANDS[args.command](args)
     except InputError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
@@ -221,4 +267,4 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
         return 130
-    return 0
+    return status or 0

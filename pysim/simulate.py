@@ -409,8 +409,11 @@ def _integrate_to(integ: _Integrator, x, z, p_mode: list, t0: float, t1: float, 
 
 def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
              rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, window: float = DEFAULT_WINDOW,
-             max_events: int = 200) -> ClimbResult:
-    """Simulate the climb from the preload equilibrium; see the module docstring for the events."""
+             max_events: int = 200, stop_at_failure: bool = True) -> ClimbResult:
+    """Simulate the climb from the preload equilibrium; see the module docstring for the events.
+
+    With ``stop_at_failure=False`` a proven failure is recorded as an event but the integration
+    goes on to ``t_max`` (to look at, or compare, the whole stalled trajectory)."""
     h = check_step_height(params, h)
     wall0 = time.perf_counter()
     tin = torque_input
@@ -455,6 +458,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
         segments = tin.segments(t_max)
 
     verdict = "undecided"
+    failure_seen = False
     monitor = model.compiled("monitor", N_OUT + 1)
     P_cols = np.array(p)                   # broadcast over the mapped columns
 
@@ -466,14 +470,16 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
         while t < tb - 1e-12 and verdict == "undecided":
             span = min(window, tb - t)
             z0 = np.array(accel(x[:2], x[2:], p, contact, torque_at(a0, a1, t))).ravel()
-            if barrier is not None and t >= t_const - 1e-12:
+            if barrier is not None and not failure_seen and t >= t_const - 1e-12:
                 H_now = float(fm["monitor"](x[:2], x[2:], p, tin.T1)[2])
                 if barrier.proves_failure(np.array([x[0]]), np.array([H_now]))[0]:
-                    if first_window:
-                        record(np.array([t]), x[:, None], z0[:, None], contact, W_acc, D_acc)
                     events.append({"t": float(t), "kind": "failure proven"})
-                    verdict = "failed"
-                    break
+                    failure_seen = True
+                    if stop_at_failure:
+                        if first_window:
+                            record(np.array([t]), x[:, None], z0[:, None], contact, W_acc, D_acc)
+                        verdict = "failed"
+                        break
             if first_window:
                 record(np.array([t]), x[:, None], z0[:, None], contact, W_acc, D_acc)
                 first_window = False
@@ -497,12 +503,16 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
             below = np.nonzero(X[0, 1:] <= HALF_PI)[0]
             if below.size:
                 cand.append((below[0] + 1, "top"))
-            if barrier is not None:
+            if barrier is not None and not failure_seen:
                 active = tg >= t_const - 1e-12
                 fail = np.nonzero(active & barrier.proves_failure(X[0], H))[0]
                 if fail.size:
                     cand.append((max(fail[0], 0), "failure"))
             cand.sort(key=lambda c: (c[0], {"failure": 0, "contact": 1, "top": 2}[c[1]]))
+            if cand and cand[0][1] == "failure" and not stop_at_failure:    # note it, keep going
+                events.append({"t": float(tg[cand[0][0]]), "kind": "failure proven"})
+                failure_seen = True
+                cand = cand[1:]
 
             if not cand:
                 record(tg[1:], X[:, 1:], Z[:, 1:], contact, W_acc + Qd[0, 1:], D_acc + Qd[1, 1:])
@@ -551,6 +561,8 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
         if verdict != "undecided":
             break
 
+    if failure_seen:
+        verdict = "failed"
     res = ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, events=events)
     res.t = np.concatenate(T_cols)
     res.x = np.hstack(X_cols)
