@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test bench venv clean
+.PHONY: run test modelica bench venv clean
 
 $(STAMP): requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -17,9 +17,14 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(PY) -m pysim run --out out
 
-## make test: the full test suite
+## make test: the full test suite (includes the Modelica checks of make modelica)
 test: $(STAMP)
 	$(PY) -m pytest -q
+
+## make modelica: the Modelica library with rumoca: compile, balance, examples vs references and vs CasADi
+modelica: $(STAMP)
+	$(PY) -m pysim modelica check
+	$(PY) -m pytest -q tests/test_modelica.py
 
 ## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
 bench: $(STAMP)
