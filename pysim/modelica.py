@@ -36,7 +36,6 @@ CART_MODELS = {"step": f"{PACKAGE}.Vehicles.StepClimbingCartStep",
                "ramp": f"{PACKAGE}.Vehicles.StepClimbingCartRamp"}
 DEFAULT_RTOL = 1e-8
 DEFAULT_DT_OUT = 1e-3      # s
-HORIZONS = (1.0, 3.0)      # s after the torque becomes constant, tried before t_max
 
 
 def _rumoca():
@@ -166,20 +165,14 @@ def _column(result, name: str) -> np.ndarray:
     return np.asarray(result[name], dtype=float)
 
 
-def _crossings(t: np.ndarray, g: np.ndarray, rising: bool) -> list[float]:
-    """Times where g crosses zero (linear interpolation on the output grid)."""
-    a, b = g[:-1], g[1:]
-    idx = np.nonzero((a <= 0) & (b > 0) if rising else (a > 0) & (b <= 0))[0]
-    return [float(t[k] + (t[k + 1] - t[k]) * a[k] / (a[k] - b[k])) for k in idx]
-
-
 def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
              rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT_OUT, stop_at_failure: bool = True):
     """Simulate the climb with the Modelica model; returns a ``simulate.ClimbResult``.
 
-    A proven failure ends the result there unless ``stop_at_failure=False`` (then the run goes on
-    to ``t_max``, as ``simulate.simulate`` does with that flag)."""
-    from .simulate import ClimbResult, check_step_height, energy_barrier, equilibrium
+    Runs to t_const + 1 s, + 3 s and t_max until there is a verdict (a run is cheap and rumoca has
+    no continuation).  A proven failure ends the result there unless ``stop_at_failure=False``
+    (then the run goes on to ``t_max``, as ``simulate.simulate`` does with that flag)."""
+    from .simulate import check_step_height, horizons, sampled_result
     h = check_step_height(params, h)
     tin = torque_input
     if tin.kind not in CART_MODELS:
@@ -194,63 +187,38 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     if t_max <= tin.t_start:
         raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
     values = cart_parameters(params, h, tin)
-    q0, _ = equilibrium(params, h, tin.T0)
-    barrier = energy_barrier(params, h, tin.T1, float(q0[0]))
-    horizons = sorted({min(t_const + dh, t_max) for dh in HORIZONS} | {t_max}) if stop_at_failure else [t_max]
-    runs = 0
-    for horizon in horizons:
+    for runs, horizon in enumerate(horizons(tin, t_max, stop_at_failure), start=1):
         result = run(name, horizon, params=values, dt=dt, rtol=rtol)
-        runs += 1
         t = np.asarray(result.time, dtype=float)
-        th, H = _column(result, "th"), _column(result, "H")
-        # H of the constant final torque T1: the output row at t_const itself can still carry T0
-        H1 = H + (_column(result, "T") - tin.T1) * (_column(result, "al") - th)
-        climbed = (result.termination or "").startswith("climbed")
-        proven = np.nonzero((t >= t_const - 1e-12) & barrier.proves_failure(th, H1))[0]
-        if climbed or proven.size or horizon >= t_max:
-            break
-    verdict = "climbed" if climbed else ("failed" if proven.size else "undecided")
-    n = int(proven[0]) + 1 if verdict == "failed" and stop_at_failure else t.size
-    cols = {k: _column(result, k)[:n] for k in ("th", "c", "th_dot", "c_dot", "al", "d", "H", "T",
-                                               "W_torque", "E_dissipated", "tyre.F_N", "tyre.slide.s",
-                                               "ground.F_ground", "ground.contact", "body.w", "body.E_kin",
-                                               "body.E_pot", "tyre.E_spring", "ground.E_spring")}
-    t = t[:n]
-    events = []
-    for te in _crossings(t, cols["d"], rising=False):
-        events.append({"t": te, "kind": "lift-off"})
-    for te in _crossings(t, cols["d"], rising=True):
-        events.append({"t": te, "kind": "touch-down"})
-    if verdict == "climbed":
-        events.append({"t": float(t[-1]), "kind": "top"})
-    elif verdict == "failed":
-        events.append({"t": float(t[proven[0]]), "kind": "failure proven"})
-    events.sort(key=lambda e: e["t"])
-
-    res = ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, events=events)
-    res.backend = "modelica"
-    res.t = t
-    res.x = np.vstack([cols["th"], cols["c"], cols["th_dot"], cols["c_dot"]])
-    res.contact = cols["ground.contact"]
-    res.work_in = cols["W_torque"]
-    res.dissipated = cols["E_dissipated"]
-    res.t_end = float(t[-1])
-    F_T = cols["T"] / cols["tyre.slide.s"]
-    res._series = {
-        "t": t, "th": cols["th"], "al": cols["al"], "c": cols["c"], "th_dot": cols["th_dot"],
-        "al_dot": cols["body.w"], "c_dot": cols["c_dot"], "d": cols["d"], "F_ground": cols["ground.F_ground"],
-        "F_N": cols["tyre.F_N"], "F_T": F_T, "mu_c": F_T / cols["tyre.F_N"],
-        "F_ground_vert": cols["ground.F_ground"], "F_N_vert": cols["tyre.F_N"] * np.sin(cols["th"]),
-        "F_T_vert": -F_T * np.cos(cols["th"]), "E_kin": cols["body.E_kin"], "E_corner": cols["tyre.E_spring"],
-        "E_ground": cols["ground.E_spring"], "E_gravity": cols["body.E_pot"] - cols["body.E_pot"][0],
-        "W_torque": cols["W_torque"], "E_dissipated": cols["E_dissipated"], "torque": cols["T"],
-        "contact": cols["ground.contact"],
-    }
-    res.stats = {"rumoca_runs": runs, "output_points": int(np.asarray(result.time).size),
+        c = {col: _column(result, col) for col in MODELICA_COLUMNS}
+        cols = {"th": c["th"], "c": c["c"], "th_dot": c["th_dot"], "c_dot": c["c_dot"], "d": c["d"],
+                "contact": c["ground.contact"], "al": c["al"], "H": c["H"], "torque": c["T"],
+                "W_torque": c["W_torque"], "E_dissipated": c["E_dissipated"]}
+        F_T = c["T"] / c["tyre.slide.s"]          # tangential corner force T / R
+        series = {
+            "t": t, "th": c["th"], "al": c["al"], "c": c["c"], "th_dot": c["th_dot"], "al_dot": c["body.w"],
+            "c_dot": c["c_dot"], "d": c["d"], "F_ground": c["ground.F_ground"], "F_N": c["tyre.F_N"],
+            "F_T": F_T, "mu_c": F_T / c["tyre.F_N"], "F_ground_vert": c["ground.F_ground"],
+            "F_N_vert": c["tyre.F_N"] * np.sin(c["th"]), "F_T_vert": -F_T * np.cos(c["th"]),
+            "E_kin": c["body.E_kin"], "E_corner": c["tyre.E_spring"], "E_ground": c["ground.E_spring"],
+            "E_gravity": c["body.E_pot"] - c["body.E_pot"][0], "W_torque": c["W_torque"],
+            "E_dissipated": c["E_dissipated"], "torque": c["T"], "contact": c["ground.contact"],
+        }
+        stats = {"rumoca_runs": runs, "output_points": int(t.size),
                  "rumoca_seconds": float((result.metrics or {}).get("simulate_seconds") or math.nan),
                  "wall_s": time.perf_counter() - wall0, "rtol": rtol, "model": name,
-                 "rumoca": _rumoca().version()}
+                 "rumoca": _rumoca().version(), "termination": result.termination}
+        res = sampled_result(params, h, tin, "modelica", t, cols, stop_at_failure=stop_at_failure,
+                             series=series, stats=stats)
+        if res.verdict != "undecided":
+            break
     return res
+
+
+# the Modelica variables the result is made of
+MODELICA_COLUMNS = ("th", "c", "th_dot", "c_dot", "al", "d", "H", "T", "W_torque", "E_dissipated", "tyre.F_N",
+                    "tyre.slide.s", "ground.F_ground", "ground.contact", "body.w", "body.E_kin", "body.E_pot",
+                    "tyre.E_spring", "ground.E_spring")
 
 
 # ----------------------------------------------------------------------------------------------

@@ -72,7 +72,7 @@ class _Integrator:
         return self._fallback
 
 
-def _build(torque_of_t, name: str, rtol: float, atol: float) -> _Integrator:
+def _build(torque_of_t, name: str, rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
     S = model.symbols()
     E = S.e
     tau = ca.SX.sym("tau")
@@ -88,15 +88,15 @@ def _build(torque_of_t, name: str, rtol: float, atol: float) -> _Integrator:
         "alg": subst(E["residual"]),
         "quad": span * ca.vertcat(subst(E["power_in"]), 2 * E["D"]),
     }
-    grid = np.linspace(0, 1, N_OUT + 1)[1:]
+    grid = np.linspace(0, 1, n_out + 1)[1:]
     opts = {"reltol": rtol, "abstol": atol, "suppress_algebraic": True, "max_num_steps": 100000,
             "disable_internal_warnings": True, **model.jit_options()}
     return _Integrator(F=ca.integrator(name, "idas", dae, 0.0, list(grid), opts), tau=grid, dae=dae, opts=opts)
 
 
 @lru_cache(maxsize=8)
-def _builtin_integrator(rtol: float, atol: float) -> _Integrator:
-    return _build(lambda t, a0, a1: a0 + a1 * t, "climb_affine", rtol, atol)
+def _builtin_integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
+    return _build(lambda t, a0, a1: a0 + a1 * t, f"climb_affine_{n_out}", rtol, atol, n_out)
 
 
 def _callable_integrator(fn, rtol: float, atol: float) -> _Integrator:
@@ -331,6 +331,127 @@ def derived_series(res: ClimbResult) -> dict[str, np.ndarray]:
         "E_gravity": res.params.m * res.params.g * (o["yB"] - yB0), "W_torque": res.work_in,
         "E_dissipated": res.dissipated, "torque": T, "contact": res.contact,
     }
+
+
+# ----------------------------------------------------------------------------------------------
+# Stepping with a held torque (closed-loop co-simulation around the IDAS model)
+# ----------------------------------------------------------------------------------------------
+STEPPER_OUT = 8           # output points per communication step (event detection grid)
+
+
+class Stepper:
+    """The CasADi/IDAS model advanced by communication steps with the torque held over each step,
+    starting at rest in the equilibrium under ``T_init``: the IDAS counterpart of stepping the
+    co-simulation FMU.  Contact switches inside a step are located and integrated to exactly."""
+
+    def __init__(self, params: CartParams, h: float, T_init: float, *, rtol: float = DEFAULT_RTOL,
+                 atol: float = DEFAULT_ATOL):
+        self.h = check_step_height(params, h)
+        self.p = _param_vector(params, self.h)
+        q0, self.contact = equilibrium(params, self.h, T_init)
+        self.x = np.array([q0[0], q0[1], 0.0, 0.0])
+        self.t = 0.0
+        self.integ = _builtin_integrator(rtol, atol, STEPPER_OUT)
+        self.accel = model.compiled("accel")
+        self.monitor = model.compiled("monitor", STEPPER_OUT + 1)
+        self.outputs_fn = model.functions()["outputs"]
+
+    def step(self, dt: float, T: float) -> dict:
+        t_end = self.t + dt
+        while self.t < t_end - 1e-12:
+            span = t_end - self.t
+            mode = self.p + [self.contact, T, 0.0]
+            z0 = np.array(self.accel(self.x[:2], self.x[2:], self.p, self.contact, T)).ravel()
+            out, _ = _advance(self.integ, self.x, z0, mode, self.t, span)
+            X = np.hstack([self.x[:, None], np.array(out["xf"])])
+            Z = np.hstack([z0[:, None], np.array(out["zf"])])
+            tg = np.concatenate([[self.t], self.t + span * self.integ.tau])
+            d, d_d, _ = (np.array(a).ravel() for a in self.monitor(X[:2], X[2:], np.array(self.p), T))
+            flip = np.nonzero((d[1:] > 0) != bool(self.contact))[0]
+            if not flip.size:
+                self.x, self.t = X[:, -1].copy(), t_end
+                break
+            k = flip[0] + 1
+            te = _hermite_root(tg[k - 1], tg[k], d[k - 1], d[k], d_d[k - 1], d_d[k])
+            self.x, _, _, _ = _integrate_to(self.integ, X[:, k - 1], Z[:, k - 1], mode, tg[k - 1], te, 0.0, 0.0)
+            self.t = te
+            self.contact = 1 - self.contact
+        o = self.outputs_fn(self.x[:2], self.x[2:], self.p, self.contact, T)
+        o = dict(zip(self.outputs_fn.name_out(), (float(v) for v in o)))
+        return {"th": float(self.x[0]), "c": float(self.x[1]), "th_dot": float(self.x[2]), "c_dot": float(self.x[3]),
+                "al": o["al"], "d": o["d"], "F_ground": o["F_ground"], "F_N": o["F_N"], "F_T": o["F_T"],
+                "contact": float(self.contact)}
+
+
+# ----------------------------------------------------------------------------------------------
+# Results of the other backends (Modelica, FMU): trajectories sampled on an output grid
+# ----------------------------------------------------------------------------------------------
+def crossings(t: np.ndarray, g: np.ndarray, rising: bool) -> list[float]:
+    """Times where the sampled g crosses zero upwards or downwards (linear interpolation)."""
+    a, b = g[:-1], g[1:]
+    idx = np.nonzero((a <= 0) & (b > 0) if rising else (a > 0) & (b <= 0))[0]
+    return [float(t[k] + (t[k + 1] - t[k]) * a[k] / (a[k] - b[k])) for k in idx]
+
+
+def horizons(tin: TorqueInput, t_max: float, stop_at_failure: bool = True, after=(1.0, 3.0)) -> list[float]:
+    """End times for backends that cannot continue a run: short runs first (most verdicts come
+    within a second of the torque becoming constant), t_max last."""
+    if not stop_at_failure:
+        return [t_max]
+    return sorted({min(tin.t_const + dt, t_max) for dt in after} | {t_max})
+
+
+def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str, t: np.ndarray, cols: dict,
+                   *, stop_at_failure: bool = True, series: dict | None = None, stats: dict | None = None):
+    """A ClimbResult from a sampled trajectory: the verdict, events and series as the CasADi backend
+    gives them.  ``cols`` holds th, c, th_dot, c_dot, d, contact, al and H (K + U - T (al - th) with
+    the torque of that sample); ``series`` (all SERIES_UNITS keys), if given, replaces the series
+    derived from the states with the CasADi output functions.
+
+    climbed: the first sample with th <= 90 deg (the top time interpolated); failed: the first
+    sample after the torque became constant whose energy, taken with the final torque, lies below
+    the energy barrier; else undecided."""
+    th = cols["th"]
+    n = t.size
+    top = np.nonzero(th <= HALF_PI)[0]
+    k_top = int(top[0]) if top.size else None
+    k_fail = None
+    if math.isfinite(tin.t_const):
+        q0, _ = equilibrium(params, h, tin.T0)
+        barrier = energy_barrier(params, h, tin.T1, float(q0[0]))
+        H1 = cols["H"] + (cols["torque"] - tin.T1) * (cols["al"] - th)
+        proven = np.nonzero((t >= tin.t_const - 1e-12) & barrier.proves_failure(th, H1))[0]
+        k_fail = int(proven[0]) if proven.size else None
+    if k_top is not None and (k_fail is None or k_top <= k_fail):
+        verdict, n = "climbed", k_top + 1
+    elif k_fail is not None:
+        verdict = "failed"
+        n = k_fail + 1 if stop_at_failure else n
+    else:
+        verdict = "undecided"
+    t = t[:n]
+    cut = {k: np.asarray(v)[:n] for k, v in cols.items()}
+    events = [{"t": te, "kind": "lift-off"} for te in crossings(t, cut["d"], rising=False)]
+    events += [{"t": te, "kind": "touch-down"} for te in crossings(t, cut["d"], rising=True)]
+    if verdict == "climbed":
+        k = n - 1
+        t_top = float(t[k]) if k == 0 or th[k] == HALF_PI else float(
+            t[k - 1] + (t[k] - t[k - 1]) * (th[k - 1] - HALF_PI) / (th[k - 1] - th[k]))
+        events.append({"t": t_top, "kind": "top"})
+    elif verdict == "failed":
+        events.append({"t": float(t[k_fail]), "kind": "failure proven"})
+    events.sort(key=lambda e: e["t"])
+    res = ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, events=events, backend=backend)
+    res.t = t
+    res.x = np.vstack([cut["th"], cut["c"], cut["th_dot"], cut["c_dot"]])
+    res.contact = cut["contact"].astype(float)
+    res.work_in = cut.get("W_torque", np.full(n, math.nan))
+    res.dissipated = cut.get("E_dissipated", np.full(n, math.nan))
+    res.t_end = float(t[-1])
+    res.stats = dict(stats or {})
+    if series is not None:
+        res._series = {k: np.asarray(v)[:n] for k, v in series.items()}
+    return res
 
 
 # ----------------------------------------------------------------------------------------------
