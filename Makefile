@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test modelica bench venv clean
+.PHONY: run test modelica fmu bench venv clean
 
 $(STAMP): requirements.txt
 	$(PYTHON) -m venv $(VENV)
@@ -17,8 +17,8 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(PY) -m pysim run --out out
 
-## make test: the full test suite (includes the Modelica checks of make modelica)
-test: $(STAMP)
+## make test: the full test suite (includes the Modelica checks of make modelica and the FMUs)
+test: $(STAMP) fmu
 	$(PY) -m pytest -q
 
 ## make modelica: the Modelica library with rumoca: compile, balance, examples vs references and vs CasADi
@@ -26,9 +26,14 @@ modelica: $(STAMP)
 	$(PY) -m pysim modelica check
 	$(PY) -m pytest -q tests/test_modelica.py
 
+## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator
+fmu: $(STAMP)
+	$(PY) -m pysim fmu build
+	$(PY) -m pysim fmu validate
+
 ## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
 bench: $(STAMP)
 	$(PY) -m pysim bench --json
 
 clean:
-	rm -rf out .pytest_cache
+	rm -rf out .pytest_cache fmu/build

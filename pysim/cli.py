@@ -51,15 +51,26 @@ def _input_args(p: argparse.ArgumentParser):
                    help="torque input: step from T0 at t_step, or capped ramp from T0 at t_step (default step)")
     p.add_argument("--rate", type=_finite_float, default=None, metavar="R",
                    help="ramp rate in N m/s (required for --input ramp)")
-    p.add_argument("--backend", choices=["casadi", "modelica"], default="casadi",
+    p.add_argument("--backend", choices=BACKENDS, default="casadi",
                    help="casadi: the CasADi model integrated by IDAS (default); modelica: the Modelica "
-                        "library modelica/WheelGround compiled and simulated by rumoca")
+                        "library modelica/WheelGround compiled and simulated by rumoca; fmu-cs / fmu-me: "
+                        "the FMI 3.0 FMU (built on first use) through fmpy, co-simulation stepped at 1 ms "
+                        "or model exchange with fmpy's CVODE")
+
+
+BACKENDS = ["casadi", "modelica", "fmu-cs", "fmu-me"]
 
 
 def _simulate_fn(backend: str):
     if backend == "modelica":
         from .modelica import simulate as simulate_modelica
         return simulate_modelica
+    if backend == "fmu-cs":
+        from .fmusim import simulate_cs
+        return simulate_cs
+    if backend == "fmu-me":
+        from .fmusim import simulate_me
+        return simulate_me
     from .simulate import simulate
     return simulate
 
@@ -93,6 +104,22 @@ def build_parser() -> argparse.ArgumentParser:
                         "CSV (exit 1 on a finding); references: re-simulate the examples and rewrite "
                         "Examples/<Example>_ref.csv; list: the library's classes")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p = sub.add_parser("fmu", help="build the FMUs (FMI 3.0 ME+CS, FMI 2.0 CS+ME) into fmu/build/")
+    p.add_argument("action", choices=["build", "validate"],
+                   help="build: generate, compile and pack both FMUs; validate: fmpy's validator on both "
+                        "(exit 1 on a finding)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p = sub.add_parser("cosim", help="closed-loop co-simulation: raise the torque until lift-off is seen, "
+                                     "then hold; FMU (fmpy) and IDAS side by side")
+    _common(p)
+    p.add_argument("--rate", type=_finite_float, default=2.0, metavar="R", help="torque ramp in N m/s (default 2)")
+    p.add_argument("--margin", type=_finite_float, default=0.1, metavar="F",
+                   help="relative torque added when lift-off is seen (default 0.1)")
+    p.add_argument("--dt", type=_finite_float, default=1e-3, metavar="S", help="communication step in s (default 1e-3)")
+    p.add_argument("--t-end", type=_finite_float, default=8.0, metavar="S", help="stop time in s (default 8)")
+    p.add_argument("--fmi", choices=["3", "2"], default="3", help="FMI version of the FMU (default 3)")
 
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
     _common(p)
@@ -235,6 +262,41 @@ def cmd_modelica(args):
     return 0 if rep["ok"] else 1
 
 
+def cmd_fmu(args):
+    from . import fmubuild
+    if args.action == "build":
+        res = fmubuild.build()
+        emit(args, res, [f"wrote {path}" for path in res["fmus"].values()])
+        return 0
+    from fmpy.validation import validate_fmu
+    fmubuild.ensure_built()
+    findings = {v: validate_fmu(str(fmubuild.fmu_path(v))) for v in ("3", "2")}
+    emit(args, {"findings": findings, "ok": not any(findings.values())},
+         [f"FMI {v}: {len(f)} findings" + "".join(f"\n  {x}" for x in f) for v, f in findings.items()])
+    return 0 if not any(findings.values()) else 1
+
+
+def cmd_cosim(args):
+    from .cosim import LiftOffController, run_fmu, run_idas
+    P = _params(args)
+    if not (0 < args.dt <= 0.1):
+        raise InputError(f"--dt must be in (0, 0.1] s, got {args.dt}")
+    if args.t_end <= P.t_step:
+        raise InputError(f"--t-end must be after t_step = {P.t_step} s, got {args.t_end}")
+    runs = {}
+    for name, fn, extra in (("fmu", run_fmu, {"version": args.fmi}), ("idas", run_idas, {})):
+        ctl = LiftOffController(P.T0, rate=args.rate, t_on=P.t_step, margin=args.margin)
+        res = fn(P, args.step_height, ctl, dt=args.dt, t_end=args.t_end, **extra)
+        res.pop("series")
+        runs[name] = res
+    lines = []
+    for name, r in runs.items():
+        lines.append(f"{r['plant']}: lift-off seen at {r['t_liftoff_seen']} s, torque held at "
+                     f"{r['torque_held']} N m, climbed: {r['climbed']} (top at {r['t_top']} s), {r['wall_s']:.2f} s wall")
+    emit(args, {"step_height": args.step_height, "rate": args.rate, "margin": args.margin, "dt": args.dt, **runs}, lines)
+    return 0
+
+
 def cmd_run(args):
     from .report import run_all
     P = _params(args)
@@ -250,7 +312,8 @@ def cmd_bench(args):
 
 
 COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torque,
-            "calibrate-kv": cmd_calibrate, "modelica": cmd_modelica, "run": cmd_run, "bench": cmd_bench}
+            "calibrate-kv": cmd_calibrate, "modelica": cmd_modelica,
+            "fmu": cmd_fmu, "cosim": cmd_cosim, "run": cmd_run, "bench": cmd_bench}
 
 
 def main(argv=None) -> int:

@@ -1,0 +1,320 @@
+/* Shared FMI layer: see instance.h. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "instance.h"
+
+static const char *MODE_NAMES[] = {"Instantiated", "Initialization Mode", "Event Mode", "Continuous-Time Mode",
+                                   "Step Mode", "Terminated", "Error"};
+
+static void set_defaults(Instance *inst) {
+    cart_defaults(&inst->cart);
+    inst->x_start[0] = inst->cart.x[0];
+    inst->x_start[1] = inst->cart.x[1];
+    inst->equilibrium_start = 1;
+    {
+        int i;
+        for (i = 0; i < CART_NVARS; i++)
+            if (CART_VARS[i].kind == V_BPARAM) inst->equilibrium_start = CART_VARS[i].start != 0.0;
+    }
+    inst->time = 0.0;
+    inst->tolerance = 1e-8;
+    inst->mode = M_INSTANTIATED;
+}
+
+Instance *instance_new(const char *name, int co_simulation, int fmi_version, int logging_on, LogFn log, void *env) {
+    Instance *inst = calloc(1, sizeof(Instance));
+    if (!inst) return NULL;
+    inst->name = malloc(strlen(name ? name : "") + 1);
+    if (!inst->name) { free(inst); return NULL; }
+    strcpy(inst->name, name ? name : "");
+    inst->co_simulation = co_simulation;
+    inst->fmi_version = fmi_version;
+    inst->logging_on = logging_on;
+    inst->log = log;
+    inst->env = env;
+    set_defaults(inst);
+    return inst;
+}
+
+void instance_free(Instance *inst) {
+    if (!inst) return;
+    free(inst->name);
+    free(inst);
+}
+
+void instance_reset(Instance *inst) { set_defaults(inst); }
+
+int instance_error(Instance *inst, const char *function, const char *fmt, ...) {
+    char buf[512], msg[640];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    snprintf(msg, sizeof msg, "%s: %s", function, buf);
+    if (inst->log) inst->log(inst, ST_ERROR, "logStatusError", msg);
+    return ST_ERROR;
+}
+
+void instance_debug(Instance *inst, const char *fmt, ...) {
+    char buf[512];
+    va_list ap;
+    if (!inst->logging_on || !inst->log) return;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    inst->log(inst, ST_OK, "logEvents", buf);
+}
+
+int instance_require(Instance *inst, const char *function, unsigned mask) {
+    if (mask & MASK(inst->mode)) return ST_OK;
+    return instance_error(inst, function, "not allowed in %s", MODE_NAMES[inst->mode]);
+}
+
+static const VarInfo *lookup(Instance *inst, const char *function, unsigned vr) {
+    if (vr >= CART_NVARS || (CART_VARS[vr].kind == V_TIME && inst->fmi_version == 2)) {
+        instance_error(inst, function, "unknown value reference %u", vr);
+        return NULL;
+    }
+    return &CART_VARS[vr];
+}
+
+/* initial state in Initialization Mode: the equilibrium (or the start values) for the present
+ * parameters and input */
+static int initial_state(Instance *inst, const char *function) {
+    char msg[256];
+    if (cart_check_parameters(&inst->cart, msg, sizeof msg) != 0)
+        return instance_error(inst, function, "invalid parameters: %s", msg);
+    if (inst->equilibrium_start) {
+        if (cart_equilibrium(&inst->cart, msg, sizeof msg) != 0) return instance_error(inst, function, "%s", msg);
+    } else {
+        double x[CART_NX] = {inst->x_start[0], inst->x_start[1], 0.0, 0.0};
+        memcpy(inst->cart.x, x, sizeof x);
+        inst->cart.contact = cart_mode(&inst->cart, inst->cart.x);
+    }
+    return ST_OK;
+}
+
+static unsigned ALL_ACTIVE = MASK(M_INSTANTIATED) | MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_STEP) |
+                             MASK(M_TERMINATED);
+
+int instance_get_real(Instance *inst, const char *function, unsigned vr, double *value) {
+    const VarInfo *v = lookup(inst, function, vr);
+    if (!v) return ST_ERROR;
+    if (instance_require(inst, function, ALL_ACTIVE) != ST_OK) return ST_ERROR;
+    if (v->kind == V_BPARAM || v->kind == V_BOUTPUT)
+        return instance_error(inst, function, "%s is a Boolean", v->name);
+    if (inst->mode == M_INIT && (v->kind == V_STATE || v->kind == V_DERIV || v->kind == V_OUTPUT))
+        if (initial_state(inst, function) != ST_OK) return ST_ERROR;
+    switch (v->kind) {
+    case V_TIME: *value = inst->time; return ST_OK;
+    case V_PARAM: *value = inst->cart.p[v->index]; return ST_OK;
+    case V_XSTART: *value = inst->x_start[v->index]; return ST_OK;
+    case V_INPUT: *value = inst->cart.T; return ST_OK;
+    case V_STATE: *value = inst->cart.x[v->index]; return ST_OK;
+    case V_DERIV: {
+        double dx[CART_NX];
+        if (cart_derivatives(&inst->cart, inst->cart.x, dx) != 0)
+            return instance_error(inst, function, "the derivatives are not finite at t = %g s", inst->time);
+        *value = dx[v->index];
+        return ST_OK;
+    }
+    case V_OUTPUT: {
+        double y[CART_NY];
+        if (cart_outputs(&inst->cart, y, NULL) != 0)
+            return instance_error(inst, function, "the outputs could not be evaluated at t = %g s", inst->time);
+        *value = y[v->index];
+        return ST_OK;
+    }
+    default: return instance_error(inst, function, "%s cannot be read as a real", v->name);
+    }
+}
+
+int instance_set_real(Instance *inst, const char *function, unsigned vr, double value) {
+    const VarInfo *v = lookup(inst, function, vr);
+    unsigned before_init = MASK(M_INSTANTIATED) | MASK(M_INIT);
+    if (!v) return ST_ERROR;
+    if (!isfinite(value)) return instance_error(inst, function, "%s = %g is not a finite number", v->name, value);
+    switch (v->kind) {
+    case V_PARAM: {
+        unsigned allowed = before_init;
+        if (v->tunable) allowed |= inst->co_simulation ? MASK(M_STEP) : MASK(M_EVENT);
+        if (instance_require(inst, function, allowed) != ST_OK) return ST_ERROR;
+        if (v->tunable && value < 0) return instance_error(inst, function, "%s must be >= 0, got %g", v->name, value);
+        inst->cart.p[v->index] = value;
+        return ST_OK;
+    }
+    case V_XSTART:
+        if (instance_require(inst, function, before_init) != ST_OK) return ST_ERROR;
+        inst->x_start[v->index] = value;
+        return ST_OK;
+    case V_INPUT:
+        if (instance_require(inst, function, before_init | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_STEP)) != ST_OK)
+            return ST_ERROR;
+        inst->cart.T = value;
+        return ST_OK;
+    default:
+        return instance_error(inst, function, "%s is not a parameter or input and cannot be set", v->name);
+    }
+}
+
+int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *value) {
+    const VarInfo *v = lookup(inst, function, vr);
+    if (!v) return ST_ERROR;
+    if (instance_require(inst, function, ALL_ACTIVE) != ST_OK) return ST_ERROR;
+    if (v->kind == V_BPARAM) { *value = inst->equilibrium_start; return ST_OK; }
+    if (v->kind == V_BOUTPUT) {
+        if (inst->mode == M_INIT && initial_state(inst, function) != ST_OK) return ST_ERROR;
+        *value = inst->cart.contact;
+        return ST_OK;
+    }
+    return instance_error(inst, function, "%s is not a Boolean", v->name);
+}
+
+int instance_set_bool(Instance *inst, const char *function, unsigned vr, int value) {
+    const VarInfo *v = lookup(inst, function, vr);
+    if (!v) return ST_ERROR;
+    if (v->kind != V_BPARAM) return instance_error(inst, function, "%s is not a Boolean parameter", v->name);
+    if (instance_require(inst, function, MASK(M_INSTANTIATED) | MASK(M_INIT)) != ST_OK) return ST_ERROR;
+    inst->equilibrium_start = value != 0;
+    return ST_OK;
+}
+
+int instance_enter_initialization(Instance *inst, int tolerance_defined, double tolerance, double start_time) {
+    const char *fn = "EnterInitializationMode";
+    if (instance_require(inst, fn, MASK(M_INSTANTIATED)) != ST_OK) return ST_ERROR;
+    if (!isfinite(start_time)) return instance_error(inst, fn, "the start time must be finite");
+    if (tolerance_defined) {
+        if (!(tolerance > 0 && tolerance < 1)) return instance_error(inst, fn, "tolerance %g must be in (0, 1)", tolerance);
+        inst->tolerance = tolerance;
+    }
+    inst->time = start_time;
+    inst->mode = M_INIT;
+    return ST_OK;
+}
+
+int instance_exit_initialization(Instance *inst) {
+    const char *fn = "ExitInitializationMode";
+    if (instance_require(inst, fn, MASK(M_INIT)) != ST_OK) return ST_ERROR;
+    if (initial_state(inst, fn) != ST_OK) { inst->mode = M_ERROR; return ST_ERROR; }
+    solver_init(&inst->solver, inst->tolerance);
+    instance_debug(inst, "initialised at t = %g s: th = %.12g rad, c = %.6g m, contact = %d", inst->time,
+                   inst->cart.x[0], inst->cart.x[1], inst->cart.contact);
+    inst->mode = inst->co_simulation ? M_STEP : M_EVENT;
+    return ST_OK;
+}
+
+int instance_terminate(Instance *inst) {
+    if (instance_require(inst, "Terminate", MASK(M_EVENT) | MASK(M_CONT) | MASK(M_STEP) | MASK(M_INIT)) != ST_OK)
+        return ST_ERROR;
+    inst->mode = M_TERMINATED;
+    return ST_OK;
+}
+
+/* --- Model Exchange ----------------------------------------------------------------------- */
+static int require_me(Instance *inst, const char *fn, unsigned mask) {
+    if (inst->co_simulation) return instance_error(inst, fn, "only for Model Exchange");
+    return instance_require(inst, fn, mask);
+}
+
+int instance_set_time(Instance *inst, double t) {
+    if (require_me(inst, "SetTime", MASK(M_EVENT) | MASK(M_CONT)) != ST_OK) return ST_ERROR;
+    if (!isfinite(t)) return instance_error(inst, "SetTime", "time %g is not finite", t);
+    inst->time = t;
+    return ST_OK;
+}
+
+int instance_set_states(Instance *inst, const double *x, size_t nx) {
+    const char *fn = "SetContinuousStates";
+    size_t i;
+    if (require_me(inst, fn, MASK(M_CONT)) != ST_OK) return ST_ERROR;
+    if (nx != CART_NX || !x) return instance_error(inst, fn, "expected %d states, got %zu", CART_NX, nx);
+    for (i = 0; i < nx; i++)
+        if (!isfinite(x[i])) return instance_error(inst, fn, "state %zu = %g is not finite", i, x[i]);
+    memcpy(inst->cart.x, x, sizeof inst->cart.x);
+    return ST_OK;
+}
+
+int instance_get_states(Instance *inst, const char *fn, double *x, size_t nx) {
+    if (require_me(inst, fn, MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_TERMINATED)) != ST_OK)
+        return ST_ERROR;
+    if (nx != CART_NX || !x) return instance_error(inst, fn, "expected %d states, got %zu", CART_NX, nx);
+    if (inst->mode == M_INIT && initial_state(inst, fn) != ST_OK) return ST_ERROR;
+    memcpy(x, inst->cart.x, sizeof inst->cart.x);
+    return ST_OK;
+}
+
+int instance_get_derivatives(Instance *inst, double *dx, size_t nx) {
+    const char *fn = "GetDerivatives";
+    if (require_me(inst, fn, MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_TERMINATED)) != ST_OK)
+        return ST_ERROR;
+    if (nx != CART_NX || !dx) return instance_error(inst, fn, "expected %d derivatives, got %zu", CART_NX, nx);
+    if (inst->mode == M_INIT && initial_state(inst, fn) != ST_OK) return ST_ERROR;
+    if (cart_derivatives(&inst->cart, inst->cart.x, dx) != 0)
+        return instance_error(inst, fn, "the derivatives are not finite at t = %g s", inst->time);
+    return ST_OK;
+}
+
+int instance_get_indicators(Instance *inst, double *z, size_t nz) {
+    const char *fn = "GetEventIndicators";
+    if (require_me(inst, fn, MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_TERMINATED)) != ST_OK)
+        return ST_ERROR;
+    if (nz != 1 || !z) return instance_error(inst, fn, "expected 1 event indicator, got %zu", nz);
+    if (inst->mode == M_INIT && initial_state(inst, fn) != ST_OK) return ST_ERROR;
+    /* the indicator of the present mode: it changes sign where the mode must change */
+    z[0] = cart_indicator(&inst->cart, inst->cart.x);
+    return ST_OK;
+}
+
+int instance_update_discrete(Instance *inst, int *values_changed) {
+    int mode;
+    if (require_me(inst, "UpdateDiscreteStates", MASK(M_EVENT)) != ST_OK) return ST_ERROR;
+    mode = cart_mode(&inst->cart, inst->cart.x);
+    *values_changed = mode != inst->cart.contact;
+    if (*values_changed)
+        instance_debug(inst, "t = %.12g s: %s", inst->time, mode ? "touch-down" : "lift-off");
+    inst->cart.contact = mode;
+    return ST_OK;
+}
+
+int instance_enter_event_mode(Instance *inst, const char *fn) {
+    if (require_me(inst, fn, MASK(M_EVENT) | MASK(M_CONT)) != ST_OK) return ST_ERROR;
+    inst->mode = M_EVENT;
+    return ST_OK;
+}
+
+int instance_enter_continuous_mode(Instance *inst) {
+    if (require_me(inst, "EnterContinuousTimeMode", MASK(M_EVENT)) != ST_OK) return ST_ERROR;
+    inst->mode = M_CONT;
+    return ST_OK;
+}
+
+int instance_completed_step(Instance *inst) {
+    return require_me(inst, "CompletedIntegratorStep", MASK(M_CONT));
+}
+
+/* --- Co-Simulation ------------------------------------------------------------------------ */
+int instance_do_step(Instance *inst, double t, double h) {
+    const char *fn = "DoStep";
+    char msg[256];
+    if (!inst->co_simulation) return instance_error(inst, fn, "only for Co-Simulation");
+    if (instance_require(inst, fn, MASK(M_STEP)) != ST_OK) return ST_ERROR;
+    if (!isfinite(t) || !isfinite(h)) return instance_error(inst, fn, "time and step size must be finite");
+    if (!(h > 0)) return instance_error(inst, fn, "the communication step size must be > 0, got %g s", h);
+    if (fabs(t - inst->time) > 1e-9 * fmax(1.0, fabs(t)))
+        return instance_error(inst, fn, "the step starts at t = %.12g s but the FMU is at %.12g s", t, inst->time);
+    {
+        long before = inst->solver.n_events;
+        if (solver_advance(&inst->solver, &inst->cart, inst->time, t + h, msg, sizeof msg) != 0) {
+            inst->mode = M_ERROR;
+            return instance_error(inst, fn, "%s", msg);
+        }
+        if (inst->solver.n_events != before)
+            instance_debug(inst, "t = %.12g s: contact switch(es) in this step, contact = %d", t + h, inst->cart.contact);
+    }
+    inst->time = t + h;
+    return ST_OK;
+}

@@ -1,0 +1,68 @@
+/* The FMI plumbing shared by fmi3.c and fmi2.c: one instance, its state machine, value-reference
+ * access, initialisation, Model Exchange and Co-Simulation operations.  Version-specific files
+ * only translate types and signatures.  Status values are those of fmi2Status/fmi3Status
+ * (OK 0, Warning 1, Discard 2, Error 3, Fatal 4). */
+#ifndef INSTANCE_H
+#define INSTANCE_H
+
+#include "cart.h"
+#include "solver.h"
+
+enum { ST_OK = 0, ST_WARNING = 1, ST_DISCARD = 2, ST_ERROR = 3, ST_FATAL = 4 };
+
+typedef enum { M_INSTANTIATED, M_INIT, M_EVENT, M_CONT, M_STEP, M_TERMINATED, M_ERROR } Mode;
+
+struct Instance;
+typedef void (*LogFn)(struct Instance *inst, int status, const char *category, const char *message);
+
+typedef struct Instance {
+    char *name;
+    int co_simulation;          /* 1: Co-Simulation, 0: Model Exchange */
+    int fmi_version;            /* 2 or 3 */
+    int logging_on;
+    Mode mode;
+    Cart cart;
+    double time;
+    double x_start[2];          /* th_start, c_start */
+    int equilibrium_start;
+    double tolerance;           /* relative tolerance of the embedded solver */
+    Solver solver;
+    LogFn log;
+    void *env;                  /* the importer's environment / callbacks */
+    void *callbacks;            /* FMI 2: the callback struct */
+} Instance;
+
+Instance *instance_new(const char *name, int co_simulation, int fmi_version, int logging_on, LogFn log, void *env);
+void instance_free(Instance *inst);
+void instance_reset(Instance *inst);
+int instance_error(Instance *inst, const char *function, const char *fmt, ...);
+void instance_debug(Instance *inst, const char *fmt, ...);
+
+/* mode checks: returns ST_OK or logs and returns ST_ERROR */
+int instance_require(Instance *inst, const char *function, unsigned mode_mask);
+#define MASK(m) (1u << (m))
+
+int instance_get_real(Instance *inst, const char *function, unsigned vr, double *value);
+int instance_set_real(Instance *inst, const char *function, unsigned vr, double value);
+int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *value);
+int instance_set_bool(Instance *inst, const char *function, unsigned vr, int value);
+
+int instance_enter_initialization(Instance *inst, int tolerance_defined, double tolerance, double start_time);
+int instance_exit_initialization(Instance *inst);
+int instance_terminate(Instance *inst);
+
+/* Model Exchange */
+int instance_set_time(Instance *inst, double t);
+int instance_set_states(Instance *inst, const double *x, size_t nx);
+int instance_get_states(Instance *inst, const char *function, double *x, size_t nx);
+int instance_get_derivatives(Instance *inst, double *dx, size_t nx);
+int instance_get_indicators(Instance *inst, double *z, size_t nz);
+int instance_update_discrete(Instance *inst, int *values_changed);
+int instance_enter_event_mode(Instance *inst, const char *function);
+int instance_enter_continuous_mode(Instance *inst);
+int instance_completed_step(Instance *inst);
+
+/* Co-Simulation */
+int instance_do_step(Instance *inst, double t, double h);
+
+#endif

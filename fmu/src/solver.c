@@ -1,0 +1,142 @@
+/* Dormand-Prince 5(4) with event location: see solver.h. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "solver.h"
+
+#define N CART_NX
+#define MAX_STEPS 2000000L
+#define MAX_EVENTS_PER_CALL 1000
+
+/* the nodes c_i are not needed: the cart's equations do not depend on time */
+static const double A21 = 1.0 / 5;
+static const double A31 = 3.0 / 40, A32 = 9.0 / 40;
+static const double A41 = 44.0 / 45, A42 = -56.0 / 15, A43 = 32.0 / 9;
+static const double A51 = 19372.0 / 6561, A52 = -25360.0 / 2187, A53 = 64448.0 / 6561, A54 = -212.0 / 729;
+static const double A61 = 9017.0 / 3168, A62 = -355.0 / 33, A63 = 46732.0 / 5247, A64 = 49.0 / 176,
+                    A65 = -5103.0 / 18656;
+static const double B1 = 35.0 / 384, B3 = 500.0 / 1113, B4 = 125.0 / 192, B5 = -2187.0 / 6784, B6 = 11.0 / 84;
+static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200,
+                    E6 = 22.0 / 525, E7 = -1.0 / 40;
+
+void solver_init(Solver *s, double rtol) {
+    memset(s, 0, sizeof *s);
+    s->rtol = rtol;
+    s->atol = rtol * 1e-2;
+    s->h = 1e-4;
+}
+
+/* one Dormand-Prince step of size h from y (k1 = f(y) given); writes y1, k7 = f(y1) and the error
+ * norm; returns -1 if the right-hand side failed */
+static int dp_step(Solver *s, const Cart *m, const double *y, const double *k1, double h,
+                   double *y1, double *k7, double *err) {
+    double k2[N], k3[N], k4[N], k5[N], k6[N], yt[N], e = 0;
+    int i;
+#define RHS(X, K) do { if (cart_derivatives(m, X, K) != 0) return -1; s->n_rhs++; } while (0)
+    for (i = 0; i < N; i++) yt[i] = y[i] + h * A21 * k1[i];
+    RHS(yt, k2);
+    for (i = 0; i < N; i++) yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+    RHS(yt, k3);
+    for (i = 0; i < N; i++) yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+    RHS(yt, k4);
+    for (i = 0; i < N; i++) yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+    RHS(yt, k5);
+    for (i = 0; i < N; i++)
+        yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+    RHS(yt, k6);
+    for (i = 0; i < N; i++) y1[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+    RHS(y1, k7);
+#undef RHS
+    for (i = 0; i < N; i++) {
+        double sc = s->atol + s->rtol * fmax(fabs(y[i]), fabs(y1[i]));
+        double ei = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) / sc;
+        e += ei * ei;
+    }
+    *err = sqrt(e / N);
+    return isfinite(*err) ? 0 : -1;
+}
+
+/* cubic Hermite interpolation of the state on [0, h] at fraction th */
+static void hermite(const double *y0, const double *y1, const double *f0, const double *f1, double h,
+                    double th, double *y) {
+    double h00 = (1 + 2 * th) * (1 - th) * (1 - th), h10 = th * (1 - th) * (1 - th);
+    double h01 = th * th * (3 - 2 * th), h11 = th * th * (th - 1);
+    int i;
+    for (i = 0; i < N; i++) y[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
+}
+
+int solver_advance(Solver *s, Cart *m, double t, double t_end, char *msg, int n) {
+    double k1[N], y1[N], k7[N], err;
+    long steps = 0;
+    int events = 0;
+    if (!(t_end >= t)) {
+        snprintf(msg, n, "cannot integrate backwards (from %g s to %g s)", t, t_end);
+        return -1;
+    }
+    if (cart_derivatives(m, m->x, k1) != 0) {
+        snprintf(msg, n, "the right-hand side is not finite at t = %g s", t);
+        return -1;
+    }
+    while (t_end - t > 1e-14 * fmax(1.0, fabs(t_end))) {
+        double h = fmin(s->h, t_end - t);
+        int last = h >= t_end - t;
+        if (++steps > MAX_STEPS) {
+            snprintf(msg, n, "more than %ld steps between %g s and %g s", MAX_STEPS, t, t_end);
+            return -1;
+        }
+        if (dp_step(s, m, m->x, k1, h, y1, k7, &err) != 0 || err > 1.0) {
+            if (err > 1.0 && isfinite(err)) {
+                s->h = h * fmax(0.2, 0.9 * pow(err, -0.2));
+            } else {
+                s->h = 0.25 * h;
+            }
+            s->n_rejected++;
+            if (s->h < 1e-14 * fmax(1.0, fabs(t))) {
+                snprintf(msg, n, "step size underflow at t = %.9g s (the model cannot be integrated here)", t);
+                return -1;
+            }
+            continue;
+        }
+        s->n_steps++;
+        if (cart_mode(m, y1) != m->contact) {
+            /* a contact switch in (t, t + h]: bisect on the interpolant for the first point of the
+             * other mode, then take one step exactly to it */
+            double lo = 0.0, hi = 1.0, yt[N], he;
+            int it;
+            for (it = 0; it < 60 && (hi - lo) * h > 1e-13; it++) {
+                double mid = 0.5 * (lo + hi);
+                hermite(m->x, y1, k1, k7, h, mid, yt);
+                if (cart_mode(m, yt) != m->contact) hi = mid; else lo = mid;
+            }
+            he = hi * h;
+            if (dp_step(s, m, m->x, k1, he, y1, k7, &err) != 0) {
+                snprintf(msg, n, "the right-hand side failed at the contact switch near t = %.9g s", t + he);
+                return -1;
+            }
+            memcpy(m->x, y1, sizeof y1);
+            t += he;
+            m->contact = !m->contact;
+            s->n_events++;
+            if (++events > MAX_EVENTS_PER_CALL) {
+                snprintf(msg, n, "more than %d contact switches in one step (chattering) at t = %.9g s",
+                         MAX_EVENTS_PER_CALL, t);
+                return -1;
+            }
+            if (cart_derivatives(m, m->x, k1) != 0) {
+                snprintf(msg, n, "the right-hand side is not finite after the contact switch at t = %.9g s", t);
+                return -1;
+            }
+            continue;
+        }
+        memcpy(m->x, y1, sizeof y1);
+        memcpy(k1, k7, sizeof k7);
+        t = last ? t_end : t + h;
+        {
+            double fac = err > 0 ? 0.9 * pow(err, -0.2) : 5.0;
+            double h_new = h * fmin(5.0, fmax(0.2, fac));
+            if (!last || h_new < s->h) s->h = h_new;   /* a step shortened to hit t_end keeps the old size */
+        }
+    }
+    return 0;
+}
