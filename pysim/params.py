@@ -193,23 +193,38 @@ def preset(name: str = "wilhelm2007") -> CartParams:
         raise InputError(f"unknown preset {name!r}; known: {', '.join(PRESETS)}") from None
 
 
-def load_toml(path: str | Path) -> CartParams:
-    """Load a cart from TOML.
-
-    Either the keys sit at the top level or in a ``[step_climbing]`` table (so that one robot file
-    can also hold other sections).  ``preset = "wilhelm2007"`` takes the remaining values from a
-    preset; without it every parameter of SPECS must be given.
-    """
+def read_toml(path: str | Path) -> dict:
+    """A robot file's TOML as a dict; unreadable or malformed files are an InputError."""
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as exc:
         raise InputError(f"cannot read robot file {path}: {exc.strerror or exc}") from None
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"malformed TOML in {path}: {exc}") from None
-    table = data.get("step_climbing", data)
+
+
+def load_toml(path: str | Path) -> CartParams:
+    """Load a cart from TOML.
+
+    Either the keys sit at the top level or in a ``[step_climbing]`` table (so that one robot file
+    can also hold other sections), or the file is a robot description (``[body]`` and
+    ``[[wheels]]``, see ``pysim.wmr.robot``) whose tyre wheel and body give m, I, b, r, c_x, c_y and
+    the tyre constants.  ``preset = "wilhelm2007"`` takes the remaining values from a
+    preset; without it every parameter of SPECS must be given.
+    """
+    path = Path(path)
+    data = read_toml(path)
+    if "wheels" in data or "body" in data:
+        # a robot description (pysim.wmr.robot): the cart comes from its body and tyre wheel, and
+        # the [step_climbing] table adds or overrides the rest (preset, T0, t_step, g, ...)
+        from .wmr.robot import parse, step_climbing_values
+        robot = parse(data, str(path))
+        table = {"name": robot.name, **step_climbing_values(robot), **robot.step_climbing}
+    else:
+        table = data.get("step_climbing", data)
     if not isinstance(table, dict):
         raise InputError(f"{path}: [step_climbing] must be a table")
     table = dict(table)
