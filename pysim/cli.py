@@ -61,6 +61,38 @@ def _input_args(p: argparse.ArgumentParser):
 BACKENDS = ["casadi", "modelica", "fmu-cs", "fmu-me"]
 
 
+def _steer_arg(p):
+    p.add_argument("--steer", action="append", default=[], metavar="WHEEL=DEG",
+                   help="steering angle of an orientable or castor wheel in degrees (repeatable)")
+
+
+def _pairs(items: list[str], what: str) -> dict[str, str]:
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise InputError(f"{what} expects NAME=VALUE, got {item!r}")
+        key, _, val = item.partition("=")
+        out[key.strip()] = val.strip()
+    return out
+
+
+def _number(text: str, what: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise InputError(f"{what}: {text!r} is not a number") from None
+    if not math.isfinite(v):
+        raise InputError(f"{what}: {text!r} is not a finite number")
+    return v
+
+
+def _robot(args):
+    from .wmr.robot import load
+    robot = load(args.robot)
+    steer = {k: math.radians(_number(v, f"--steer {k}")) for k, v in _pairs(args.steer, "--steer").items()}
+    return robot.with_steering(steer) if steer else robot
+
+
 def _simulate_fn(backend: str):
     if backend == "modelica":
         from .modelica import simulate as simulate_modelica
@@ -120,6 +152,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dt", type=_finite_float, default=1e-3, metavar="S", help="communication step in s (default 1e-3)")
     p.add_argument("--t-end", type=_finite_float, default=8.0, metavar="S", help="stop time in s (default 8)")
     p.add_argument("--fmi", choices=["3", "2"], default="3", help="FMI version of the FMU (default 3)")
+
+    p = sub.add_parser("mobility", help="wheeled mobile robot: rank of A, mobility, assignability, singularity")
+    p.add_argument("--robot", required=True, metavar="FILE.toml", help="robot description (examples/robots/)")
+    _steer_arg(p)
+    p.add_argument("--set", dest="vel_set", action="append", default=[], metavar="V1,V2,...",
+                   help="also test this velocity set for assignability (repeatable), e.g. right.phi,left.phi")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p = sub.add_parser("kinematics", help="forward / inverse / mixed kinematics, exact or with slip (LS, WLS)")
+    p.add_argument("--robot", required=True, metavar="FILE.toml", help="robot description (examples/robots/)")
+    _steer_arg(p)
+    p.add_argument("--given", action="append", default=[], metavar="NAME=VALUE", required=True,
+                   help="an assigned velocity (repeatable): vx, vy (m/s), omega (rad/s), or WHEEL.phi, "
+                        "WHEEL.beta_dot, WHEEL.phi_r (rad/s)")
+    p.add_argument("--method", choices=["exact", "ls", "wls"], default="exact",
+                   help="exact: no slip (the given set must determine the motion and be consistent); "
+                        "ls: least squares (15); wls: weighted least squares (56) with --mu")
+    p.add_argument("--mu", action="append", default=[], metavar="WHEEL=MUX,MUY",
+                   help="WLS weights of a wheel, lateral and longitudinal (default 1,1)")
+    p.add_argument("--heading", type=_finite_float, default=0.0, metavar="DEG",
+                   help="robot heading in the global frame, for the global velocity (eqs. 4, 7)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
     _common(p)
@@ -297,6 +351,60 @@ def cmd_cosim(args):
     return 0
 
 
+def cmd_mobility(args):
+    from .wmr.kinematics import Kinematics, mobility_report
+    robot = _robot(args)
+    rep = mobility_report(robot)
+    kin = Kinematics(robot)
+    for i, item in enumerate(args.vel_set):
+        names = [n.strip() for n in item.split(",") if n.strip()]
+        rep["assignable"][f"set{i + 1}"] = kin.assignability(names)
+    lines = [f"{robot.name}: k = {rep['k']} velocities, rank A = {rep['rank']}, mobility m = {rep['mobility']}"]
+    for key, a in rep["assignable"].items():
+        if a is None:
+            continue
+        tests = "" if a["det_test"] is None else f" (eq. 12: {a['det_test']}, eq. 14: {a['rank_test']})"
+        lines.append(f"  {key}: {', '.join(a['velocities'])} -> determines the motion: {a['determines_motion']}, "
+                     f"free: {a['free']}{tests}")
+    lines.append(f"  singular configuration: {rep['singular']}" + (f" ({', '.join(rep['singular_sets'])})"
+                                                                  if rep["singular_sets"] else ""))
+    emit(args, rep, lines)
+
+
+def cmd_kinematics(args):
+    from .wmr import kinematics, slip
+    robot = _robot(args)
+    kin = kinematics.Kinematics(robot)
+    given = {k: _number(v, f"--given {k}") for k, v in _pairs(args.given, "--given").items()}
+    kin.index(list(given))
+    mu = {}
+    for k, v in _pairs(args.mu, "--mu").items():
+        parts = v.split(",")
+        if len(parts) != 2:
+            raise InputError(f"--mu {k}: expected MUX,MUY, got {v!r}")
+        mu[k] = (_number(parts[0], f"--mu {k}"), _number(parts[1], f"--mu {k}"))
+    if mu and args.method != "wls":
+        raise InputError("--mu needs --method wls")
+    if args.method == "exact":
+        q = kin.solve(given)
+        extra = {}
+    else:
+        sol = slip.wls(kin, given, mu if args.method == "wls" else None)
+        q, extra = sol["q"], {"J": sol["J"]}
+    v = kin.slip(q)
+    units = {**kinematics.BODY_UNITS, **{n: "rad/s" for n in kin.names[3:]}}
+    heading = math.radians(args.heading)
+    glob = kinematics.rot_z(heading) @ q[:3]
+    out = {"robot": robot.name, "method": args.method, "given": given,
+           "velocities": kin.as_dict(q), "units": units,
+           "global_body_velocity": {"vx": float(glob[0]), "vy": float(glob[1]), "omega": float(glob[2]),
+                                    "heading_deg": args.heading},
+           "v_slip": {r: float(x) for r, x in zip(kin.rows, v)}, "max_slip": float(np.max(np.abs(v))), **extra}
+    lines = [f"{n} = {x:.6g} {units[n]}" for n, x in out["velocities"].items()]
+    lines.append(f"largest sliding velocity: {out['max_slip']:.3g} m/s")
+    emit(args, out, lines)
+
+
 def cmd_run(args):
     from .report import run_all
     P = _params(args)
@@ -313,7 +421,7 @@ def cmd_bench(args):
 
 COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torque,
             "calibrate-kv": cmd_calibrate, "modelica": cmd_modelica,
-            "fmu": cmd_fmu, "cosim": cmd_cosim, "run": cmd_run, "bench": cmd_bench}
+            "fmu": cmd_fmu, "cosim": cmd_cosim, "mobility": cmd_mobility, "kinematics": cmd_kinematics, "run": cmd_run, "bench": cmd_bench}
 
 
 def main(argv=None) -> int:
