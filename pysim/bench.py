@@ -8,7 +8,6 @@ answer the same question.  Every figure is the median of ``repeat`` runs.
 
 from __future__ import annotations
 
-import math
 import platform
 import statistics
 import time
@@ -88,6 +87,37 @@ def _median_time(fn, repeat):
     return statistics.median(times)
 
 
+# Gracia & Tornero (2007), Table 4: computing time per sample (printed "ns"; for Matlab in 2007 the
+# figures are far more plausibly microseconds, see shared/NOTES.md)
+PAPER_TABLE4_US = {"wls": 46.0, "kf2": 55.0, "dm": 0.8, "kf1": 51.0}
+
+
+def estimator_cost(repeat: int = 5, n: int = 4000) -> dict:
+    """Per-sample time of every estimator, streaming (one step() call a sample, the baseline) and
+    over a whole log (run()), beside the paper's Table 4."""
+    from .wmr import estimators as E, forklift as F
+    geo = E.geometry_from_forklift(F.load())
+    rng = np.random.default_rng(0)
+    p1, p2, b = rng.normal(-9, 1, n), rng.normal(-9, 1, n), rng.uniform(-1, 1, n)
+    out = {}
+    for m in E.MODELS:
+        est = E.Estimator(m, geo)
+        est.run(p1, p2, b)                                       # warm up (compile)
+        whole = _median_time(lambda: est.run(p1, p2, b), repeat) / n
+        st = E.Estimator(m, geo, compiled=False)
+        k = min(n, 1000)
+
+        def stream():
+            st.reset()
+            for i in range(k):
+                st.step(p1[i], p2[i], b[i])
+        per = _median_time(stream, repeat) / k
+        out[m] = {"streaming_us": per * 1e6, "whole_log_us": whole * 1e6, "ratio_streaming_to_whole": per / whole,
+                  "paper_table4_us": PAPER_TABLE4_US.get(m),
+                  "below_paper": (whole * 1e6 < PAPER_TABLE4_US[m]) if m in PAPER_TABLE4_US else None}
+    return out
+
+
 def run_bench(repeat: int = 5) -> dict:
     P = WILHELM2007
     tin = make_input(P, "step", T_CLIMB)
@@ -104,6 +134,7 @@ def run_bench(repeat: int = 5) -> dict:
         "speedup_climb": base_climb / climb, "speedup_threshold": base_thr / thr,
         "target_climb_s": 0.005, "target_threshold_s": 0.1,
         "repeat": repeat, "case": f"h = {H} m, step {P.T0} -> {T_CLIMB} N m at t_step, until the top",
+        "estimator_cost_per_sample": estimator_cost(repeat),
         "jit": model.jit_enabled(),
         "machine": {"cpu": platform.processor() or platform.machine(), "python": platform.python_version(),
                     "cores": __import__("os").cpu_count()},

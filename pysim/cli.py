@@ -7,12 +7,9 @@ A simulation or solver that does not converge: one line on stderr, exit 3, and n
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -175,6 +172,37 @@ def build_parser() -> argparse.ArgumentParser:
                    help="robot heading in the global frame, for the global velocity (eqs. 4, 7)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
+    p = sub.add_parser("estimate", help="forklift odometry: estimate the path from a sensor log (CSV)")
+    p.add_argument("--log", required=True, metavar="FILE.csv", help="sensor log: t,phi1_dot,phi2_dot,beta3[,x,y,theta]")
+    p.add_argument("--model", choices=["wls", "ls", "kf1", "kf2", "dm"], default="wls",
+                   help="wls: weighted LS slip model (70); ls: plain LS (15); kf1/kf2: Kalman filters (73)/(74); "
+                        "dm: differential-drive odometry (81) (default wls)")
+    p.add_argument("--robot", metavar="FILE.toml", help="forklift description (default examples/robots/tricycle_forklift.toml)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="override l12, l3, r (m) or an estimator parameter k11, k12, k14, k15, k16, k17, k18")
+    p.add_argument("--net-rotation", type=_finite_float, default=None, metavar="DEG",
+                   help="known net rotation of the closed path in degrees (default: the nearest whole turn)")
+    p.add_argument("--csv", metavar="OUT.csv", help="write the estimated path t,x,y,theta")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p = sub.add_parser("simulate-forklift", help="drive the slipping forklift plant on a closed path; write a sensor log")
+    p.add_argument("--path", choices=["rectangle", "eight", "turns3"], default="rectangle", help="closed path (default rectangle)")
+    p.add_argument("--scenario", choices=["linear", "saturating", "ideal"], default="saturating",
+                   help="traction and error sources (default saturating)")
+    p.add_argument("--size", type=_finite_float, default=1.0, help="path scale (default 1)")
+    p.add_argument("--speed", type=_finite_float, default=2.0, metavar="V", help="driving speed in m/s (default 2)")
+    p.add_argument("--seed", type=int, default=0, help="random seed of tyre variation and steering wander")
+    p.add_argument("--robot", metavar="FILE.toml", help="forklift description (default examples/robots/tricycle_forklift.toml)")
+    p.add_argument("--csv", required=True, metavar="OUT.csv", help="sensor log with truth columns")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p = sub.add_parser("slip-benchmark", help="calibrate all five estimators on synthetic experiments; J on train and test")
+    p.add_argument("--scenario", action="append", choices=["linear", "saturating", "ideal"], default=None,
+                   help="scenario (repeatable; default linear and saturating)")
+    p.add_argument("--train", type=int, default=10, help="training experiments (default 10)")
+    p.add_argument("--test", type=int, default=5, help="held-out experiments (default 5)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
     _common(p)
     p.add_argument("--target", type=_finite_float, required=True, metavar="T",
@@ -220,22 +248,9 @@ def emit(args, data: dict, text_lines: list[str]):
 
 
 def write_csv_atomic(path: str, columns: dict[str, np.ndarray], units: dict[str, str]):
-    path = Path(path)
-    if path.parent and not path.parent.exists():
-        raise InputError(f"cannot write {path}: folder {path.parent} does not exist")
-    fd, tmp = tempfile.mkstemp(dir=path.parent or ".", prefix=".tmp_", suffix=".csv")
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            w = csv.writer(fh)
-            keys = list(columns)
-            w.writerow([f"{k} [{units.get(k, '')}]" for k in keys])
-            for row in zip(*(columns[k] for k in keys)):
-                w.writerow([f"{v:.12g}" for v in row])
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    from .fileio import write_csv
+    keys = list(columns)
+    write_csv(path, [f"{k} [{units.get(k, '')}]" for k in keys], zip(*(columns[k] for k in keys)), fmt="{:.12g}")
 
 
 # --- commands --------------------------------------------------------------------------------
@@ -405,6 +420,73 @@ def cmd_kinematics(args):
     emit(args, out, lines)
 
 
+def _forklift(args):
+    from .wmr import forklift
+    return forklift.load(args.robot) if getattr(args, "robot", None) else forklift.load()
+
+
+def cmd_estimate(args):
+    from .wmr import estimators as E, evaluate as V, logs
+    fk = _forklift(args)
+    geo = dict(l12=fk.l12, l3=fk.l3, r=fk.r)
+    est_params = {}
+    for k, v in _pairs(args.param, "--param").items():
+        val = _number(v, f"--param {k}")
+        if k in geo:
+            geo[k] = val
+        else:
+            est_params[k] = val
+    log = logs.read(args.log)
+    rot = None if args.net_rotation is None else math.radians(args.net_rotation)
+    res = V.estimate(log, args.model, E.Geometry(**geo), est_params, rot)
+    out = {"model": args.model, "log": args.log, "final_pose": [float(v) for v in res.final_pose],
+           "distance": res.distance, "angle": res.angle, "J": res.J, "J_true": res.J_true,
+           "samples": int(log.t.size), "geometry": geo,
+           "params": E.Estimator(args.model, E.Geometry(**geo), est_params).params,
+           "units": {"final_pose": ["m", "m", "rad"], "distance": "m", "angle": "rad", "J": "1"}}
+    if args.csv:
+        write_csv_atomic(args.csv, {"t": log.t, "x": res.poses[:, 0], "y": res.poses[:, 1], "theta": res.poses[:, 2]},
+                         {"t": "s", "x": "m", "y": "m", "theta": "rad"})
+        out["csv"] = args.csv
+    emit(args, out, [f"{args.model}: final pose x = {res.final_pose[0]:.3f} m, y = {res.final_pose[1]:.3f} m, "
+                     f"theta = {math.degrees(res.final_pose[2]):.2f} deg after {res.distance:.1f} m",
+                     f"J = {100 * res.J:.2f} %" + ("" if res.J_true is None else f", J_true = {100 * res.J_true:.2f} %")])
+
+
+def cmd_simulate_forklift(args):
+    from .wmr import forklift as F, logs
+    if not 0.2 <= args.size <= 5:
+        raise InputError(f"--size must be in [0.2, 5], got {args.size}")
+    if not 0.2 <= args.speed <= 4:
+        raise InputError(f"--speed must be in [0.2, 4] m/s, got {args.speed}")
+    fk = _forklift(args)
+    res = F.simulate(fk, F.SCENARIOS[args.scenario], F.Experiment(args.path, args.size, args.speed, args.seed))
+    log = logs.from_array(res["log"])
+    logs.write(args.csv, log)
+    out = {"csv": args.csv, "path": args.path, "scenario": args.scenario, "samples": int(log.t.size),
+           "duration": float(log.t[-1]), "final_truth_pose": [float(v) for v in log.truth[-1]],
+           "net_rotation": res["net_rotation"]}
+    emit(args, out, [f"wrote {args.csv}: {log.t.size} samples, {log.t[-1]:.1f} s ({args.path}, {args.scenario})"])
+
+
+def cmd_slip_benchmark(args):
+    from .wmr import evaluate as V
+    if args.train < 1 or args.test < 1:
+        raise InputError("--train and --test must be >= 1")
+    scen = tuple(args.scenario or ("linear", "saturating"))
+    total = len(scen) * (args.train + args.test)
+    from tqdm import tqdm
+    with tqdm(total=total, desc="simulating experiments", unit="run", disable=args.json or not sys.stderr.isatty()) as bar:
+        res = V.benchmark(scen, args.train, args.test, progress=bar.update)
+    lines = []
+    for sc, d in res["scenarios"].items():
+        lines.append(f"{sc} ({d['description']}): ranking on the test set {', '.join(d['ranking_test'])}")
+        for m, e in d["estimators"].items():
+            lines.append(f"  {m:4s} J train {100 * e['J_train']:.2f} %  test {100 * e['J_test']:.2f} %  "
+                         f"{' '.join(f'{k}={v:.3g}' for k, v in e['params'].items())}")
+    emit(args, res, lines)
+
+
 def cmd_run(args):
     from .report import run_all
     P = _params(args)
@@ -421,7 +503,8 @@ def cmd_bench(args):
 
 COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torque,
             "calibrate-kv": cmd_calibrate, "modelica": cmd_modelica,
-            "fmu": cmd_fmu, "cosim": cmd_cosim, "mobility": cmd_mobility, "kinematics": cmd_kinematics, "run": cmd_run, "bench": cmd_bench}
+            "fmu": cmd_fmu, "cosim": cmd_cosim, "mobility": cmd_mobility, "kinematics": cmd_kinematics,
+            "estimate": cmd_estimate, "simulate-forklift": cmd_simulate_forklift, "slip-benchmark": cmd_slip_benchmark, "run": cmd_run, "bench": cmd_bench}
 
 
 def main(argv=None) -> int:

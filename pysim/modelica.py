@@ -254,25 +254,11 @@ def _sample(t: np.ndarray, cols: dict, step: float) -> tuple[np.ndarray, dict]:
 
 def write_reference(cls: ModelicaClass) -> Path:
     """Simulate an example and store its sampled trajectory as <Example>_ref.csv (atomically)."""
-    import csv
-    import os
-    import tempfile
+    from .fileio import write_csv
     t, cols, _ = simulate_example(cls)
     ts, sampled = _sample(t, cols, REFERENCE_STEP)
     path = reference_path(cls)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp_", suffix=".csv")
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["time"] + list(sampled))
-            for i in range(ts.size):
-                w.writerow([f"{ts[i]:.10g}"] + [f"{sampled[k][i]:.9g}" for k in sampled])
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    write_csv(path, ["time"] + list(sampled), zip(ts, *sampled.values()), fmt="{:.9g}")
     return path
 
 

@@ -1,6 +1,5 @@
 """The command line: JSON answers and clean failures on bad input."""
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
