@@ -2,7 +2,8 @@
 
 Writes results.json (every number), table2.csv / table2.md (Table II reproduction) and the figures
 fig2_static_map.png, fig4_energy.png, fig5_compression.png, fig6_vertical_forces.png,
-fig_friction.png and fig7_nondimensional.png.
+fig_friction.png and fig7_nondimensional.png; for the forklift slip odometry slip_benchmark.json,
+fig_slip_paths_{rectangle,eight,turns3}.png and fig_slip_sensors.png.
 """
 
 from __future__ import annotations
@@ -177,6 +178,52 @@ def _write_json_atomic(path: Path, data: dict):
     os.replace(tmp, path)
 
 
+def slip_odometry(outdir: Path) -> dict:
+    """The slip-odometry benchmark (Gracia & Tornero, Sec. 4) and its figures: estimated paths of
+    all estimators against the truth (rectangle, figure eight, three turns; test experiments of
+    the saturating scenario, calibrated parameters) and the sensor signals of one run (Fig. 6)."""
+    from .wmr import estimators as E, evaluate as V, forklift as F
+    plt = _plt()
+    bar = _progress(range(30), 30, "slip experiments")
+    it = iter(bar)
+    res = V.benchmark(("linear", "saturating"), 10, 5, progress=lambda: next(it, None), keep_data=True)
+    data = res.pop("_data")
+    fk = F.load()
+    geo = E.geometry_from_forklift(fk)
+    test = data["saturating"][1]
+    cal = res["scenarios"]["saturating"]["estimators"]
+    styles = {"wls": "-", "ls": "--", "kf1": ":", "kf2": "-.", "dm": (0, (5, 1, 1, 1))}
+    figures = []
+    for kind in F.PATHS:
+        k = test.paths.index(kind)
+        log = test.logs[k]
+        fig, ax = plt.subplots(figsize=(7, 5.5))
+        ax.plot(log.truth[:, 0], log.truth[:, 1], color="k", lw=2.2, label="truth")
+        for m in E.MODELS:
+            pe = V.estimate(log, m, geo, cal[m]["params"], test.net_rotations[k])
+            ax.plot(pe.poses[:, 0], pe.poses[:, 1], ls=styles[m], lw=1.2, label=f"{m}  J_true {100 * pe.J_true:.1f} %")
+        ax.plot(*log.truth[0, :2], "ko")
+        ax.set_aspect("equal", adjustable="datalim")
+        _label(ax, "x [m]", "y [m]", f"Forklift path, {kind}: estimators (calibrated) against the truth",
+               {"fontsize": 8})
+        name = f"fig_slip_paths_{kind}.png"
+        _save(fig, outdir / name)
+        figures.append(name)
+    k = test.paths.index("rectangle")
+    log = test.logs[k]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    a1.plot(log.t, -geo.r * log.phi1, lw=0.8, label="-r phi1' (right)")
+    a1.plot(log.t, -geo.r * log.phi2, lw=0.8, label="-r phi2' (left)")
+    _label(a1, "", "wheel speed [m/s]", "Measured sensor signals, rectangle (8290-pulse encoders, 10 ms)")
+    a2.step(log.t, np.degrees(log.beta), where="post", lw=0.8, color="C2", label="beta3 (256-count encoder)")
+    _label(a2, "time t [s]", "steering angle [deg]", "")
+    _save(fig, outdir / "fig_slip_sensors.png")
+    figures.append("fig_slip_sensors.png")
+    res["figures"] = figures
+    _write_json_atomic(outdir / "slip_benchmark.json", res)
+    return res
+
+
 def run_all(P: CartParams, out: str) -> dict:
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -230,5 +277,13 @@ def run_all(P: CartParams, out: str) -> dict:
                      f"ramp ({RAMP_RATE} N m/s) threshold {r['ramp']:.3f} N m")
     lines.append(f"16 mm climb at 3.92 N m: lift-off {s['t_liftoff']:.3f} s, top {s['t_top']:.3f} s, "
                  f"c_max {s['c_max'] * 1e3:.3f} mm")
+    slip = slip_odometry(outdir)
+    results["slip_odometry"] = slip
+    results["figures"] = sorted(p.name for p in outdir.glob("fig*.png"))
+    _write_json_atomic(outdir / "results.json", results)
+    for sc, d in slip["scenarios"].items():
+        best = d["ranking_test"]
+        lines.append(f"slip odometry, {sc}: J_test " + ", ".join(
+            f"{m} {100 * d['estimators'][m]['J_test']:.2f} %" for m in best))
     results["summary_lines"] = lines
     return results

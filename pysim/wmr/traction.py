@@ -89,10 +89,10 @@ class Stribeck:
         return -F_N * self.mu(float(np.hypot(*v))) * _unit(v, self.v_eps)
 
 
-def magic_formula(x: float, B: float, C: float, D: float, E: float) -> float:
+def magic_formula(x, B: float, C: float, D: float, E: float, lib=math):
     """The magic-formula-type curve D sin(C atan(B x - E (B x - atan(B x)))): linear for small x
-    (slope B C D, the slip stiffness), saturating at D."""
-    return D * math.sin(C * math.atan(B * x - E * (B * x - math.atan(B * x))))
+    (slope B C D, the slip stiffness), saturating at D.  ``lib`` = math or casadi (symbolic x)."""
+    return D * lib.sin(C * lib.atan(B * x - E * (B * x - lib.atan(B * x))))
 
 
 def slip_ratio(v_slip_y: float, rim_speed: float, v_wheel: float) -> float:

@@ -85,23 +85,30 @@ class Wheel:
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray]:
         """(A_p, A_w): 2x3 and 2x len(velocities), eqs. (1)-(3)."""
-        l, a, r = self.l, self.alpha, self.r
+        Ap, Aw = self.rows(self.beta, self.r, math)
+        return np.array(Ap, dtype=float), np.array(Aw, dtype=float)
+
+    def rows(self, beta, r, lib=math):
+        """The rows of (A_p, A_w) as nested lists for a steering angle and a rolling radius that may
+        be symbolic (``lib`` = math or casadi): the one place the wheel equations are written."""
+        l, a = self.l, self.alpha
+        cos, sin = lib.cos, lib.sin
         if self.type == "swedish":
-            t, g = self.beta + self.gamma, self.gamma
-            Ap = np.array([[math.cos(t), math.sin(t), l * math.sin(t - a)],
-                           [-math.sin(t), math.cos(t), l * math.cos(t - a)]])
-            Aw = np.array([[r * math.sin(g), 0.0],
-                           [r * math.cos(g), self.r_roller]])
+            t, g = beta + self.gamma, self.gamma
+            Ap = [[cos(t), sin(t), l * sin(t - a)],
+                  [-sin(t), cos(t), l * cos(t - a)]]
+            Aw = [[r * math.sin(g), 0.0],
+                  [r * math.cos(g), self.r_roller]]
             return Ap, Aw
         d, dl = (self.d, self.delta) if self.type == "castor" else (0.0, 0.0)
-        t = self.beta + dl
-        Ap = np.array([[math.cos(t), math.sin(t), l * math.sin(t - a) - d * math.cos(dl)],
-                       [-math.sin(t), math.cos(t), l * math.cos(t - a) + d * math.sin(dl)]])
+        t = beta + dl
+        Ap = [[cos(t), sin(t), l * sin(t - a) - d * math.cos(dl)],
+              [-sin(t), cos(t), l * cos(t - a) + d * math.sin(dl)]]
         if self.type == "castor":
-            Aw = np.array([[-d * math.cos(dl), 0.0],
-                           [d * math.sin(dl), r]])
+            Aw = [[-d * math.cos(dl), 0.0],
+                  [d * math.sin(dl), r]]
         else:
-            Aw = np.array([[0.0], [r]])
+            Aw = [[0.0], [r]]
         return Ap, Aw
 
     def three_row_matrices(self) -> tuple[np.ndarray, np.ndarray]:
