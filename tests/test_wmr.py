@@ -7,7 +7,6 @@ import json
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -76,11 +75,11 @@ def test_wheel_equations_against_the_contact_point_velocity(wtype):
 def test_tricycle_matrix_is_the_papers_eq_64():
     robot = load("tricycle_forklift").with_steering({"steer": 0.3})
     kin = K.Kinematics(robot)
-    l12, l3, r, b = 0.45, 1.25, 0.22, 0.3
+    l12, l3, r, r3, b = 0.45, 1.25, robot.wheel("right").r, robot.wheel("steer").r, 0.3
     c, s = math.cos(b), math.sin(b)
     expected = np.array([[1, 0, 0, 0, 0, 0], [0, 1, l12, r, 0, 0],
                          [1, 0, 0, 0, 0, 0], [0, 1, -l12, 0, r, 0],
-                         [c, s, l3 * c, 0, 0, 0], [-s, c, -l3 * s, 0, 0, r]])
+                         [c, s, l3 * c, 0, 0, 0], [-s, c, -l3 * s, 0, 0, r3]])
     assert kin.A == pytest.approx(expected, abs=1e-12)
 
 
