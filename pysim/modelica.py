@@ -227,6 +227,7 @@ MODELICA_COLUMNS = ("th", "c", "th_dot", "c_dot", "al", "d", "H", "T", "W_torque
 REFERENCE_VARIABLES = {
     "Pendulum": ["joint.phi", "joint.w", "E"],
     "SliderCrank": ["crank.phi", "crank.w", "guide.s", "E"],
+    "ForkliftSteadyTurn": ["v_R[1]", "v_R[2]", "omega", "F_N[1]", "F_N[3]", "right.phi_dot"],
 }
 CART_REFERENCE_VARIABLES = ["th", "c", "al", "d", "H", "T"]
 REFERENCE_STEP = 0.02       # s, sampling of the stored reference trajectories

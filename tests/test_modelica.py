@@ -100,7 +100,8 @@ def test_every_class_is_documented_and_every_example_has_an_experiment():
 def test_every_variable_has_a_unit():
     for cls in M.examples():
         model = M.load(cls.name)
-        booleans = set(re.findall(r"Boolean\s+(\w+)", "".join(c.path.read_text() for c in M.library_classes())))
+        # Boolean and Integer variables (switches, law selectors) have no unit in Modelica
+        booleans = set(re.findall(r"(?:Boolean|Integer)\s+(\w+)", "".join(c.path.read_text() for c in M.library_classes())))
         for view in (model.states, model.algebraics, model.parameters, model.outputs):
             missing = [v.name for v in view if not v.unit and v.name.rsplit(".", 1)[-1] not in booleans]
             assert not missing, (cls.name, missing)
@@ -250,6 +251,19 @@ def test_modelica_backend_rejects_what_it_cannot_model(cart):
         M.simulate(cart, 0.016, inputs.from_callable(lambda t: 0.73 + 0 * t, T0=0.73))
     with pytest.raises(InputError, match="not below the preload"):
         M.simulate(cart, 0.016, inputs.ramp(0.5, 0.5, T0=0.73, t_on=3.0))
+
+
+def test_forklift_steady_turn_equals_the_casadi_plant():
+    """The Modelica forklift (SlipWheel, load transfer, PI drives) settles where the CasADi slip
+    plant of pysim.wmr.forklift does: the quasi-static state of eq. (66)."""
+    from pysim.wmr import forklift as F
+    fk = F.load()
+    st = F.steady_turn(fk, F.Scenario("steady", "linear", radius_errors=True, variation=False, wander=False), 0.35, 2.0)
+    res = M.run("WheelGround.Examples.ForkliftSteadyTurn", 40.0, dt=0.01)
+    mo = [float(np.asarray(res[k])[-1]) for k in ("v_R[1]", "v_R[2]", "omega", "right.phi_dot", "left.phi_dot")]
+    assert mo == pytest.approx(list(st["x"][3:8]), rel=1e-6, abs=1e-8)
+    assert float(np.asarray(res["F_N[1]"])[-1]) == pytest.approx(st["loads"][0], rel=1e-6)
+    assert float(np.asarray(res["F_N[3]"])[-1]) == pytest.approx(st["loads"][2], rel=1e-6)
 
 
 # --- command line -----------------------------------------------------------------------------
