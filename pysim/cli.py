@@ -134,7 +134,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "Examples/<Example>_ref.csv; list: the library's classes")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
-    p = sub.add_parser("fmu", help="build the FMUs (FMI 3.0 ME+CS, FMI 2.0 CS+ME) into fmu/build/")
+    p = sub.add_parser("fmu", help="build the FMUs of the cart and the forklift plant (FMI 3.0 and 2.0, ME+CS) into fmu/build/")
     p.add_argument("action", choices=["build", "validate"],
                    help="build: generate, compile and pack both FMUs; validate: fmpy's validator on both "
                         "(exit 1 on a finding)")
@@ -339,9 +339,9 @@ def cmd_fmu(args):
         return 0
     from fmpy.validation import validate_fmu
     fmubuild.ensure_built()
-    findings = {v: validate_fmu(str(fmubuild.fmu_path(v))) for v in ("3", "2")}
+    findings = {Path(p).name: validate_fmu(p) for p in fmubuild.ensure_built()["fmus"].values()}
     emit(args, {"findings": findings, "ok": not any(findings.values())},
-         [f"FMI {v}: {len(f)} findings" + "".join(f"\n  {x}" for x in f) for v, f in findings.items()])
+         [f"{name}: {len(f)} findings" + "".join(f"\n  {x}" for x in f) for name, f in findings.items()])
     return 0 if not any(findings.values()) else 1
 
 

@@ -48,31 +48,31 @@ def _unpacked(path: str, mtime: float):
     return md, folder, vr
 
 
-def fmu_file(version: str = "3") -> str:
+def fmu_file(version: str = "3", model_key: str = "cart") -> str:
     if version not in ("2", "3"):
         raise InputError(f"unknown FMI version {version!r} (2, 3)")
     fmubuild.ensure_built()
-    return str(fmubuild.fmu_path(version))
+    return str(fmubuild.fmu_path(version, model_key=model_key))
 
 
 def parameter_values(params: CartParams, h: float) -> dict[str, float]:
     return {**{k: float(getattr(params, k)) for k in FMU_PARAMS}, "h": float(h)}
 
 
-class CoSimCart:
-    """One Co-Simulation instance of the cart FMU (FMI 3.0 or 2.0), set up and initialised at rest
-    in the static equilibrium under ``T_init``."""
+class CoSimFMU:
+    """A Co-Simulation instance of one of the project's FMUs (FMI 3.0 or 2.0) on fmpy's low-level
+    API: parameters and start inputs set, initialised; then step() and get()."""
 
-    def __init__(self, params: CartParams, h: float, T_init: float, *, version: str = "3",
+    def __init__(self, model_key: str, values: dict[str, float], *, version: str = "3",
                  rtol: float = DEFAULT_RTOL, t0: float = 0.0):
         from fmpy.fmi2 import FMU2Slave
         from fmpy.fmi3 import FMU3Slave
-        path = fmu_file(version)
+        path = fmu_file(version, model_key)
         md, folder, self.vr = _unpacked(path, Path(path).stat().st_mtime)
         self.version = version
         self.messages: list[str] = []
         kw = dict(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.coSimulation.modelIdentifier,
-                  instanceName="cart")
+                  instanceName=model_key)
         self.fmu = (FMU3Slave if version == "3" else FMU2Slave)(**kw)
         if version == "3":
             self.fmu.instantiate(logMessage=self._log3)
@@ -81,40 +81,31 @@ class CoSimCart:
             self.fmu.instantiate(callbacks=None)
             self.fmu.setupExperiment(tolerance=rtol, startTime=t0)
             self.fmu.enterInitializationMode()
-        values = {**parameter_values(params, h), "T": float(T_init)}
-        self._set(values)
+        self.set(values)
         self.fmu.exitInitializationMode()
         self.t = t0
-        self._out_vr = [self.vr[n] for n in OUTPUT_NAMES]
 
     def _log3(self, env, status, category, message):
         self.messages.append(message.decode() if isinstance(message, bytes) else str(message))
 
-    def _set(self, values: dict[str, float]):
-        vrs, vals = [self.vr[k] for k in values], list(values.values())
+    def set(self, values: dict[str, float]):
+        vrs, vals = [self.vr[k] for k in values], [float(v) for v in values.values()]
         if self.version == "3":
             self.fmu.setFloat64(vrs, vals)
         else:
             self.fmu.setReal(vrs, vals)
 
-    def outputs(self) -> dict[str, float]:
+    def get(self, names) -> list[float]:
         get = self.fmu.getFloat64 if self.version == "3" else self.fmu.getReal
-        vals = get(self._out_vr)
-        out = dict(zip(OUTPUT_NAMES, vals))
-        getb = self.fmu.getBoolean
-        out["contact"] = float(bool(getb([self.vr["contact"]])[0]))
-        return out
+        return list(get([self.vr[n] for n in names]))
 
-    def step(self, dt: float, T: float) -> dict[str, float]:
-        """Hold the torque T over [t, t + dt], step, and return the outputs at t + dt."""
-        self._set({"T": float(T)})
+    def do_step(self, dt: float):
         try:
             self.fmu.doStep(currentCommunicationPoint=self.t, communicationStepSize=dt)
         except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status
             detail = self.messages[-1] if self.messages else str(exc)
             raise SimulationError(f"the co-simulation FMU failed at t = {self.t:.6g} s: {detail}") from None
         self.t += dt
-        return self.outputs()
 
     def close(self):
         try:
@@ -128,6 +119,41 @@ class CoSimCart:
     def __exit__(self, *exc):
         self.close()
         return False
+
+
+class CoSimCart(CoSimFMU):
+    """The cart FMU, initialised at rest in the static equilibrium under ``T_init``."""
+
+    def __init__(self, params: CartParams, h: float, T_init: float, *, version: str = "3",
+                 rtol: float = DEFAULT_RTOL, t0: float = 0.0):
+        super().__init__("cart", {**parameter_values(params, h), "T": float(T_init)}, version=version,
+                         rtol=rtol, t0=t0)
+
+    def outputs(self) -> dict[str, float]:
+        out = dict(zip(OUTPUT_NAMES, self.get(OUTPUT_NAMES)))
+        out["contact"] = float(bool(self.fmu.getBoolean([self.vr["contact"]])[0]))
+        return out
+
+    def step(self, dt: float, T: float) -> dict[str, float]:
+        """Hold the torque T over [t, t + dt], step, and return the outputs at t + dt."""
+        self.set({"T": float(T)})
+        self.do_step(dt)
+        return self.outputs()
+
+
+class ForkliftPlantFMU(CoSimFMU):
+    """The forklift slip plant FMU stepped like ``forklift.plant_functions``'s step function:
+    plant(x, u, P, T) -> x_next (x is read back from the FMU; the argument is ignored)."""
+
+    def __init__(self, P, *, version: str = "3", rtol: float = DEFAULT_RTOL):
+        from .wmr import forklift as F
+        self.names = list(F.STATE)
+        super().__init__("forklift", dict(zip(F.PLANT_PARAMS, (float(v) for v in P))), version=version, rtol=rtol)
+
+    def __call__(self, x, u, P, T):
+        self.set({"tau1": u[0], "tau2": u[1], "beta_cmd": u[2]})
+        self.do_step(float(T))
+        return np.array(self.get(self.names))
 
 
 def _check(params: CartParams, h: float, tin: TorqueInput, t_max):

@@ -40,7 +40,7 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     Instance *inst;
     Fmi2Extra *x;
     if (!functions || !functions->allocateMemory || !functions->freeMemory) return NULL;
-    if (!fmuGUID || strcmp(fmuGUID, CART_GUID2) != 0) {
+    if (!fmuGUID || strcmp(fmuGUID, MODEL_GUID2) != 0) {
         if (functions->logger) functions->logger(functions->componentEnvironment, instanceName, fmi2Error,
                                                  "logStatusError", "%s",
                                                  "fmi2Instantiate: the GUID does not match this FMU's binary");
@@ -256,8 +256,8 @@ fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real nominals[], size_t nx) {
     size_t i;
     CHECK_INSTANCE();
-    if (nx != CART_NX || !nominals) {
-        instance_error(INST, "fmi2GetNominalsOfContinuousStates", "expected %d states, got %zu", CART_NX, nx);
+    if (nx != MODEL_NX || !nominals) {
+        instance_error(INST, "fmi2GetNominalsOfContinuousStates", "expected %d states, got %zu", MODEL_NX, nx);
         return fmi2Error;
     }
     for (i = 0; i < nx; i++) nominals[i] = 1.0;

@@ -29,7 +29,7 @@ fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, siz
 static fmi3Instance instantiate(fmi3String name, fmi3String token, int cs, fmi3Boolean loggingOn,
                                 fmi3InstanceEnvironment env, fmi3LogMessageCallback logMessage) {
     Instance *inst;
-    if (!token || strcmp(token, CART_TOKEN3) != 0) {
+    if (!token || strcmp(token, MODEL_TOKEN3) != 0) {
         if (logMessage) logMessage(env, fmi3Error, "logStatusError",
                                    "Instantiate: the instantiation token does not match this FMU's binary");
         return NULL;
@@ -329,8 +329,8 @@ fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, fmi3Float64 
         instance_error(INST, "GetNominalsOfContinuousStates", "only for Model Exchange");
         return fmi3Error;
     }
-    if (nx != CART_NX || !nominals) {
-        instance_error(INST, "GetNominalsOfContinuousStates", "expected %d states, got %zu", CART_NX, nx);
+    if (nx != MODEL_NX || !nominals) {
+        instance_error(INST, "GetNominalsOfContinuousStates", "expected %d states, got %zu", MODEL_NX, nx);
         return fmi3Error;
     }
     for (i = 0; i < nx; i++) nominals[i] = 1.0;
@@ -340,14 +340,14 @@ fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, fmi3Float64 
 fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, size_t *n) {
     CHECK_INSTANCE();
     if (!n) return fmi3Error;
-    *n = 1;
+    *n = MODEL_NZ;
     return fmi3OK;
 }
 
 fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t *n) {
     CHECK_INSTANCE();
     if (!n) return fmi3Error;
-    *n = CART_NX;
+    *n = MODEL_NX;
     return fmi3OK;
 }
 

@@ -11,15 +11,7 @@ static const char *MODE_NAMES[] = {"Instantiated", "Initialization Mode", "Event
                                    "Step Mode", "Terminated", "Error"};
 
 static void set_defaults(Instance *inst) {
-    cart_defaults(&inst->cart);
-    inst->x_start[0] = inst->cart.x[0];
-    inst->x_start[1] = inst->cart.x[1];
-    inst->equilibrium_start = 1;
-    {
-        int i;
-        for (i = 0; i < CART_NVARS; i++)
-            if (CART_VARS[i].kind == V_BPARAM) inst->equilibrium_start = CART_VARS[i].start != 0.0;
-    }
+    model_defaults(&inst->model);
     inst->time = 0.0;
     inst->tolerance = 1e-8;
     inst->mode = M_INSTANTIATED;
@@ -75,26 +67,19 @@ int instance_require(Instance *inst, const char *function, unsigned mask) {
 }
 
 static const VarInfo *lookup(Instance *inst, const char *function, unsigned vr) {
-    if (vr >= CART_NVARS || (CART_VARS[vr].kind == V_TIME && inst->fmi_version == 2)) {
+    if (vr >= MODEL_NVARS || (MODEL_VARS[vr].kind == V_TIME && inst->fmi_version == 2)) {
         instance_error(inst, function, "unknown value reference %u", vr);
         return NULL;
     }
-    return &CART_VARS[vr];
+    return &MODEL_VARS[vr];
 }
 
-/* initial state in Initialization Mode: the equilibrium (or the start values) for the present
- * parameters and input */
+/* initial state in Initialization Mode, from the present parameters and inputs */
 static int initial_state(Instance *inst, const char *function) {
     char msg[256];
-    if (cart_check_parameters(&inst->cart, msg, sizeof msg) != 0)
+    if (model_check_parameters(&inst->model, msg, sizeof msg) != 0)
         return instance_error(inst, function, "invalid parameters: %s", msg);
-    if (inst->equilibrium_start) {
-        if (cart_equilibrium(&inst->cart, msg, sizeof msg) != 0) return instance_error(inst, function, "%s", msg);
-    } else {
-        double x[CART_NX] = {inst->x_start[0], inst->x_start[1], 0.0, 0.0};
-        memcpy(inst->cart.x, x, sizeof x);
-        inst->cart.contact = cart_mode(&inst->cart, inst->cart.x);
-    }
+    if (model_initialize(&inst->model, msg, sizeof msg) != 0) return instance_error(inst, function, "%s", msg);
     return ST_OK;
 }
 
@@ -105,26 +90,26 @@ int instance_get_real(Instance *inst, const char *function, unsigned vr, double 
     const VarInfo *v = lookup(inst, function, vr);
     if (!v) return ST_ERROR;
     if (instance_require(inst, function, ALL_ACTIVE) != ST_OK) return ST_ERROR;
-    if (v->kind == V_BPARAM || v->kind == V_BOUTPUT)
+    if (v->kind == V_FLAG || v->kind == V_MODE)
         return instance_error(inst, function, "%s is a Boolean", v->name);
     if (inst->mode == M_INIT && (v->kind == V_STATE || v->kind == V_DERIV || v->kind == V_OUTPUT))
         if (initial_state(inst, function) != ST_OK) return ST_ERROR;
     switch (v->kind) {
     case V_TIME: *value = inst->time; return ST_OK;
-    case V_PARAM: *value = inst->cart.p[v->index]; return ST_OK;
-    case V_XSTART: *value = inst->x_start[v->index]; return ST_OK;
-    case V_INPUT: *value = inst->cart.T; return ST_OK;
-    case V_STATE: *value = inst->cart.x[v->index]; return ST_OK;
+    case V_PARAM: *value = inst->model.p[v->index]; return ST_OK;
+    case V_AUX: *value = inst->model.aux[v->index]; return ST_OK;
+    case V_INPUT: *value = inst->model.u[v->index]; return ST_OK;
+    case V_STATE: *value = inst->model.x[v->index]; return ST_OK;
     case V_DERIV: {
-        double dx[CART_NX];
-        if (cart_derivatives(&inst->cart, inst->cart.x, dx) != 0)
+        double dx[MODEL_NX];
+        if (model_derivatives(&inst->model, inst->model.x, dx) != 0)
             return instance_error(inst, function, "the derivatives are not finite at t = %g s", inst->time);
         *value = dx[v->index];
         return ST_OK;
     }
     case V_OUTPUT: {
-        double y[CART_NY];
-        if (cart_outputs(&inst->cart, y, NULL) != 0)
+        double y[MODEL_NY];
+        if (model_outputs(&inst->model, y) != 0)
             return instance_error(inst, function, "the outputs could not be evaluated at t = %g s", inst->time);
         *value = y[v->index];
         return ST_OK;
@@ -144,17 +129,17 @@ int instance_set_real(Instance *inst, const char *function, unsigned vr, double 
         if (v->tunable) allowed |= inst->co_simulation ? MASK(M_STEP) : MASK(M_EVENT);
         if (instance_require(inst, function, allowed) != ST_OK) return ST_ERROR;
         if (v->tunable && value < 0) return instance_error(inst, function, "%s must be >= 0, got %g", v->name, value);
-        inst->cart.p[v->index] = value;
+        inst->model.p[v->index] = value;
         return ST_OK;
     }
-    case V_XSTART:
+    case V_AUX:
         if (instance_require(inst, function, before_init) != ST_OK) return ST_ERROR;
-        inst->x_start[v->index] = value;
+        inst->model.aux[v->index] = value;
         return ST_OK;
     case V_INPUT:
         if (instance_require(inst, function, before_init | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_STEP)) != ST_OK)
             return ST_ERROR;
-        inst->cart.T = value;
+        inst->model.u[v->index] = value;
         return ST_OK;
     default:
         return instance_error(inst, function, "%s is not a parameter or input and cannot be set", v->name);
@@ -165,10 +150,10 @@ int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *va
     const VarInfo *v = lookup(inst, function, vr);
     if (!v) return ST_ERROR;
     if (instance_require(inst, function, ALL_ACTIVE) != ST_OK) return ST_ERROR;
-    if (v->kind == V_BPARAM) { *value = inst->equilibrium_start; return ST_OK; }
-    if (v->kind == V_BOUTPUT) {
+    if (v->kind == V_FLAG) { *value = inst->model.flags[v->index]; return ST_OK; }
+    if (v->kind == V_MODE) {
         if (inst->mode == M_INIT && initial_state(inst, function) != ST_OK) return ST_ERROR;
-        *value = inst->cart.contact;
+        *value = inst->model.mode;
         return ST_OK;
     }
     return instance_error(inst, function, "%s is not a Boolean", v->name);
@@ -177,9 +162,9 @@ int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *va
 int instance_set_bool(Instance *inst, const char *function, unsigned vr, int value) {
     const VarInfo *v = lookup(inst, function, vr);
     if (!v) return ST_ERROR;
-    if (v->kind != V_BPARAM) return instance_error(inst, function, "%s is not a Boolean parameter", v->name);
+    if (v->kind != V_FLAG) return instance_error(inst, function, "%s is not a Boolean parameter", v->name);
     if (instance_require(inst, function, MASK(M_INSTANTIATED) | MASK(M_INIT)) != ST_OK) return ST_ERROR;
-    inst->equilibrium_start = value != 0;
+    inst->model.flags[v->index] = value != 0;
     return ST_OK;
 }
 
@@ -201,8 +186,7 @@ int instance_exit_initialization(Instance *inst) {
     if (instance_require(inst, fn, MASK(M_INIT)) != ST_OK) return ST_ERROR;
     if (initial_state(inst, fn) != ST_OK) { inst->mode = M_ERROR; return ST_ERROR; }
     solver_init(&inst->solver, inst->tolerance);
-    instance_debug(inst, "initialised at t = %g s: th = %.12g rad, c = %.6g m, contact = %d", inst->time,
-                   inst->cart.x[0], inst->cart.x[1], inst->cart.contact);
+    instance_debug(inst, "initialised at t = %g s (mode %d)", inst->time, inst->model.mode);
     inst->mode = inst->co_simulation ? M_STEP : M_EVENT;
     return ST_OK;
 }
@@ -231,19 +215,19 @@ int instance_set_states(Instance *inst, const double *x, size_t nx) {
     const char *fn = "SetContinuousStates";
     size_t i;
     if (require_me(inst, fn, MASK(M_CONT)) != ST_OK) return ST_ERROR;
-    if (nx != CART_NX || !x) return instance_error(inst, fn, "expected %d states, got %zu", CART_NX, nx);
+    if (nx != MODEL_NX || !x) return instance_error(inst, fn, "expected %d states, got %zu", MODEL_NX, nx);
     for (i = 0; i < nx; i++)
         if (!isfinite(x[i])) return instance_error(inst, fn, "state %zu = %g is not finite", i, x[i]);
-    memcpy(inst->cart.x, x, sizeof inst->cart.x);
+    memcpy(inst->model.x, x, sizeof inst->model.x);
     return ST_OK;
 }
 
 int instance_get_states(Instance *inst, const char *fn, double *x, size_t nx) {
     if (require_me(inst, fn, MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_TERMINATED)) != ST_OK)
         return ST_ERROR;
-    if (nx != CART_NX || !x) return instance_error(inst, fn, "expected %d states, got %zu", CART_NX, nx);
+    if (nx != MODEL_NX || !x) return instance_error(inst, fn, "expected %d states, got %zu", MODEL_NX, nx);
     if (inst->mode == M_INIT && initial_state(inst, fn) != ST_OK) return ST_ERROR;
-    memcpy(x, inst->cart.x, sizeof inst->cart.x);
+    memcpy(x, inst->model.x, sizeof inst->model.x);
     return ST_OK;
 }
 
@@ -251,9 +235,9 @@ int instance_get_derivatives(Instance *inst, double *dx, size_t nx) {
     const char *fn = "GetDerivatives";
     if (require_me(inst, fn, MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_TERMINATED)) != ST_OK)
         return ST_ERROR;
-    if (nx != CART_NX || !dx) return instance_error(inst, fn, "expected %d derivatives, got %zu", CART_NX, nx);
+    if (nx != MODEL_NX || !dx) return instance_error(inst, fn, "expected %d derivatives, got %zu", MODEL_NX, nx);
     if (inst->mode == M_INIT && initial_state(inst, fn) != ST_OK) return ST_ERROR;
-    if (cart_derivatives(&inst->cart, inst->cart.x, dx) != 0)
+    if (model_derivatives(&inst->model, inst->model.x, dx) != 0)
         return instance_error(inst, fn, "the derivatives are not finite at t = %g s", inst->time);
     return ST_OK;
 }
@@ -262,21 +246,20 @@ int instance_get_indicators(Instance *inst, double *z, size_t nz) {
     const char *fn = "GetEventIndicators";
     if (require_me(inst, fn, MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_TERMINATED)) != ST_OK)
         return ST_ERROR;
-    if (nz != 1 || !z) return instance_error(inst, fn, "expected 1 event indicator, got %zu", nz);
+    if (nz != MODEL_NZ || (nz && !z))
+        return instance_error(inst, fn, "expected %d event indicators, got %zu", MODEL_NZ, nz);
     if (inst->mode == M_INIT && initial_state(inst, fn) != ST_OK) return ST_ERROR;
-    /* the indicator of the present mode: it changes sign where the mode must change */
-    z[0] = cart_indicator(&inst->cart, inst->cart.x);
+    if (nz) model_indicators(&inst->model, inst->model.x, z);
     return ST_OK;
 }
 
 int instance_update_discrete(Instance *inst, int *values_changed) {
     int mode;
     if (require_me(inst, "UpdateDiscreteStates", MASK(M_EVENT)) != ST_OK) return ST_ERROR;
-    mode = cart_mode(&inst->cart, inst->cart.x);
-    *values_changed = mode != inst->cart.contact;
-    if (*values_changed)
-        instance_debug(inst, "t = %.12g s: %s", inst->time, mode ? "touch-down" : "lift-off");
-    inst->cart.contact = mode;
+    mode = model_mode(&inst->model, inst->model.x);
+    *values_changed = mode != inst->model.mode;
+    if (*values_changed) instance_debug(inst, "t = %.12g s: mode %d -> %d", inst->time, inst->model.mode, mode);
+    inst->model.mode = mode;
     return ST_OK;
 }
 
@@ -308,12 +291,12 @@ int instance_do_step(Instance *inst, double t, double h) {
         return instance_error(inst, fn, "the step starts at t = %.12g s but the FMU is at %.12g s", t, inst->time);
     {
         long before = inst->solver.n_events;
-        if (solver_advance(&inst->solver, &inst->cart, inst->time, t + h, msg, sizeof msg) != 0) {
+        if (solver_advance(&inst->solver, &inst->model, inst->time, t + h, msg, sizeof msg) != 0) {
             inst->mode = M_ERROR;
             return instance_error(inst, fn, "%s", msg);
         }
         if (inst->solver.n_events != before)
-            instance_debug(inst, "t = %.12g s: contact switch(es) in this step, contact = %d", t + h, inst->cart.contact);
+            instance_debug(inst, "t = %.12g s: mode switch(es) in this step, mode = %d", t + h, inst->model.mode);
     }
     inst->time = t + h;
     return ST_OK;

@@ -5,7 +5,7 @@
 #ifndef INSTANCE_H
 #define INSTANCE_H
 
-#include "cart.h"
+#include "model.h"
 #include "solver.h"
 
 enum { ST_OK = 0, ST_WARNING = 1, ST_DISCARD = 2, ST_ERROR = 3, ST_FATAL = 4 };
@@ -21,10 +21,8 @@ typedef struct Instance {
     int fmi_version;            /* 2 or 3 */
     int logging_on;
     Mode mode;
-    Cart cart;
+    Model model;
     double time;
-    double x_start[2];          /* th_start, c_start */
-    int equilibrium_start;
     double tolerance;           /* relative tolerance of the embedded solver */
     Solver solver;
     LogFn log;

@@ -5,11 +5,11 @@
 
 #include "solver.h"
 
-#define N CART_NX
+#define N MODEL_NX
 #define MAX_STEPS 2000000L
 #define MAX_EVENTS_PER_CALL 1000
 
-/* the nodes c_i are not needed: the cart's equations do not depend on time */
+/* the nodes c_i are not needed: the models are autonomous (inputs are held over a step) */
 static const double A21 = 1.0 / 5;
 static const double A31 = 3.0 / 40, A32 = 9.0 / 40;
 static const double A41 = 44.0 / 45, A42 = -56.0 / 15, A43 = 32.0 / 9;
@@ -29,11 +29,11 @@ void solver_init(Solver *s, double rtol) {
 
 /* one Dormand-Prince step of size h from y (k1 = f(y) given); writes y1, k7 = f(y1) and the error
  * norm; returns -1 if the right-hand side failed */
-static int dp_step(Solver *s, const Cart *m, const double *y, const double *k1, double h,
+static int dp_step(Solver *s, const Model *m, const double *y, const double *k1, double h,
                    double *y1, double *k7, double *err) {
     double k2[N], k3[N], k4[N], k5[N], k6[N], yt[N], e = 0;
     int i;
-#define RHS(X, K) do { if (cart_derivatives(m, X, K) != 0) return -1; s->n_rhs++; } while (0)
+#define RHS(X, K) do { if (model_derivatives(m, X, K) != 0) return -1; s->n_rhs++; } while (0)
     for (i = 0; i < N; i++) yt[i] = y[i] + h * A21 * k1[i];
     RHS(yt, k2);
     for (i = 0; i < N; i++) yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
@@ -66,7 +66,7 @@ static void hermite(const double *y0, const double *y1, const double *f0, const 
     for (i = 0; i < N; i++) y[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
 }
 
-int solver_advance(Solver *s, Cart *m, double t, double t_end, char *msg, int n) {
+int solver_advance(Solver *s, Model *m, double t, double t_end, char *msg, int n) {
     double k1[N], y1[N], k7[N], err;
     long steps = 0;
     int events = 0;
@@ -74,7 +74,7 @@ int solver_advance(Solver *s, Cart *m, double t, double t_end, char *msg, int n)
         snprintf(msg, n, "cannot integrate backwards (from %g s to %g s)", t, t_end);
         return -1;
     }
-    if (cart_derivatives(m, m->x, k1) != 0) {
+    if (model_derivatives(m, m->x, k1) != 0) {
         snprintf(msg, n, "the right-hand side is not finite at t = %g s", t);
         return -1;
     }
@@ -99,7 +99,7 @@ int solver_advance(Solver *s, Cart *m, double t, double t_end, char *msg, int n)
             continue;
         }
         s->n_steps++;
-        if (cart_mode(m, y1) != m->contact) {
+        if (model_mode(m, y1) != m->mode) {
             /* a contact switch in (t, t + h]: bisect on the interpolant for the first point of the
              * other mode, then take one step exactly to it */
             double lo = 0.0, hi = 1.0, yt[N], he;
@@ -107,7 +107,7 @@ int solver_advance(Solver *s, Cart *m, double t, double t_end, char *msg, int n)
             for (it = 0; it < 60 && (hi - lo) * h > 1e-13; it++) {
                 double mid = 0.5 * (lo + hi);
                 hermite(m->x, y1, k1, k7, h, mid, yt);
-                if (cart_mode(m, yt) != m->contact) hi = mid; else lo = mid;
+                if (model_mode(m, yt) != m->mode) hi = mid; else lo = mid;
             }
             he = hi * h;
             if (dp_step(s, m, m->x, k1, he, y1, k7, &err) != 0) {
@@ -116,14 +116,17 @@ int solver_advance(Solver *s, Cart *m, double t, double t_end, char *msg, int n)
             }
             memcpy(m->x, y1, sizeof y1);
             t += he;
-            m->contact = !m->contact;
+            {
+                int next = model_mode(m, m->x);
+                m->mode = next != m->mode ? next : !m->mode;    /* the located point is past the switch */
+            }
             s->n_events++;
             if (++events > MAX_EVENTS_PER_CALL) {
                 snprintf(msg, n, "more than %d contact switches in one step (chattering) at t = %.9g s",
                          MAX_EVENTS_PER_CALL, t);
                 return -1;
             }
-            if (cart_derivatives(m, m->x, k1) != 0) {
+            if (model_derivatives(m, m->x, k1) != 0) {
                 snprintf(msg, n, "the right-hand side is not finite after the contact switch at t = %.9g s", t);
                 return -1;
             }

@@ -1,9 +1,9 @@
 /* Embedded integrator of the co-simulation interface: Dormand-Prince 5(4) with adaptive steps and
- * location of the contact switches (the event indicator of cart.h).  Knows nothing about FMI. */
+ * location of the mode switches of a model (model.h).  Knows nothing about FMI. */
 #ifndef SOLVER_H
 #define SOLVER_H
 
-#include "cart.h"
+#include "model.h"
 
 typedef struct {
     double rtol, atol;      /* error tolerances per component */
@@ -12,8 +12,8 @@ typedef struct {
 } Solver;
 
 void solver_init(Solver *s, double rtol);
-/* Integrate m->x from t to t_end with the input held constant; on a contact switch the step is cut
- * at the switch (located to 1e-13 s) and the mode flipped.  Returns 0, or -1 with a message. */
-int solver_advance(Solver *s, Cart *m, double t, double t_end, char *msg, int msg_len);
+/* Integrate m->x from t to t_end with the inputs held constant; on a mode switch the step is cut
+ * at the switch (located to 1e-13 s) and the mode changed.  Returns 0, or -1 with a message. */
+int solver_advance(Solver *s, Model *m, double t, double t_end, char *msg, int msg_len);
 
 #endif

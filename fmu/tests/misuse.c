@@ -31,8 +31,8 @@ static void logger2(fmi2ComponentEnvironment env, fmi2String name, fmi2Status st
 
 static unsigned vr_of(const char *name) {
     unsigned i;
-    for (i = 0; i < CART_NVARS; i++)
-        if (strcmp(CART_VARS[i].name, name) == 0) return i;
+    for (i = 0; i < MODEL_NVARS; i++)
+        if (strcmp(MODEL_VARS[i].name, name) == 0) return i;
     fprintf(stderr, "no variable %s\n", name);
     exit(100);
 }
@@ -65,7 +65,7 @@ static void fmi3_cases(void) {
     printf("%s instantiation with a wrong token returns NULL: %s\n", wrong ? "FAIL" : "ok  ", last);
     failures += wrong != NULL;
 
-    cs = fmi3InstantiateCoSimulation("cs", CART_TOKEN3, NULL, fmi3False, fmi3False, fmi3False, fmi3False, NULL, 0,
+    cs = fmi3InstantiateCoSimulation("cs", MODEL_TOKEN3, NULL, fmi3False, fmi3False, fmi3False, fmi3False, NULL, 0,
                                      NULL, logger3, NULL);
     if (!cs) { printf("FAIL could not instantiate\n"); failures++; return; }
     ERR3(fmi3DoStep(cs, 0.0, 1e-3, fmi3True, NULL, NULL, NULL, NULL));             /* before initialisation */
@@ -97,7 +97,7 @@ static void fmi3_cases(void) {
     ERR3(fmi3ExitInitializationMode(cs));
     fmi3FreeInstance(cs);
 
-    me = fmi3InstantiateModelExchange("me", CART_TOKEN3, NULL, fmi3False, fmi3False, NULL, logger3);
+    me = fmi3InstantiateModelExchange("me", MODEL_TOKEN3, NULL, fmi3False, fmi3False, NULL, logger3);
     if (!me) { printf("FAIL could not instantiate ME\n"); failures++; return; }
     ERR3(fmi3DoStep(me, 0.0, 1e-3, fmi3True, NULL, NULL, NULL, NULL));             /* CS function in ME */
     ERR3(fmi3SetContinuousStates(me, x, 4));                                        /* before init */
@@ -129,7 +129,7 @@ static void fmi2_cases(void) {
     wrong = fmi2Instantiate("wrong", fmi2CoSimulation, "{not the guid}", NULL, &cb, fmi2False, fmi2False);
     printf("%s fmi2 instantiation with a wrong GUID returns NULL: %s\n", wrong ? "FAIL" : "ok  ", last);
     failures += wrong != NULL;
-    c = fmi2Instantiate("cs2", fmi2CoSimulation, CART_GUID2, NULL, &cb, fmi2False, fmi2False);
+    c = fmi2Instantiate("cs2", fmi2CoSimulation, MODEL_GUID2, NULL, &cb, fmi2False, fmi2False);
     if (!c) { printf("FAIL could not instantiate FMI 2\n"); failures++; return; }
     ERR2(fmi2DoStep(c, 0.0, 1e-3, fmi2True));                                        /* before init */
     ERR2(fmi2GetReal(c, &time_vr, 1, v));                                           /* no time variable in FMI 2 */

@@ -45,7 +45,7 @@ DEFAULT_FILE = ROOT / "examples" / "robots" / "tricycle_forklift.toml"
 SUBSTEPS = 20
 STATE = ("X", "Y", "theta", "vx", "vy", "omega", "phi1_dot", "phi2_dot", "phi1", "phi2", "beta3", "ax_f", "ay_f")
 PLANT_PARAMS = ("M", "I_T", "l12", "l3", "l_MC", "h_MC", "r1", "r2", "I_r", "k_tyre", "load_lag", "g",
-                "steer_tau", "steer_rate", "c_x", "c_y", "Bx", "Cx", "Dx", "Ex", "By", "Cy", "Dy", "Ey")
+                "steer_tau", "steer_rate", "c_x", "c_y", "Bx", "Cx", "Dx", "Ex", "By", "Cy", "Dy", "Ey", "magic")
 
 
 @dataclass(frozen=True)
@@ -138,14 +138,25 @@ def _rhs(x, u, P, law: str, fk: Forklift):
     forces_R, moment_R = ca.SX.zeros(2), 0
     v_min = 0.3          # m/s: floor of the reference speed in the slip ratio and angle
 
-    def tyre(v_lat, v_lon, v_wheel, rim, F_N):
-        if law == "linear":
-            return -F_N * P["c_x"] * v_lat, -F_N * P["c_y"] * v_lon
+    def linear(v_lat, v_lon, F_N):
+        return -F_N * P["c_x"] * v_lat, -F_N * P["c_y"] * v_lon
+
+    def magic(v_lat, v_lon, v_wheel, rim, F_N):
         den = ca.fmax(ca.fmax(ca.fabs(rim), ca.fabs(v_wheel)), v_min)          # eq. (39)
         alpha = ca.atan(v_lat / ca.fmax(ca.fabs(v_wheel), v_min))
         s = v_lon / den
         return (-F_N * traction.magic_formula(alpha, P["Bx"], P["Cx"], P["Dx"], P["Ex"], ca),
                 -F_N * traction.magic_formula(s, P["By"], P["Cy"], P["Dy"], P["Ey"], ca))
+
+    def tyre(v_lat, v_lon, v_wheel, rim, F_N):
+        if law == "linear":
+            return linear(v_lat, v_lon, F_N)
+        if law == "magic":
+            return magic(v_lat, v_lon, v_wheel, rim, F_N)
+        # "switch" (the FMU): the parameter magic = 1 selects the magic formula
+        a, b = linear(v_lat, v_lon, F_N), magic(v_lat, v_lon, v_wheel, rim, F_N)
+        sel = P["magic"] > 0.5
+        return ca.if_else(sel, b[0], a[0]), ca.if_else(sel, b[1], a[1])
 
     Fy_drive = []
     for wh, rate, rr, F_N in ((right, p1d, r1, N[0]), (left, p2d, r2, N[1])):
@@ -184,10 +195,10 @@ def _rhs(x, u, P, law: str, fk: Forklift):
     return xdot, extra
 
 
-@lru_cache(maxsize=4)
-def plant_functions(law: str, file: str = str(DEFAULT_FILE)):
-    """(step, rhs) CasADi functions: step integrates one sample (RK4, SUBSTEPS), compiled with gcc."""
-    if law not in ("linear", "magic"):
+def rhs_function(law: str, file: str = str(DEFAULT_FILE)) -> ca.Function:
+    """x' = f(x, u, p) and the extra outputs (normal loads, radii, resultant force and moment);
+    law = linear, magic, or switch (the parameter 'magic' selects)."""
+    if law not in ("linear", "magic", "switch"):
         raise InputError(f"unknown traction law {law!r} for the plant (linear, magic)")
     fk = load(file)
     x = ca.SX.sym("x", len(STATE))
@@ -195,7 +206,16 @@ def plant_functions(law: str, file: str = str(DEFAULT_FILE)):
     p = ca.SX.sym("p", len(PLANT_PARAMS))
     P = {n: p[i] for i, n in enumerate(PLANT_PARAMS)}
     xdot, extra = _rhs(x, u, P, law, fk)
-    f = ca.Function("rhs", [x, u, p], [xdot, extra], ["x", "u", "p"], ["xdot", "extra"])
+    return ca.Function("rhs", [x, u, p], [xdot, extra], ["x", "u", "p"], ["xdot", "extra"])
+
+
+@lru_cache(maxsize=4)
+def plant_functions(law: str, file: str = str(DEFAULT_FILE)):
+    """(step, rhs) CasADi functions: step integrates one sample (RK4, SUBSTEPS), compiled with gcc."""
+    f = rhs_function(law, file)
+    x = ca.SX.sym("x", len(STATE))
+    u = ca.SX.sym("u", 3)
+    p = ca.SX.sym("p", len(PLANT_PARAMS))
     h = ca.SX.sym("h")
     k1 = f(x, u, p)[0]
     k2 = f(x + 0.5 * h * k1, u, p)[0]
@@ -249,7 +269,8 @@ def plant_parameters(fk: Forklift, scenario: Scenario, rng: np.random.Generator 
             "r1": fk.r * (1 + mism), "r2": fk.r * (1 - mism), "I_r": pl["drive_wheel_inertia"], "k_tyre": k_tyre,
             "load_lag": pl["load_lag"], "g": fk.g, "steer_tau": pl["steer_time_constant"],
             "steer_rate": pl["steer_rate_limit"], "c_x": cx, "c_y": cy,
-            "Bx": lat[0], "Cx": lat[1], "Dx": lat[2], "Ex": lat[3], "By": lon[0], "Cy": lon[1], "Dy": lon[2], "Ey": lon[3]}
+            "Bx": lat[0], "Cx": lat[1], "Dx": lat[2], "Ex": lat[3], "By": lon[0], "Cy": lon[1], "Dy": lon[2], "Ey": lon[3],
+            "magic": 1.0 if scenario.law == "magic" else 0.0}
     return np.array([vals[n] for n in PLANT_PARAMS])
 
 
@@ -306,12 +327,20 @@ class Experiment:
     seed: int = 0
 
 
-def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float = 400.0) -> dict:
+def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float = 400.0, plant: str = "casadi") -> dict:
     """Drive the path; returns the sensor log with truth (t, phi1_dot, phi2_dot, beta3, x, y, theta)
-    and the true states at every sample."""
+    and the true states at every sample.  plant: "casadi" (the compiled RK4 step) or "fmu" (the
+    co-simulation FMU ForkliftSlipPlant through fmpy: the same driver and sensors online)."""
     rng = np.random.default_rng(exp.seed)
-    step, rhs = plant_functions(scenario.law, str(fk.robot.source))
     P = plant_parameters(fk, scenario, rng)
+    fmu = None
+    if plant == "fmu":
+        from ..fmusim import ForkliftPlantFMU
+        fmu = step = ForkliftPlantFMU(P)
+    elif plant == "casadi":
+        step, _ = plant_functions(scenario.law, str(fk.robot.source))
+    else:
+        raise InputError(f"unknown plant {plant!r} (casadi, fmu)")
     pl = fk.plant
     T = float(pl["sample_time"])
     path_closed = path_points(exp.path, exp.size)
@@ -379,6 +408,8 @@ def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float 
         k += 1
         if remaining < 0.05 and abs(x[4]) < 0.005 and t > 5:
             done = True
+    if fmu is not None:
+        fmu.close()
     log = np.array(rows)
     return {"log": log, "states": np.array(states), "params": P, "path": path_closed, "net_rotation": NET_ROTATION[exp.path],
             "experiment": exp, "scenario": scenario.name}
