@@ -27,10 +27,11 @@ def fmus():
     return fmubuild.ensure_built()["fmus"]
 
 
-def test_both_fmus_validate_clean(fmus):
+def test_every_fmu_validates_clean(fmus):
     from fmpy.validation import validate_fmu
-    for key in ("fmi3", "fmi2"):
-        assert validate_fmu(fmus[key]) == [], key
+    assert set(fmus) == {"fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2"}
+    for key, path in fmus.items():
+        assert validate_fmu(path) == [], key
 
 
 def test_interfaces_and_variables(fmus):
@@ -55,9 +56,11 @@ def test_binaries_need_only_libc_and_libm(fmus, tmp_path):
     import zipfile
     if shutil.which("readelf") is None:
         pytest.skip("readelf is not installed")
-    for key, platform in (("fmi3", fmubuild.PLATFORM3), ("fmi2", fmubuild.PLATFORM2)):
+    for key, platform in (("fmi3", fmubuild.PLATFORM3), ("fmi2", fmubuild.PLATFORM2),
+                          ("forklift_fmi3", fmubuild.PLATFORM3), ("forklift_fmi2", fmubuild.PLATFORM2)):
+        ident = fmpy.read_model_description(fmus[key]).coSimulation.modelIdentifier
         with zipfile.ZipFile(fmus[key]) as z:
-            so = z.extract(f"binaries/{platform}/{fmubuild.MODEL_ID}.so", tmp_path / key)
+            so = z.extract(f"binaries/{platform}/{ident}.so", tmp_path / key)
         dyn = subprocess.run(["readelf", "-d", so], capture_output=True, text=True, check=True).stdout
         needed = {line.split("[")[1].split("]")[0] for line in dyn.splitlines() if "(NEEDED)" in line}
         assert needed <= {"libc.so.6", "libm.so.6"}, (key, needed)
@@ -125,11 +128,11 @@ def test_fmu_starts_in_the_equilibrium_pysim_finds(cart, fmus):
 
 
 def _misuse_binary(tmp_path, sanitize: bool):
-    gen = fmubuild.BUILD / "src"
+    gen = fmubuild.BUILD / "src" / "cart"
     exe = tmp_path / ("misuse_asan" if sanitize else "misuse")
     flags = ["-fsanitize=address,undefined", "-fno-omit-frame-pointer", "-O1"] if sanitize else ["-O0"]
     srcs = [ROOT / "fmu" / "tests" / "misuse.c"] + [fmubuild.SRC / s for s in fmubuild.C_SOURCES] + \
-           [fmubuild.SRC / "fmi3.c", fmubuild.SRC / "fmi2.c", gen / "cart_casadi.c"]
+           [fmubuild.SRC / "cart.c", fmubuild.SRC / "fmi3.c", fmubuild.SRC / "fmi2.c", gen / "cart_casadi.c"]
     cmd = ["gcc", "-g", "-std=c99", *flags, f"-I{fmubuild.SRC}", f"-I{gen}", f"-I{fmubuild.fmi_headers()}",
            *map(str, srcs), "-lm", "-o", str(exe)]
     subprocess.run(cmd, check=True, capture_output=True)
@@ -177,7 +180,7 @@ def test_cli_fmu_build_and_cs_backend():
                        text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     paths = json.loads(p.stdout)["fmus"]
-    assert set(paths) == {"fmi3", "fmi2"}
+    assert set(paths) == {"fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2"}
     runs = {}
     for backend in ("fmu-cs", "casadi"):
         q = subprocess.run([sys.executable, "-m", "pysim", "climb", "--backend", backend, "--step-height", "0.016",

@@ -253,3 +253,19 @@ def test_cli_simulate_estimate_and_benchmark(tmp_path):
     assert q.returncode == 0, q.stderr
     d = json.loads(q.stdout)["scenarios"]["linear"]["estimators"]
     assert set(d) == set(E.MODELS) and all(0 < e["J_test"] < 0.5 for e in d.values())
+
+
+def test_estimators_on_the_fmu_cosimulation_equal_those_on_the_casadi_plant(fk, geo):
+    """The same driver and sensors stepped online against the ForkliftSlipPlant FMU (fmpy, its own
+    Dormand-Prince solver) and against the CasADi plant (RK4): the same logs and estimates."""
+    exp = F.Experiment("eight", 0.6, 2.0, 7)
+    a = F.simulate(fk, F.SCENARIOS["saturating"], exp)
+    b = F.simulate(fk, F.SCENARIOS["saturating"], exp, plant="fmu")
+    n = min(len(a["states"]), len(b["states"]))
+    assert abs(len(a["states"]) - len(b["states"])) <= 1
+    assert np.max(np.abs(a["states"][:n, :3] - b["states"][:n, :3])) < 1e-5
+    for model in E.MODELS:
+        ea = V.estimate(logs.from_array(a["log"]), model, geo, net_rotation=a["net_rotation"])
+        eb = V.estimate(logs.from_array(b["log"]), model, geo, net_rotation=b["net_rotation"])
+        assert ea.final_pose == pytest.approx(eb.final_pose, abs=1e-3), model
+        assert ea.J_true == pytest.approx(eb.J_true, abs=1e-4), model
