@@ -203,6 +203,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--test", type=int, default=5, help="held-out experiments (default 5)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
+    p = sub.add_parser("sweep", help="thresholds over a grid of cart parameters and step heights (local processes or Dask)")
+    p.add_argument("--robot", metavar="FILE.toml", help="base cart (default: the wilhelm2007 preset)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=LIST",
+                   help="a swept parameter: NAME=a,b,c or NAME=start:stop:count (repeatable), e.g. K=50,146,500,2000")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--step-height", metavar="LIST", help="step heights in m: a,b,c or start:stop:count")
+    g.add_argument("--h-over-r", metavar="LIST", help="step heights as h/r: a,b,c or start:stop:count")
+    p.add_argument("--quantities", default="static,quasi_static,step,ramp",
+                   help="any of static, quasi_static, step, ramp (default all)")
+    p.add_argument("--rate", type=_finite_float, default=0.5, metavar="R", help="ramp rate in N m/s (default 0.5)")
+    p.add_argument("--out", default="out/sweep", metavar="DIR", help="output folder: sweep.csv (resumable), sweep.json, sweep.png")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
     _common(p)
     p.add_argument("--target", type=_finite_float, required=True, metavar="T",
@@ -487,12 +502,39 @@ def cmd_slip_benchmark(args):
     emit(args, res, lines)
 
 
+def cmd_sweep(args):
+    from . import sweep
+    from .params import load_toml, preset
+    base = load_toml(args.robot) if args.robot else preset("wilhelm2007")
+    params = {}
+    for item in args.param:
+        if "=" not in item:
+            raise InputError(f"--param expects NAME=LIST, got {item!r}")
+        k, _, v = item.partition("=")
+        params[k.strip()] = sweep.parse_values(v, f"--param {k.strip()}")
+    qs = [q.strip() for q in args.quantities.split(",") if q.strip()]
+    bad = [q for q in qs if q not in sweep.QUANTITIES]
+    if bad or not qs:
+        raise InputError(f"--quantities: unknown {bad[0] if bad else '(none)'!r} (static, quasi_static, step, ramp)")
+    if args.workers is not None and args.workers < 1:
+        raise InputError("--workers must be >= 1")
+    heights = sweep.parse_values(args.step_height, "--step-height") if args.step_height else None
+    ratios = sweep.parse_values(args.h_over_r, "--h-over-r") if args.h_over_r else None
+    points = sweep.grid(base, params, heights, ratios)
+    res = sweep.run(points, args.out, quantities=qs, rate=args.rate, workers=args.workers, scheduler=args.scheduler,
+                    progress=not args.json)
+    failed = [r for r in res["rows"] if r["error"]]
+    emit(args, {k: v for k, v in res.items() if k != "rows" or args.json},
+         [f"{res['points']} points ({res['resumed']} resumed, {res['computed_now']} computed), "
+          f"{len(failed)} without a verdict", f"wrote {res['csv']}, {res['json']}, {res['plot']}"])
+
+
 def cmd_run(args):
     from .report import run_all
     P = _params(args)
     res = run_all(P, args.out)
-    emit(args, {"out": args.out, "results": str(Path(args.out) / "results.json")},
-         res["summary_lines"] + [f"wrote {args.out}/ (results.json, table2.csv, fig*.png)"])
+    emit(args, {"out": args.out, "results": str(Path(args.out) / "results.json"), "report": res["report"]},
+         res["summary_lines"] + [f"wrote {args.out}/ (report.html, results.json, table2.csv, fig*.png)"])
 
 
 def cmd_bench(args):
@@ -504,7 +546,7 @@ def cmd_bench(args):
 COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torque,
             "calibrate-kv": cmd_calibrate, "modelica": cmd_modelica,
             "fmu": cmd_fmu, "cosim": cmd_cosim, "mobility": cmd_mobility, "kinematics": cmd_kinematics,
-            "estimate": cmd_estimate, "simulate-forklift": cmd_simulate_forklift, "slip-benchmark": cmd_slip_benchmark, "run": cmd_run, "bench": cmd_bench}
+            "estimate": cmd_estimate, "sweep": cmd_sweep, "simulate-forklift": cmd_simulate_forklift, "slip-benchmark": cmd_slip_benchmark, "run": cmd_run, "bench": cmd_bench}
 
 
 def main(argv=None) -> int:
