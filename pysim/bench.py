@@ -118,7 +118,22 @@ def estimator_cost(repeat: int = 5, n: int = 4000) -> dict:
     return out
 
 
-def run_bench(repeat: int = 5) -> dict:
+def fig7_sweep_time(workers: int = 2, n_h: int = 30) -> dict:
+    """Wall time of the Fig. 7 sweep: 4 K values x n_h step heights, step thresholds, local processes."""
+    import tempfile
+    from . import sweep
+    pts = sweep.grid(WILHELM2007, {"K": [50.0, 146.0, 500.0, 2000.0]}, None,
+                     [float(v) for v in np.round(np.linspace(0.05, 0.5, n_h), 6)])
+    with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
+        t0 = time.perf_counter()
+        res = sweep.run(pts, tmp, quantities=("step",), workers=workers, progress=False)
+        wall = time.perf_counter() - t0
+    return {"points": len(pts), "workers": workers, "wall_s": wall, "target_s": 20.0,
+            "undecided": sum(1 for r in res["rows"] if r["error"])}
+
+
+def run_bench(repeat: int = 5, sweep: bool = True) -> dict:
+    from . import fmusim, modelica
     P = WILHELM2007
     tin = make_input(P, "step", T_CLIMB)
     simulate(P, H, tin)                      # compile / warm up
@@ -128,11 +143,22 @@ def run_bench(repeat: int = 5) -> dict:
     thr = _median_time(lambda: min_torque(P, H, "step"), repeat)
     base_thr = _median_time(lambda: min_torque(P, H, "step", simulate_fn=lambda pp, hh, ti, **kw:
                                                baseline_simulate(pp, hh, ti)), max(1, repeat // 2))
+    fmusim.simulate_cs(P, H, tin)            # build / extract the FMU
+    fmu_climb = _median_time(lambda: fmusim.simulate_cs(P, H, tin), repeat)
+    fmu_thr = _median_time(lambda: min_torque(P, H, "step", simulate_fn=fmusim.simulate_cs), max(1, repeat // 2))
+    modelica.simulate(P, H, tin)             # compile once
+    mo_climb = _median_time(lambda: modelica.simulate(P, H, tin), max(1, repeat // 2))
+    mo_thr = _median_time(lambda: min_torque(P, H, "step", simulate_fn=modelica.simulate), 1)
     return {
         "climb_s": climb, "threshold_s": thr,
         "baseline_climb_s": base_climb, "baseline_threshold_s": base_thr,
         "speedup_climb": base_climb / climb, "speedup_threshold": base_thr / thr,
+        "fmu_cs_climb_s": fmu_climb, "fmu_cs_threshold_s": fmu_thr,
+        "ratio_fmu_cs_climb": fmu_climb / climb, "ratio_fmu_cs_threshold": fmu_thr / thr,
+        "modelica_climb_s": mo_climb, "modelica_threshold_s": mo_thr,
+        "ratio_modelica_climb": mo_climb / climb, "ratio_modelica_threshold": mo_thr / thr,
         "target_climb_s": 0.005, "target_threshold_s": 0.1,
+        "fig7_sweep": fig7_sweep_time() if sweep else None,
         "repeat": repeat, "case": f"h = {H} m, step {P.T0} -> {T_CLIMB} N m at t_step, until the top",
         "estimator_cost_per_sample": estimator_cost(repeat),
         "jit": model.jit_enabled(),

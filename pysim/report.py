@@ -279,11 +279,17 @@ def run_all(P: CartParams, out: str) -> dict:
                  f"c_max {s['c_max'] * 1e3:.3f} mm")
     slip = slip_odometry(outdir)
     results["slip_odometry"] = slip
+    from . import bench, htmlreport
+    results["equivalence"] = htmlreport.equivalence(P)
+    results["mobility"] = htmlreport.mobility_table(Path(__file__).resolve().parent.parent)
+    results["bench"] = bench.run_bench(repeat=1)
     results["figures"] = sorted(p.name for p in outdir.glob("fig*.png"))
     _write_json_atomic(outdir / "results.json", results)
+    results["report"] = str(htmlreport.write(outdir, results))
     for sc, d in slip["scenarios"].items():
         best = d["ranking_test"]
         lines.append(f"slip odometry, {sc}: J_test " + ", ".join(
             f"{m} {100 * d['estimators'][m]['J_test']:.2f} %" for m in best))
+    lines.append(f"report: {results['report']}")
     results["summary_lines"] = lines
     return results
