@@ -95,14 +95,8 @@ def run_idas(params: CartParams, h: float, controller: LiftOffController, *, dt:
     from .simulate import Stepper
     wall = time.perf_counter()
     plant = Stepper(params, h, controller.T0)
-    res = _run(plant.step, _rest_outputs(plant, controller.T0), controller, dt, t_end)
+    res = _run(plant.step, plant.outputs(controller.T0), controller, dt, t_end)
     res["wall_s"] = time.perf_counter() - wall
     res["plant"] = "CasADi/IDAS model (simulate.Stepper)"
     return res
 
-
-def _rest_outputs(plant, T) -> dict:
-    o = plant.outputs_fn(plant.x[:2], plant.x[2:], plant.p, plant.contact, T)
-    o = dict(zip(plant.outputs_fn.name_out(), (float(v) for v in o)))
-    return {"th": float(plant.x[0]), "c": float(plant.x[1]), "th_dot": 0.0, "c_dot": 0.0, "al": o["al"],
-            "d": o["d"], "F_ground": o["F_ground"], "F_N": o["F_N"], "F_T": o["F_T"], "contact": float(plant.contact)}

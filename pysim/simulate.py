@@ -376,6 +376,10 @@ class Stepper:
             self.x, _, _, _ = _integrate_to(self.integ, X[:, k - 1], Z[:, k - 1], mode, tg[k - 1], te, 0.0, 0.0)
             self.t = te
             self.contact = 1 - self.contact
+        return self.outputs(T)
+
+    def outputs(self, T: float) -> dict:
+        """The present state and the forces, with the torque T acting."""
         o = self.outputs_fn(self.x[:2], self.x[2:], self.p, self.contact, T)
         o = dict(zip(self.outputs_fn.name_out(), (float(v) for v in o)))
         return {"th": float(self.x[0]), "c": float(self.x[1]), "th_dot": float(self.x[2]), "c_dot": float(self.x[3]),

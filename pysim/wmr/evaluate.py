@@ -51,20 +51,21 @@ def nearest_net_rotation(theta0: float, theta_end: float) -> float:
     return 2 * math.pi * round((theta_end - theta0) / (2 * math.pi))
 
 
+def _terms(end, D: float, A: float, ref_xy, ref_th: float) -> tuple[float, float]:
+    """The two terms of J_i: position error / distance and heading error / angle travelled."""
+    e_pos = math.hypot(end[0] - ref_xy[0], end[1] - ref_xy[1])
+    e_head = abs(end[2] - ref_th)
+    return (e_pos / D if D > 0 else math.inf), (e_head / A if A > 0 else math.inf)
+
+
 def path_error(log: Log, vel: np.ndarray, net_rotation: float | None = None) -> PathError:
     pose0 = tuple(log.truth[0]) if log.has_truth else (0.0, 0.0, 0.0)
     poses = E.integrate(log.t, vel, pose0)
     D, A = E.path_length_and_angle(poses)
     end = poses[-1]
     rot = nearest_net_rotation(pose0[2], end[2]) if net_rotation is None else net_rotation
-
-    def j(ref_xy, ref_th):
-        e_pos = math.hypot(end[0] - ref_xy[0], end[1] - ref_xy[1])
-        e_head = abs(end[2] - ref_th)
-        return 0.5 * ((e_pos / D if D > 0 else math.inf) + (e_head / A if A > 0 else math.inf)), e_pos, e_head
-
-    J, _, _ = j(pose0[:2], pose0[2] + rot)
-    J_true = j(log.truth[-1, :2], log.truth[-1, 2])[0] if log.has_truth else None
+    J = 0.5 * sum(_terms(end, D, A, pose0[:2], pose0[2] + rot))
+    J_true = 0.5 * sum(_terms(end, D, A, log.truth[-1, :2], log.truth[-1, 2])) if log.has_truth else None
     return PathError(final_pose=end, distance=D, angle=A, J=J, J_true=J_true, poses=poses)
 
 
@@ -117,9 +118,7 @@ def _residuals(model, geo, logs, rots, params, use_truth: bool) -> np.ndarray:
             ref_xy, ref_th = log.truth[-1, :2], log.truth[-1, 2]
         else:
             ref_xy, ref_th = pose0[:2], pose0[2] + rot
-        e_pos = math.hypot(end[0] - ref_xy[0], end[1] - ref_xy[1])
-        e_head = abs(end[2] - ref_th)
-        res += [math.sqrt(e_pos / D / (2 * n)), math.sqrt(e_head / A / (2 * n))]
+        res += [math.sqrt(term / (2 * n)) for term in _terms(end, D, A, ref_xy, ref_th)]
     return np.array(res)
 
 

@@ -327,6 +327,14 @@ class Experiment:
     seed: int = 0
 
 
+def speed_control(pl: dict, err: np.ndarray, integ: np.ndarray, T: float) -> tuple[np.ndarray, np.ndarray]:
+    """The drive-wheel PI controllers at the sample time T, with the torque limit and an
+    anti-windup clamp of the integral: (torques, new integral of the rate errors)."""
+    kp, ki, tl = pl["speed_kp"], pl["speed_ki"], pl["torque_limit"]
+    integ = np.clip(integ + err * T, -tl / ki, tl / ki)
+    return np.clip(kp * err + ki * integ, -tl, tl), integ
+
+
 def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float = 400.0, plant: str = "casadi") -> dict:
     """Drive the path; returns the sensor log with truth (t, phi1_dot, phi2_dot, beta3, x, y, theta)
     and the true states at every sample.  plant: "casadi" (the compiled RK4 step) or "fmu" (the
@@ -358,7 +366,6 @@ def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float 
     wander = [(pl["wander_deg"] * math.pi / 180 / 2 * rng.uniform(0.5, 1.0), rng.uniform(0.05, 0.3),
                rng.uniform(0, 2 * math.pi)) for _ in range(3)] if scenario.wander else []
     integ = np.zeros(2)
-    kp, ki, tl = pl["speed_kp"], pl["speed_ki"], pl["torque_limit"]
     lim = math.radians(pl["steer_limit_deg"])
     Ld, amax = pl["lookahead"], pl["acceleration"]
     counts_prev = np.zeros(2)
@@ -398,9 +405,7 @@ def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float 
         # --- electronic differential + PI speed control (10 ms) ---
         om_kin = -math.tan(x[10]) * v_ref / fk.l3
         target = np.array([-(v_ref + fk.l12 * om_kin) / fk.r, -(v_ref - fk.l12 * om_kin) / fk.r])
-        err = target - x[6:8]
-        integ = np.clip(integ + err * T, -tl / ki, tl / ki)
-        tau = np.clip(kp * err + ki * integ, -tl, tl)
+        tau, integ = speed_control(pl, target - x[6:8], integ, T)
         x = np.array(step(x, [tau[0], tau[1], beta_cmd], P, T)).ravel()
         if not np.all(np.isfinite(x)):
             raise InputError(f"the forklift plant diverged at t = {t:.2f} s ({exp.path}, {scenario.name})")
@@ -439,11 +444,8 @@ def steady_turn(fk: Forklift, scenario: Scenario, beta: float, speed: float, t_e
     om = -math.tan(beta) * speed / fk.l3
     target = np.array([-(speed + fk.l12 * om) / fk.r, -(speed - fk.l12 * om) / fk.r])
     integ = np.zeros(2)
-    kp, ki, tl = pl["speed_kp"], pl["speed_ki"], pl["torque_limit"]
     for _ in range(int(t_end / T)):
-        err = target - x[6:8]
-        integ = np.clip(integ + err * T, -tl / ki, tl / ki)
-        tau = np.clip(kp * err + ki * integ, -tl, tl)
+        tau, integ = speed_control(pl, target - x[6:8], integ, T)
         x = np.array(step(x, [tau[0], tau[1], beta], P, T)).ravel()
     xdot, extra = rhs(x, [tau[0], tau[1], beta], P)
     extra = np.array(extra).ravel()
