@@ -1,39 +1,47 @@
-# Everything sets itself up: the first target that needs Python creates .venv with pinned packages.
+# Everything sets itself up: the first target that needs Python creates .venv with the pinned
+# packages of requirements.txt and installs pysim itself into it (editable, with its console
+# script .venv/bin/pysim).
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
+PYSIM  := $(VENV)/bin/pysim
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test modelica fmu bench venv clean
+.PHONY: run test test-fast modelica fmu bench venv clean
 
-$(STAMP): requirements.txt
+$(STAMP): requirements.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps -e .
 	touch $(STAMP)
 
 venv: $(STAMP)
 
 ## make run: the paper's cart: static torques, thresholds, Table II and the figures into out/
 run: $(STAMP)
-	$(PY) -m pysim run --out out
+	$(PYSIM) run --out out
 
 ## make test: the full test suite (includes the Modelica checks of make modelica and the FMUs)
 test: $(STAMP) fmu
 	$(PY) -m pytest -q
 
+## make test-fast: the suite without the end-to-end runs marked slow
+test-fast: $(STAMP) fmu
+	$(PY) -m pytest -q -m "not slow"
+
 ## make modelica: the Modelica library with rumoca: compile, balance, examples vs references and vs CasADi
 modelica: $(STAMP)
-	$(PY) -m pysim modelica check
-	$(PY) -m pytest -q tests/test_modelica.py
+	$(PYSIM) modelica check
+	$(PY) -m pytest -q tests/modelica
 
 ## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator
 fmu: $(STAMP)
-	$(PY) -m pysim fmu build
-	$(PY) -m pysim fmu validate
+	$(PYSIM) fmu build
+	$(PYSIM) fmu validate
 
 ## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
 bench: $(STAMP)
-	$(PY) -m pysim bench --json
+	$(PYSIM) bench --json
 
 clean:
 	rm -rf out .pytest_cache fmu/build

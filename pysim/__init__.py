@@ -1,9 +1,28 @@
 """pysim: wheel-ground interaction of wheeled mobile robots.
 
-Step climbing with an elastic driven wheel (Wilhelm et al. 2007): rigid statics, a hybrid
+Step climbing with an elastic driven wheel (after Wilhelm et al. 2007): rigid statics, a hybrid
 spring-damper tyre model built in CasADi and integrated with IDAS, torque thresholds, the same
 model in Modelica (rumoca) and as FMUs.  Kinematics of wheeled mobile robots with slip and forklift
-slip odometry (Gracia & Tornero 2007): ``pysim.wmr``.  Sweeps, report and benchmark.
+slip odometry (after Gracia & Tornero 2007).  Sweeps, report and benchmark.
+
+The one-call API (SI units; see ``pysim.api`` and the README's "Python API")::
+
+    >>> import pysim
+    >>> res = pysim.climb(pysim.WILHELM2007, h=0.016, torque=3.92)
+    >>> res.verdict, round(res.t_top, 2)
+    ('climbed', 3.67)
+
+Subpackages: ``core`` (errors, files, JSON), ``climb`` (the step-climbing model and analyses),
+``wmr`` (wheeled-robot kinematics and slip odometry), ``modelica`` (rumoca backend), ``fmi``
+(FMU build and run), ``studies`` (sweeps), ``app`` (command line, report, benchmark).
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
+
+from .api import (ESTIMATORS, WILHELM2007, CartParams, ClimbResult, Geometry, Log, Mobility, PathError,  # noqa: E402
+                  Robot, StaticTorque, Threshold, climb, estimate, load_cart, load_robot, min_torque, mobility,
+                  read_log, static_torque)
+
+__all__ = ["__version__", "WILHELM2007", "CartParams", "ClimbResult", "StaticTorque", "Threshold", "Mobility",
+           "Robot", "Geometry", "Log", "PathError", "ESTIMATORS", "load_cart", "static_torque", "climb",
+           "min_torque", "load_robot", "mobility", "read_log", "estimate"]

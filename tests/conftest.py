@@ -9,5 +9,5 @@ sys.path.insert(0, str(ROOT))
 
 @pytest.fixture(scope="session")
 def cart():
-    from pysim.params import WILHELM2007
+    from pysim.climb.params import WILHELM2007
     return WILHELM2007

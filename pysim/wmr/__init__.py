@@ -9,7 +9,7 @@ wheels, with and without slip (Gracia & Tornero 2007, Secs. 2-3).
 * ``slip``: least-squares and weighted least-squares slip models (eqs. 15, 54-56), the quasi-static
   slip model (eqs. 45-52) and the dissipation-functional counterexample (eqs. 19-23).
 
-Conventions (``shared/NOTES.md``): the robot frame R has x_R and y_R in the floor plane (for the
+Conventions (``docs/model.md``): the robot frame R has x_R and y_R in the floor plane (for the
 paper's tricycle: origin mid-axle, x_R towards wheel 1, y_R forward); angles are counter-clockwise;
 a wheel's slip velocity is resolved in its frame (x along the wheel axle, y along the wheel plane)
 and a positive wheel rate moves the contact point along +y, so a wheel rolling forwards turns

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..errors import InputError
+from ..core.errors import InputError
 from . import estimators as E
 from .logs import Log, from_array
 

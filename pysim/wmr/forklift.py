@@ -35,13 +35,13 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from .. import model as cart_model
-from ..errors import InputError
+from ..core.jit import jit_options
+from ..core.errors import InputError
+from ..core.resources import robot_file
 from . import traction
 from .robot import Robot
 
-ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_FILE = ROOT / "examples" / "robots" / "tricycle_forklift.toml"
+DEFAULT_FILE = robot_file("tricycle_forklift.toml")
 SUBSTEPS = 20
 STATE = ("X", "Y", "theta", "vx", "vy", "omega", "phi1_dot", "phi2_dot", "phi1", "phi2", "beta3", "ax_f", "ay_f")
 PLANT_PARAMS = ("M", "I_T", "l12", "l3", "l_MC", "h_MC", "r1", "r2", "I_r", "k_tyre", "load_lag", "g",
@@ -112,7 +112,7 @@ def from_robot(robot: Robot, table: dict | None = None) -> Forklift:
 
 
 def load(path: str | Path = DEFAULT_FILE) -> Forklift:
-    from ..params import read_toml
+    from ..core.fileio import read_toml
     from .robot import parse
     data = read_toml(path)
     return from_robot(parse(data, str(path)), data.get("slip_plant", {}))
@@ -229,7 +229,7 @@ def plant_functions(law: str, file: str = str(DEFAULT_FILE)):
     T = ca.MX.sym("T")
     xs = acc(X0, ca.repmat(ca.vertcat(U, Pm, T / SUBSTEPS), 1, SUBSTEPS))
     step = ca.Function("plant_step", [X0, U, Pm, T], [xs[:, -1]], ["x", "u", "p", "T"], ["x_next"],
-                       cart_model.jit_options())
+                       jit_options())
     return step, f
 
 
@@ -335,20 +335,19 @@ def speed_control(pl: dict, err: np.ndarray, integ: np.ndarray, T: float) -> tup
     return np.clip(kp * err + ki * integ, -tl, tl), integ
 
 
-def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float = 400.0, plant: str = "casadi") -> dict:
+def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float = 400.0, plant=None) -> dict:
     """Drive the path; returns the sensor log with truth (t, phi1_dot, phi2_dot, beta3, x, y, theta)
-    and the true states at every sample.  plant: "casadi" (the compiled RK4 step) or "fmu" (the
-    co-simulation FMU ForkliftSlipPlant through fmpy: the same driver and sensors online)."""
+    and the true states at every sample.  ``plant``: None for the compiled RK4 step of this module,
+    or a factory ``plant(P) -> step`` whose ``step(x, u, P, T)`` returns the next state (for
+    instance ``pysim.fmi.forklift.ForkliftPlantFMU``: the co-simulation FMU through fmpy, with the
+    same driver and sensors online); a step with a ``close()`` is closed at the end."""
     rng = np.random.default_rng(exp.seed)
     P = plant_parameters(fk, scenario, rng)
     fmu = None
-    if plant == "fmu":
-        from ..fmusim import ForkliftPlantFMU
-        fmu = step = ForkliftPlantFMU(P)
-    elif plant == "casadi":
+    if plant is None:
         step, _ = plant_functions(scenario.law, str(fk.robot.source))
     else:
-        raise InputError(f"unknown plant {plant!r} (casadi, fmu)")
+        fmu = step = plant(P)
     pl = fk.plant
     T = float(pl["sample_time"])
     path_closed = path_points(exp.path, exp.size)

@@ -20,7 +20,7 @@ import math
 import numpy as np
 from scipy.linalg import null_space
 
-from ..errors import InputError
+from ..core.errors import InputError
 from .robot import Robot
 
 BODY_VELOCITIES = ("vx", "vy", "omega")

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError
+from ..core.errors import InputError
 
 SENSOR_COLUMNS = ("t", "phi1_dot", "phi2_dot", "beta3")
 TRUTH_COLUMNS = ("x", "y", "theta")
@@ -85,7 +85,7 @@ def read(path: str | Path) -> Log:
 
 def write(path: str | Path, log: Log):
     """Write atomically (no half-written file on failure)."""
-    from ..fileio import write_csv
+    from ..core.fileio import write_csv
     cols = list(SENSOR_COLUMNS) + (list(TRUTH_COLUMNS) if log.has_truth else [])
     data = np.column_stack([log.t, log.phi1, log.phi2, log.beta] + ([log.truth] if log.has_truth else []))
     write_csv(path, cols, data)

@@ -31,7 +31,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import InputError
+from ..core.errors import InputError
 from .wheels import VELOCITIES, WHEEL_TYPES, Wheel
 
 
@@ -205,7 +205,7 @@ def parse(data: dict, source: str = "<memory>") -> Robot:
 
 
 def load(path: str | Path) -> Robot:
-    from ..params import read_toml
+    from ..core.fileio import read_toml
     return parse(read_toml(path), str(path))
 
 

@@ -23,7 +23,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar, root
 
-from ..errors import InputError, SimulationError
+from ..core.errors import InputError, SimulationError
 from .kinematics import Kinematics, rank
 from .robot import Robot
 

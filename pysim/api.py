@@ -1,0 +1,178 @@
+"""One-call entry points: the functions ``import pysim`` gives.  SI units throughout.
+
+    >>> import pysim
+    >>> cart = pysim.WILHELM2007                                  # the paper's cart (Table I)
+    >>> pysim.static_torque(cart, 0.016).torque                   # N m, rigid wheel
+    4.655...
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import backends as _backends
+from .climb import params as _params
+from .climb import statics as _statics
+from .climb import thresholds as _thresholds
+from .climb.backend import Backend
+from .climb.params import WILHELM2007, CartParams
+from .climb.result import ClimbResult
+from .wmr import estimators as _estimators
+from .wmr import evaluate as _evaluate
+from .wmr import kinematics as _kinematics
+from .wmr import logs as _logs
+from .wmr import robot as _robot
+from .wmr.estimators import Geometry
+from .wmr.evaluate import PathError
+from .wmr.logs import Log
+from .wmr.robot import Robot
+
+__all__ = ["WILHELM2007", "CartParams", "ClimbResult", "StaticTorque", "Threshold", "Mobility", "Robot",
+           "Geometry", "Log", "PathError", "ESTIMATORS", "load_cart", "static_torque", "climb", "min_torque",
+           "load_robot", "mobility", "read_log", "estimate"]
+
+ESTIMATORS = ("wls", "ls", "kf1", "kf2", "dm")
+
+
+@dataclass(frozen=True)
+class StaticTorque:
+    """Rigid-wheel static torque at a step (virtual work on the rigid geometry).
+
+    torque: N m, at the base of the step (where it is largest for the paper's cart);
+    torque_peak: N m, the largest along the climb, at theta_peak_deg (deg);
+    theta_init_deg: deg, contact angle at the base; torque_nd: torque / (m g b), dimensionless;
+    step_height: m; h_over_r, b_over_r: dimensionless."""
+    torque: float
+    torque_peak: float
+    theta_peak_deg: float
+    theta_init_deg: float
+    cos_theta_init: float
+    torque_nd: float
+    step_height: float
+    h_over_r: float
+    b_over_r: float
+
+    def to_dict(self) -> dict:
+        """The fields as a plain dict."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Threshold:
+    """The smallest drive torque that climbs, found by bisection between simulated runs.
+
+    torque: N m, the smallest torque seen to climb; bracket: [fails, climbs] in N m, narrower than
+    tol (N m); simulations: runs used; input: "step" or "ramp"; rate: N m/s for a ramp (else
+    None); step_height: m; backend: the backend's name."""
+    torque: float
+    bracket: tuple[float, float]
+    simulations: int
+    input: str
+    rate: float | None
+    step_height: float
+    tol: float
+    backend: str
+
+    def to_dict(self) -> dict:
+        """The fields as a plain dict."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Mobility:
+    """Kinematic structure of a wheeled robot (Gracia & Tornero 2007, Sec. 2).
+
+    k: number of velocities (body vx, vy, omega and the wheel rates); rank: rank of the compound
+    matrix A; mobility: k - rank, the degrees of freedom of motion; assignable: for the actuated,
+    sensed and body velocity sets, whether assigning them determines the motion; singular: True
+    if this configuration is singular for one of these sets (listed in singular_sets)."""
+    robot: str
+    k: int
+    rank: int
+    mobility: int
+    velocities: list
+    assignable: dict
+    singular: bool
+    singular_sets: list
+    wheels: list
+
+    def to_dict(self) -> dict:
+        """The fields as a plain dict."""
+        return asdict(self)
+
+
+def load_cart(path: str | Path) -> CartParams:
+    """A cart from a TOML file (a ``[step_climbing]`` table, flat keys, or a robot description);
+    ``preset = "wilhelm2007"`` fills the missing values from the paper's cart."""
+    return _params.load_toml(path)
+
+
+def static_torque(cart: CartParams, h: float) -> StaticTorque:
+    """Rigid static torque (N m) to hold the cart at a step of height ``h`` (m)."""
+    return StaticTorque(**_statics.rigid_static(cart, h))
+
+
+def climb(cart: CartParams, h: float, torque: float, input: str = "step", *, rate: float | None = None,
+          backend: str | Backend = "casadi", t_max: float | None = None) -> ClimbResult:
+    """Simulate one climb of a step of height ``h`` (m) from the preload equilibrium.
+
+    ``input="step"``: the torque jumps from the preload T0 to ``torque`` (N m) at the cart's
+    t_step (s); ``input="ramp"``: it rises at ``rate`` (N m/s) and is capped at ``torque``.
+    ``t_max`` (s) ends an undecided run (default: constant torque + 10 s).  The result's
+    ``verdict`` is "climbed", "failed" or "undecided"; its ``events`` give lift-off, touch-down
+    and top times (s); ``series()`` gives every quantity over time with units."""
+    tin = _thresholds.make_input(cart, input, torque, rate)
+    return _backends.get(backend).simulate(cart, h, tin, t_max=t_max)
+
+
+def min_torque(cart: CartParams, h: float, input: str = "step", *, rate: float | None = None,
+               tol: float = _thresholds.DEFAULT_TOL, backend: str | Backend = "casadi") -> Threshold:
+    """The smallest torque (N m, to ``tol`` N m) that climbs a step of height ``h`` (m) with a
+    step input (or a ramp at ``rate`` N m/s), by bisection between simulated verdicts."""
+    b = _backends.get(backend)
+    res = _thresholds.min_torque(cart, h, input, rate, tol=tol, backend=b)
+    return Threshold(torque=res["torque"], bracket=tuple(res["bracket"]), simulations=res["simulations"],
+                     input=res["input"], rate=res["rate"], step_height=res["step_height"], tol=res["tol"],
+                     backend=b.name)
+
+
+def load_robot(path: str | Path) -> Robot:
+    """A wheeled robot from a TOML description (body and wheels: fixed, orientable, castor,
+    Swedish); lengths in m, angles in degrees in the file."""
+    return _robot.load(path)
+
+
+def mobility(robot: Robot, steering_deg: dict[str, float] | None = None) -> Mobility:
+    """Rank of the kinematic matrix, mobility and assignability of a robot, optionally with the
+    steering angles (deg) of its orientable and castor wheels set first."""
+    if steering_deg:
+        robot = robot.with_steering({k: math.radians(v) for k, v in steering_deg.items()})
+    return Mobility(**_kinematics.mobility_report(robot))
+
+
+def read_log(path: str | Path) -> Log:
+    """A forklift sensor log (CSV: t [s], phi1_dot, phi2_dot [rad/s], beta3 [rad], optionally the
+    true pose x, y [m], theta [rad])."""
+    return _logs.read(path)
+
+
+def estimate(log: Log, model: str = "wls", geometry: Geometry | None = None, params: dict | None = None,
+             net_rotation: float | None = None) -> PathError:
+    """Estimate the forklift's path from a sensor log with one of ESTIMATORS: "wls" (weighted LS
+    slip model), "ls", "kf1", "kf2" (Kalman filters) or "dm" (differential-drive odometry).
+
+    ``geometry``: l12, l3, r in m (default: the example forklift); ``net_rotation`` (rad): the
+    known rotation of the closed path (default: the nearest whole turn).  The result has the
+    poses (x, y in m, theta in rad), the final pose, the distance (m) and angle (rad) travelled and
+    the error index J (dimensionless; J_true against the true end pose when the log has truth)."""
+    if model not in ESTIMATORS:
+        from .core.errors import InputError
+        raise InputError(f"unknown estimator {model!r} ({', '.join(ESTIMATORS)})")
+    if geometry is None:
+        from .wmr import forklift
+        geometry = _estimators.geometry_from_forklift(forklift.load())
+    return _evaluate.estimate(log, model, geometry, params, net_rotation)

@@ -1,0 +1,196 @@
+"""`make run`'s one page: out/report.html with its figures beside it in out/.
+
+Sections: step climbing (Table II with the published values, Figs. 2 and 4-7, the required corner
+friction), toolchain equivalence (CasADi/IDAS, FMU ME and CS, Modelica/rumoca), kinematics (the
+mobility of the example robots), slip odometry (J per estimator and scenario, the paths), and the
+benchmark with the machine it ran on.  Every figure has a caption.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+
+
+def _fmt(v, nd=4):
+    if v is None:
+        return "&ndash;"
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return "&ndash;"
+        return f"{v:.{nd}g}"
+    return html.escape(str(v))
+
+
+def _table(head: list[str], rows: list[list], caption: str = "") -> str:
+    out = ["<table>"]
+    if caption:
+        out.append(f"<caption>{caption}</caption>")
+    out.append("<tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>")
+    for r in rows:
+        out.append("<tr>" + "".join(f"<td>{c if isinstance(c, str) else _fmt(c)}</td>" for c in r) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def _figure(name: str, caption: str) -> str:
+    return (f'<figure><img src="{html.escape(name)}" alt="{html.escape(caption)}">'
+            f"<figcaption>{caption}</figcaption></figure>")
+
+
+FIGURES = {
+    "fig2_static_map.png": "Fig. 2: rigid static torque needed at the base of the step, non-dimensional, over h/r "
+                           "(general c_x; eq. (1) holds for c_x = b/2 only).",
+    "fig4_energy.png": "Fig. 4: energies of the 16 mm climb after the torque step (elastic tyre), and of a stiff tyre "
+                       "at its static torque: the tyre stores energy and returns it while climbing.",
+    "fig5_compression.png": "Fig. 5: radial tyre compression at the corner and ground penetration over time, 16 mm step; "
+                            "lift-off where the penetration changes sign.",
+    "fig6_vertical_forces.png": "Fig. 6: vertical forces on the wheel (ground, corner normal, corner tangential), 16 mm step.",
+    "fig_friction.png": "Required corner friction coefficient mu_c = F_T / F_N over time: large right after the torque step, "
+                        "before the normal force has built up.",
+    "fig7_nondimensional.png": "Fig. 7: non-dimensional static and dynamic (step) thresholds over h/r for K = 50, 146, 500, 2000.",
+    "fig_slip_paths_rectangle.png": "Forklift, rectangle (held-out run, saturating traction): the paths of the five calibrated "
+                                    "estimators against the true path.",
+    "fig_slip_paths_eight.png": "Forklift, figure eight (held-out run, saturating traction): estimated and true paths.",
+    "fig_slip_paths_turns3.png": "Forklift, three full turns (held-out run, saturating traction): estimated and true paths.",
+    "fig_slip_sensors.png": "Measured sensor signals of the rectangle run (like the paper's Fig. 6): drive-wheel speeds "
+                            "-r phi' from the 8290-pulse encoders and the 256-count steering angle.",
+}
+
+
+def equivalence(P, h: float = 0.016, T: float = 3.92) -> dict:
+    """The 16 mm climb and step threshold with every backend, against CasADi/IDAS."""
+    from .. import backends as B
+    from ..climb.thresholds import make_input, min_torque
+    tin = make_input(P, "step", T)
+    ref = B.get("casadi").simulate(P, h, tin)
+    out = {}
+    for name in ("casadi", "fmu-me", "fmu-cs", "modelica"):
+        backend = B.get(name)
+        backend.simulate(P, h, tin)                    # warm up: compile, build, extract
+        t0 = time.perf_counter()
+        res = backend.simulate(P, h, tin)
+        wall_climb = time.perf_counter() - t0
+        sel = (ref.t >= tin.t_start) & (ref.t <= min(res.t_end, ref.t_end))
+        dth = float(np.degrees(np.max(np.abs(np.interp(ref.t[sel], res.t, res.x[0]) - ref.x[0, sel]))))
+        t0 = time.perf_counter()
+        thr = min_torque(P, h, "step", backend=backend)["torque"]
+        wall_thr = time.perf_counter() - t0
+        out[name] = {"verdict": res.verdict, "t_liftoff": res.t_liftoff, "t_top": res.t_top,
+                     "max_dtheta_deg": dth, "threshold": thr, "wall_climb_s": wall_climb, "wall_threshold_s": wall_thr}
+    return out
+
+
+def mobility_table(root: Path) -> list[dict]:
+    from ..wmr import kinematics, robot
+    rows = []
+    for f in sorted(root.glob("*.toml")):
+        r = robot.load(f)
+        rep = kinematics.mobility_report(r)
+        rows.append({"file": f.name, "wheels": ", ".join(f"{w.type}" for w in r.wheels), "k": rep["k"],
+                     "rank": rep["rank"], "mobility": rep["mobility"], "singular": rep["singular"],
+                     "sensed_determine": (rep["assignable"]["sensed"] or {}).get("determines_motion")})
+    return rows
+
+
+def write(outdir: Path, results: dict) -> Path:
+    t2 = results["table2"]
+    rows = []
+    for r in t2:
+        pub = r["published"]
+        ps = f"{pub['static'][0]} &plusmn; {pub['static'][1]}" if "static" in pub else "withheld"
+        pst = (f"{pub['step_simulation']} (sim.) / {pub['step_experiment'][0]} &plusmn; {pub['step_experiment'][1]} (exp.)"
+               if "step_simulation" in pub else "withheld: prediction only")
+        rows.append([f"{r['step_height'] * 1e3:.2f}", r["static"], ps, r["step"], pst, r["ramp"], r["quasi_static_elastic"]])
+    c = results["climb_16mm_3.92"]
+    parts = [f"<h1>pysim {__version__}: wheel&ndash;ground interaction report</h1>",
+             f"<p>Generated {time.strftime('%Y-%m-%d %H:%M:%S')} on {html.escape(platform.node())} "
+             f"({html.escape(platform.machine())}, Python {platform.python_version()}). All quantities SI.</p>",
+             "<h2>1. Step climbing with an elastic wheel (Wilhelm et al. 2007)</h2>",
+             _table(["step height [mm]", "rigid static [N m]", "published static [N m]", "step threshold [N m]",
+                     "published step [N m]", "ramp 0.5 N m/s threshold [N m]", "quasi-static elastic [N m]"], rows,
+                    "Table II reproduced: this project's values for every cell, the paper's where its copy gives them. "
+                    "k_v was calibrated on the 16 mm step threshold (3.91 N m); everything else is predicted."),
+             f"<p>16 mm climb, torque step 0.73 &rarr; 3.92 N m at 3 s: lift-off at {c['t_liftoff']:.3f} s "
+             f"(paper 3.07 s), top at {c['t_top']:.3f} s (paper 3.66 s), peak compression {c['c_max'] * 1e3:.3f} mm, "
+             f"largest required corner friction {c['mu_max']:.3g}.</p>"]
+    for name in ("fig2_static_map.png", "fig4_energy.png", "fig5_compression.png", "fig6_vertical_forces.png",
+                 "fig_friction.png", "fig7_nondimensional.png"):
+        if (outdir / name).exists():
+            parts.append(_figure(name, FIGURES[name]))
+    eq = results.get("equivalence")
+    if eq:
+        parts.append("<h2>2. Three toolchains, one answer</h2>")
+        parts.append(_table(["backend", "verdict", "lift-off [s]", "top [s]", "max |&Delta;th| vs CasADi [deg]",
+                             "16 mm step threshold [N m]", "climb wall [s]", "threshold wall [s]"],
+                            [[k, v["verdict"], v["t_liftoff"], v["t_top"], v["max_dtheta_deg"], v["threshold"],
+                              v["wall_climb_s"], v["wall_threshold_s"]] for k, v in eq.items()],
+                            "The 16 mm climb at 3.92 N m and the step threshold with CasADi/IDAS, the FMI 3.0 FMU "
+                            "(model exchange with fmpy's CVODE; co-simulation with the FMU's own solver at 1 ms steps) "
+                            "and the Modelica library compiled and simulated by rumoca."))
+    mob = results.get("mobility")
+    if mob:
+        parts.append("<h2>3. Kinematics of wheeled mobile robots (Gracia &amp; Tornero 2007)</h2>")
+        parts.append(_table(["robot file", "wheels", "k", "rank A", "mobility m", "singular here",
+                             "sensed set determines the motion"],
+                            [[m["file"], m["wheels"], m["k"], m["rank"], m["mobility"], str(m["singular"]),
+                              str(m["sensed_determine"])] for m in mob],
+                            "Mobility m = k - rank A (eq. 10) of the example robots."))
+    slip = results.get("slip_odometry")
+    if slip:
+        parts.append("<h2>4. Forklift slip odometry</h2>")
+        srows = []
+        for sc, d in slip["scenarios"].items():
+            for m, e in d["estimators"].items():
+                srows.append([sc, m, 100 * e["J_train"], 100 * e["J_test"], 100 * e["J_start_test"],
+                              ", ".join(f"{k} = {v:.3g}" for k, v in e["params"].items()) or "&ndash;"])
+        parts.append(_table(["scenario", "estimator", "J train [%]", "J test [%]", "J test vs start pose [%]",
+                             "calibrated parameters"], srows,
+                            "J (eq. 82) against the true final pose, calibrated on 10 runs, tested on 5 held-out runs; "
+                            "also the paper-style J against the start pose."))
+        for name in ("fig_slip_paths_rectangle.png", "fig_slip_paths_eight.png", "fig_slip_paths_turns3.png",
+                     "fig_slip_sensors.png"):
+            if (outdir / name).exists():
+                parts.append(_figure(name, FIGURES[name]))
+    b = results.get("bench")
+    if b:
+        parts.append("<h2>5. Benchmark</h2>")
+        brows = [["one 16 mm climb", b["climb_s"], b["baseline_climb_s"], b["speedup_climb"], b["fmu_cs_climb_s"],
+                  b["modelica_climb_s"], b["target_climb_s"]],
+                 ["one 16 mm step-threshold search", b["threshold_s"], b["baseline_threshold_s"], b["speedup_threshold"],
+                  b["fmu_cs_threshold_s"], b["modelica_threshold_s"], b["target_threshold_s"]]]
+        parts.append(_table(["task", "CasADi/IDAS [s]", "scipy solve_ivp [s]", "speed-up", "FMU CS [s]",
+                             "Modelica/rumoca [s]", "target [s]"], brows,
+                            f"Median of {b['repeat']} runs, measured in the same process on {html.escape(str(b['machine']))}."))
+        if b.get("fig7_sweep"):
+            s = b["fig7_sweep"]
+            parts.append(f"<p>Fig. 7 sweep: {s['points']} step thresholds on {s['workers']} processes in "
+                         f"{s['wall_s']:.1f} s (target {s['target_s']:.0f} s).</p>")
+        est = b.get("estimator_cost_per_sample", {})
+        parts.append(_table(["estimator", "streaming [&micro;s/sample]", "whole log [&micro;s/sample]",
+                             "paper Table 4 [&micro;s]"],
+                            [[m, v["streaming_us"], v["whole_log_us"], v["paper_table4_us"]] for m, v in est.items()],
+                            "Cost per sample; the paper prints its Table 4 in ns, read here as &micro;s."))
+    style = ("body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}"
+             "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.25em .5em;"
+             "text-align:right}th{background:#eee}caption{text-align:left;font-style:italic;padding:.3em 0}"
+             "figure{margin:1.5em 0}img{max-width:100%}figcaption{font-style:italic}")
+    page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>pysim report</title><style>{style}</style>"
+            f"</head><body>{''.join(parts)}</body></html>")
+    path = outdir / "report.html"
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(page)
+    tmp.replace(path)
+    return path
+
+
+def referenced_images(path: Path) -> list[str]:
+    import re
+    return re.findall(r'<img src="([^"]+)"', path.read_text())

@@ -1,0 +1,289 @@
+"""`make run`: the paper's results for a cart (default: the wilhelm2007 preset) into an output folder.
+
+Writes results.json (every number), table2.csv / table2.md (Table II reproduction) and the figures
+fig2_static_map.png, fig4_energy.png, fig5_compression.png, fig6_vertical_forces.png,
+fig_friction.png and fig7_nondimensional.png; for the forklift slip odometry slip_benchmark.json,
+fig_slip_paths_{rectangle,eight,turns3}.png and fig_slip_sensors.png.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..core.fileio import write_json
+from ..core.resources import robots_dir
+from ..climb.params import STEP_HEIGHTS_PAPER, CartParams
+from ..climb.simulate import simulate
+from ..climb.statics import nondimensional_static, quasi_static_threshold, rigid_static
+from ..climb.thresholds import make_input, min_torque
+
+RAMP_RATE = 0.5            # N m/s, Table II ramp input
+FIG7_K = (50.0, 146.0, 500.0, 2000.0)
+FIG7_H_OVER_R = tuple(np.round(np.linspace(0.05, 0.5, 10), 4))
+STIFF = 1e6                # N/m, the "rigid" comparison wheel of Figs. 4 and 6
+
+# Published numbers that the paper copy gives (Table II, Figs. 5-6); withheld cells are absent.
+PUBLISHED = {
+    "0.00842": {"static": (3.53, 0.29)},
+    "0.016": {"static": (4.63, 0.43), "step_experiment": (3.89, 0.06), "step_simulation": 3.91,
+              "t_liftoff": 3.07, "t_top_elastic": 3.66, "t_top_rigid": 3.86},
+}
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _label(ax, xlabel: str, ylabel: str, title: str, legend: dict | None = None, grid_which: str = "major"):
+    """Axis labels (with units), title, legend and grid: the same finish for every figure."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(**(legend or {}))
+    ax.grid(alpha=0.3, which=grid_which)
+
+
+def _save(fig, path: Path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    _plt().close(fig)
+
+
+def _progress(iterable, total, desc):
+    try:
+        from tqdm import tqdm
+        return tqdm(iterable, total=total, desc=desc, file=sys.stderr, disable=not sys.stderr.isatty())
+    except ImportError:
+        return iterable
+
+
+def table2(P: CartParams) -> list[dict]:
+    rows = []
+    for h in _progress(STEP_HEIGHTS_PAPER, len(STEP_HEIGHTS_PAPER), "Table II"):
+        st = rigid_static(P, h)
+        qs = quasi_static_threshold(P, h)
+        step = min_torque(P, h, "step")
+        ramp = min_torque(P, h, "ramp", RAMP_RATE)
+        rows.append({
+            "step_height": h, "static": st["torque"], "quasi_static_elastic": qs["torque"],
+            "step": step["torque"], "step_bracket": step["bracket"],
+            "ramp": ramp["torque"], "ramp_bracket": ramp["bracket"], "ramp_rate": RAMP_RATE,
+            "step_vs_static_percent": 100 * (step["torque"] / st["torque"] - 1),
+            "published": PUBLISHED.get(f"{h:g}", {}),
+        })
+    return rows
+
+
+def fig7(P: CartParams) -> dict:
+    """Non-dimensional static and dynamic (step) thresholds over h/r for several K."""
+    out = {"h_over_r": list(FIG7_H_OVER_R), "static": [], "dynamic": {}, "failed": []}
+    mgb = P.m * P.g * P.b
+    out["static"] = [rigid_static(P, x * P.r)["torque"] / mgb for x in FIG7_H_OVER_R]
+    jobs = [(K, x) for K in FIG7_K for x in FIG7_H_OVER_R]
+    for K in FIG7_K:
+        out["dynamic"][str(K)] = []
+    for K, x in _progress(jobs, len(jobs), "Fig. 7 thresholds"):
+        cart = P.replace(K=K)
+        try:
+            T = min_torque(cart, x * P.r, "step", tol=1e-3)["torque"] / mgb
+        except Exception as exc:  # noqa: BLE001 - a point that cannot be decided is shown as missing
+            out["failed"].append({"K": K, "h_over_r": x, "reason": str(exc)})
+            T = math.nan
+        out["dynamic"][str(K)].append(T)
+    return out
+
+
+def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
+    plt = _plt()
+    # Fig. 2: non-dimensional static torque map (c_x = b/2 as in eq. 3)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    hr = np.linspace(0.01, 0.9, 90)
+    for br in (2, 4, P.b / P.r, 10, 20):
+        ax.plot(hr, [nondimensional_static(x, br) for x in hr], label=f"b/r = {br:.3g}")
+    _label(ax, "step height / wheel radius h/r [-]", "peak static torque T/(m g b) [-]",
+           "Fig. 2: rigid static torque, c_x = b/2 (eq. 3)")
+    _save(fig, outdir / "fig2_static_map.png")
+
+    s, sr = climb.series(), rigid.series()
+    # Fig. 4: energies
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for key, lab in (("E_kin", "kinetic"), ("E_corner", "radial spring"), ("E_ground", "ground spring"),
+                     ("E_gravity", "gravity (rise)"), ("W_torque", "work of the torque"),
+                     ("E_dissipated", "dissipated")):
+        ax.plot(s["t"], s[key], label=f"elastic: {lab}")
+    ax.plot(sr["t"], sr["E_gravity"], "k--", label="stiff wheel: gravity (rise)")
+    ax.plot(sr["t"], sr["W_torque"], "k:", label="stiff wheel: work of the torque")
+    ax.set_xlim(P.t_step - 0.05, max(s["t"][-1], sr["t"][-1]) + 0.02)
+    _label(ax, "time t [s]", "energy [J]",
+           f"Fig. 4: energy, 16 mm step, torque step to {climb.torque_input.T1:.3f} N m", legend={"fontsize": 7})
+    _save(fig, outdir / "fig4_energy.png")
+
+    # Fig. 5: compression
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.plot(s["t"], 1e3 * s["c"], label="radial compression c at the corner")
+    ax.plot(s["t"], 1e3 * np.maximum(s["d"], 0), label="ground penetration max(d, 0)")
+    if climb.t_liftoff:
+        ax.axvline(climb.t_liftoff, color="gray", ls="--", label=f"lift-off {climb.t_liftoff:.3f} s")
+    ax.set_xlim(P.t_step - 0.05, s["t"][-1] + 0.02)
+    _label(ax, "time t [s]", "compression [mm]",
+           f"Fig. 5: tyre compression, 16 mm step, torque {P.T0} -> {climb.torque_input.T1:.3f} N m at {P.t_step} s")
+    _save(fig, outdir / "fig5_compression.png")
+
+    # Fig. 6: vertical forces
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(s["t"], s["F_ground_vert"], label="elastic: ground")
+    ax.plot(s["t"], s["F_N_vert"], label="elastic: corner, normal")
+    ax.plot(s["t"], s["F_T_vert"], label="elastic: corner, tangential")
+    ax.plot(s["t"], s["F_ground_vert"] + s["F_N_vert"] + s["F_T_vert"], "k", label="elastic: total")
+    ax.plot(sr["t"], sr["F_ground_vert"] + sr["F_N_vert"] + sr["F_T_vert"], "k--",
+            label=f"stiff wheel ({rigid.torque_input.T1:.3f} N m): total")
+    ax.set_xlim(P.t_step - 0.05, max(s["t"][-1], sr["t"][-1]) + 0.02)
+    _label(ax, "time t [s]", "vertical force on the front wheel [N]",
+           "Fig. 6: vertical force components at the front wheel, 16 mm step", legend={"fontsize": 8})
+    _save(fig, outdir / "fig6_vertical_forces.png")
+
+    # required friction at the corner
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.semilogy(s["t"], np.where(s["F_N"] > 0, s["mu_c"], np.nan), label="elastic wheel")
+    ax.semilogy(sr["t"], np.where(sr["F_N"] > 0, sr["mu_c"], np.nan), "--", label="stiff wheel")
+    ax.set_xlim(P.t_step - 0.05, max(s["t"][-1], sr["t"][-1]) + 0.02)
+    _label(ax, "time t [s]", "required corner friction mu_c = F_T/F_N [-]",
+           "Friction needed at the corner for rolling without slip (eq. 37)", grid_which="both")
+    _save(fig, outdir / "fig_friction.png")
+
+    # Fig. 7
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(f7["h_over_r"], f7["static"], "k-", lw=2, label="rigid static")
+    for K, vals in f7["dynamic"].items():
+        ax.plot(f7["h_over_r"], vals, "o-", label=f"dynamic, step input, K = {float(K):g}")
+    _label(ax, "step height / wheel radius h/r [-]", "threshold torque T/(m g b) [-]",
+           "Fig. 7: non-dimensional static and dynamic thresholds (K = k_c b/(m g))", legend={"fontsize": 8})
+    _save(fig, outdir / "fig7_nondimensional.png")
+
+
+def slip_odometry(outdir: Path) -> dict:
+    """The slip-odometry benchmark (Gracia & Tornero, Sec. 4) and its figures: estimated paths of
+    all estimators against the truth (rectangle, figure eight, three turns; test experiments of
+    the saturating scenario, calibrated parameters) and the sensor signals of one run (Fig. 6)."""
+    from ..wmr import estimators as E, evaluate as V, forklift as F
+    plt = _plt()
+    bar = _progress(range(30), 30, "slip experiments")
+    it = iter(bar)
+    res = V.benchmark(("linear", "saturating"), 10, 5, progress=lambda: next(it, None), keep_data=True)
+    data = res.pop("_data")
+    fk = F.load()
+    geo = E.geometry_from_forklift(fk)
+    test = data["saturating"][1]
+    cal = res["scenarios"]["saturating"]["estimators"]
+    styles = {"wls": "-", "ls": "--", "kf1": ":", "kf2": "-.", "dm": (0, (5, 1, 1, 1))}
+    figures = []
+    for kind in F.PATHS:
+        k = test.paths.index(kind)
+        log = test.logs[k]
+        fig, ax = plt.subplots(figsize=(7, 5.5))
+        ax.plot(log.truth[:, 0], log.truth[:, 1], color="k", lw=2.2, label="truth")
+        for m in E.MODELS:
+            pe = V.estimate(log, m, geo, cal[m]["params"], test.net_rotations[k])
+            ax.plot(pe.poses[:, 0], pe.poses[:, 1], ls=styles[m], lw=1.2, label=f"{m}  J_true {100 * pe.J_true:.1f} %")
+        ax.plot(*log.truth[0, :2], "ko")
+        ax.set_aspect("equal", adjustable="datalim")
+        _label(ax, "x [m]", "y [m]", f"Forklift path, {kind}: estimators (calibrated) against the truth",
+               {"fontsize": 8})
+        name = f"fig_slip_paths_{kind}.png"
+        _save(fig, outdir / name)
+        figures.append(name)
+    k = test.paths.index("rectangle")
+    log = test.logs[k]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    a1.plot(log.t, -geo.r * log.phi1, lw=0.8, label="-r phi1' (right)")
+    a1.plot(log.t, -geo.r * log.phi2, lw=0.8, label="-r phi2' (left)")
+    _label(a1, "", "wheel speed [m/s]", "Measured sensor signals, rectangle (8290-pulse encoders, 10 ms)")
+    a2.step(log.t, np.degrees(log.beta), where="post", lw=0.8, color="C2", label="beta3 (256-count encoder)")
+    _label(a2, "time t [s]", "steering angle [deg]", "")
+    _save(fig, outdir / "fig_slip_sensors.png")
+    figures.append("fig_slip_sensors.png")
+    res["figures"] = figures
+    write_json(outdir / "slip_benchmark.json", res, indent=2)
+    return res
+
+
+def run_all(P: CartParams, out: str) -> dict:
+    outdir = Path(out)
+    outdir.mkdir(parents=True, exist_ok=True)
+    rows = table2(P)
+    row16 = next(r for r in rows if abs(r["step_height"] - 0.016) < 1e-12)
+    T_fig = row16["step"] + 0.01
+    climb = simulate(P, 0.016, make_input(P, "step", T_fig))
+    stiff = P.replace(k_c=STIFF, k_v=STIFF)
+    T_rigid = rigid_static(P, 0.016)["torque"] + 0.01
+    rigid = simulate(stiff, 0.016, make_input(stiff, "step", T_rigid))
+    climb_392 = simulate(P, 0.016, make_input(P, "step", 3.92))
+    f7 = fig7(P)
+    plot_all(P, outdir, climb, rigid, f7)
+
+    with open(outdir / "table2.csv", "w") as fh:
+        fh.write("step_height_m,static_Nm,quasi_static_elastic_Nm,step_threshold_Nm,ramp_threshold_Nm,ramp_rate_Nm_per_s,"
+                 "published_static_Nm,published_step_experiment_Nm,published_step_simulation_Nm\n")
+        for r in rows:
+            pub = r["published"]
+            fh.write(",".join(str(v) for v in (
+                r["step_height"], f"{r['static']:.4f}", f"{r['quasi_static_elastic']:.4f}", f"{r['step']:.4f}",
+                f"{r['ramp']:.4f}", r["ramp_rate"], pub.get("static", ("",))[0],
+                pub.get("step_experiment", ("",))[0], pub.get("step_simulation", ""))) + "\n")
+    md = ["| step height (mm) | static (N m) | published static | step threshold (N m) | published step (sim / exp) "
+          "| ramp 0.5 N m/s threshold (N m) | quasi-static elastic (N m) |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        pub = r["published"]
+        ps = f"{pub['static'][0]} ± {pub['static'][1]}" if "static" in pub else "withheld"
+        pst = (f"{pub['step_simulation']} / {pub['step_experiment'][0]} ± {pub['step_experiment'][1]}"
+               if "step_simulation" in pub else "withheld (prediction)")
+        md.append(f"| {r['step_height'] * 1e3:.2f} | {r['static']:.3f} | {ps} | {r['step']:.3f} | {pst} | "
+                  f"{r['ramp']:.3f} | {r['quasi_static_elastic']:.3f} |")
+    (outdir / "table2.md").write_text("\n".join(md) + "\n")
+
+    results = {
+        "pysim_version": __version__,
+        "params": P.to_dict(),
+        "param_sources": P.sources,
+        "table2": rows,
+        "climb_16mm_3.92": climb_392.summary(),
+        "climb_16mm_figure": {"torque": T_fig, **climb.summary()},
+        "stiff_wheel_16mm_figure": {"torque": T_rigid, "k_c": STIFF, "k_v": STIFF, **rigid.summary()},
+        "fig7": f7,
+        "figures": sorted(p.name for p in outdir.glob("fig*.png")),
+    }
+    write_json(outdir / "results.json", results, indent=2)
+    s = climb_392.summary()
+    lines = []
+    for r in rows:
+        lines.append(f"h = {r['step_height'] * 1e3:.2f} mm: static {r['static']:.3f} N m, step threshold {r['step']:.3f} N m, "
+                     f"ramp ({RAMP_RATE} N m/s) threshold {r['ramp']:.3f} N m")
+    lines.append(f"16 mm climb at 3.92 N m: lift-off {s['t_liftoff']:.3f} s, top {s['t_top']:.3f} s, "
+                 f"c_max {s['c_max'] * 1e3:.3f} mm")
+    slip = slip_odometry(outdir)
+    results["slip_odometry"] = slip
+    from . import bench, htmlreport
+    results["equivalence"] = htmlreport.equivalence(P)
+    results["mobility"] = htmlreport.mobility_table(robots_dir())
+    results["bench"] = bench.run_bench(repeat=1)
+    results["figures"] = sorted(p.name for p in outdir.glob("fig*.png"))
+    write_json(outdir / "results.json", results, indent=2)
+    results["report"] = str(htmlreport.write(outdir, results))
+    for sc, d in slip["scenarios"].items():
+        best = d["ranking_test"]
+        lines.append(f"slip odometry, {sc}: J_test " + ", ".join(
+            f"{m} {100 * d['estimators'][m]['J_test']:.2f} %" for m in best))
+    lines.append(f"report: {results['report']}")
+    results["summary_lines"] = lines
+    return results

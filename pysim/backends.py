@@ -1,0 +1,54 @@
+"""The one registry of climb backends.  The CLI, thresholds, sweeps, the report and the benchmark
+all take their backends from here (by name on the command line, as ``Backend`` objects in Python).
+
+    >>> from pysim import backends
+    >>> backends.names()
+    ['casadi', 'modelica', 'fmu-cs', 'fmu-me']
+"""
+
+from __future__ import annotations
+
+from .climb.backend import CASADI, Backend, FunctionBackend
+from .core.errors import InputError
+
+__all__ = ["Backend", "BACKENDS", "get", "names", "DEFAULT"]
+
+
+def _modelica():
+    from .modelica.backend import simulate
+    return simulate
+
+
+def _fmu_cs():
+    from .fmi.cart import simulate_cs
+    return simulate_cs
+
+
+def _fmu_me():
+    from .fmi.cart import simulate_me
+    return simulate_me
+
+
+BACKENDS: dict[str, Backend] = {b.name: b for b in (
+    CASADI,
+    FunctionBackend("modelica", "the Modelica library WheelGround compiled and simulated by rumoca", _modelica),
+    FunctionBackend("fmu-cs", "the FMI 3.0 FMU (built on first use) through fmpy, co-simulation stepped at 1 ms",
+                    _fmu_cs),
+    FunctionBackend("fmu-me", "the FMI 3.0 FMU through fmpy, model exchange with fmpy's CVODE", _fmu_me),
+)}
+DEFAULT = "casadi"
+
+
+def names() -> list[str]:
+    """The registered backend names, the default first."""
+    return list(BACKENDS)
+
+
+def get(backend: str | Backend) -> Backend:
+    """A backend by name (a ``Backend`` object is returned as it is)."""
+    if isinstance(backend, Backend):
+        return backend
+    try:
+        return BACKENDS[backend]
+    except (KeyError, TypeError):
+        raise InputError(f"unknown backend {backend!r} ({', '.join(BACKENDS)})") from None

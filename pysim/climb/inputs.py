@@ -1,0 +1,90 @@
+"""Drive-torque inputs.
+
+Each input is piecewise smooth; its breakpoints split the integration so that the integrator never
+steps over a kink.  Built-in inputs are affine in time on every segment (T = a0 + a1 t); a user
+callable T(t) is traced symbolically with CasADi (write it with numpy/CasADi functions of t) and
+integrated from t = 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+from ..core.errors import InputError
+
+
+@dataclass(frozen=True)
+class TorqueInput:
+    kind: str                      # "step", "ramp" or "callable"
+    T0: float                      # preload torque, N m (the torque of the initial equilibrium)
+    T1: float                      # final torque: step target or ramp cap, N m
+    t_on: float                    # time the torque leaves T0, s
+    rate: float = 0.0              # ramp rate, N m/s
+    fn: Callable | None = None     # user callable T(t) for kind == "callable"
+
+    def __post_init__(self):
+        for name in ("T0", "T1", "t_on", "rate"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v):
+                raise InputError(f"torque input {name} must be a finite number, got {v!r}")
+        if self.kind not in ("step", "ramp", "callable"):
+            raise InputError(f"unknown torque input {self.kind!r} (step, ramp)")
+        if self.kind == "ramp" and self.rate <= 0:
+            raise InputError(f"ramp rate must be > 0 N m/s, got {self.rate!r}")
+        if self.kind == "callable" and not callable(self.fn):
+            raise InputError("a callable torque input needs a function T(t)")
+
+    @property
+    def t_const(self) -> float:
+        """From this time on the torque is constant (T1); inf for a callable."""
+        if self.kind == "step":
+            return self.t_on
+        if self.kind == "ramp":
+            return self.t_on + max(self.T1 - self.T0, 0.0) / self.rate
+        return math.inf
+
+    @property
+    def t_start(self) -> float:
+        """Integration starts here; before it the cart rests in the preload equilibrium."""
+        return 0.0 if self.kind == "callable" else self.t_on
+
+    def segments(self, t_end: float) -> list[tuple[float, float, float, float]]:
+        """(t_a, t_b, a0, a1) with T = a0 + a1 t on [t_a, t_b] for the built-in inputs."""
+        if self.kind == "callable":
+            raise ValueError("a callable input has no affine segments")
+        segs = []
+        t_c = self.t_const
+        if self.kind == "ramp" and t_c > self.t_on:
+            segs.append((self.t_on, min(t_c, t_end), self.T0 - self.rate * self.t_on, self.rate))
+        if t_end > t_c:
+            segs.append((t_c, t_end, self.T1, 0.0))
+        return segs
+
+    def value(self, t: float) -> float:
+        if self.kind == "callable":
+            return float(self.fn(t))
+        if t < self.t_on:
+            return self.T0
+        if self.kind == "step":
+            return self.T1
+        return min(self.T0 + self.rate * (t - self.t_on), self.T1) if self.T1 >= self.T0 else self.T1
+
+    def describe(self) -> dict:
+        d = {"input": self.kind, "T0": self.T0, "torque": self.T1, "t_on": self.t_on}
+        if self.kind == "ramp":
+            d["rate"] = self.rate
+        return d
+
+
+def step(T1: float, T0: float, t_on: float) -> TorqueInput:
+    return TorqueInput("step", T0=T0, T1=T1, t_on=t_on)
+
+
+def ramp(T_cap: float, rate: float, T0: float, t_on: float) -> TorqueInput:
+    return TorqueInput("ramp", T0=T0, T1=T_cap, t_on=t_on, rate=rate)
+
+
+def from_callable(fn: Callable, T0: float) -> TorqueInput:
+    return TorqueInput("callable", T0=T0, T1=T0, t_on=0.0, fn=fn)

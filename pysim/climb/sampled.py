@@ -1,0 +1,79 @@
+"""Verdicts from sampled trajectories: the one place where backends that return a trajectory on a
+grid (Modelica/rumoca, the FMUs) get their events, top time and failure proof."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .inputs import TorqueInput
+from .params import CartParams
+from .result import ClimbResult
+from .simulate import HALF_PI, energy_barrier, equilibrium
+
+__all__ = ["crossings", "horizons", "sampled_result"]
+
+
+def crossings(t: np.ndarray, g: np.ndarray, rising: bool) -> list[float]:
+    """Times where the sampled g crosses zero upwards or downwards (linear interpolation)."""
+    a, b = g[:-1], g[1:]
+    idx = np.nonzero((a <= 0) & (b > 0) if rising else (a > 0) & (b <= 0))[0]
+    return [float(t[k] + (t[k + 1] - t[k]) * a[k] / (a[k] - b[k])) for k in idx]
+
+
+def horizons(tin: TorqueInput, t_max: float, stop_at_failure: bool = True, after=(1.0, 3.0)) -> list[float]:
+    """End times for backends that cannot continue a run: short runs first (most verdicts come
+    within a second of the torque becoming constant), t_max last."""
+    if not stop_at_failure:
+        return [t_max]
+    return sorted({min(tin.t_const + dt, t_max) for dt in after} | {t_max})
+
+
+def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str, t: np.ndarray, cols: dict,
+                   *, stop_at_failure: bool = True, series: dict | None = None,
+                   stats: dict | None = None) -> ClimbResult:
+    """A ClimbResult from a sampled trajectory: the verdict, events and series as the CasADi backend
+    gives them.  ``cols`` holds th, c, th_dot, c_dot, d, contact, al and H (K + U - T (al - th) with
+    the torque of that sample); ``series`` (all SERIES_UNITS keys), if given, replaces the series
+    derived from the states with the CasADi output functions.
+
+    climbed: the first sample with th <= 90 deg (the top time interpolated); failed: the first
+    sample after the torque became constant whose energy, taken with the final torque, lies below
+    the energy barrier; else undecided."""
+    th = cols["th"]
+    n = t.size
+    top = np.nonzero(th <= HALF_PI)[0]
+    k_top = int(top[0]) if top.size else None
+    k_fail = None
+    if math.isfinite(tin.t_const):
+        q0, _ = equilibrium(params, h, tin.T0)
+        barrier = energy_barrier(params, h, tin.T1, float(q0[0]))
+        H1 = cols["H"] + (cols["torque"] - tin.T1) * (cols["al"] - th)
+        proven = np.nonzero((t >= tin.t_const - 1e-12) & barrier.proves_failure(th, H1))[0]
+        k_fail = int(proven[0]) if proven.size else None
+    if k_top is not None and (k_fail is None or k_top <= k_fail):
+        verdict, n = "climbed", k_top + 1
+    elif k_fail is not None:
+        verdict = "failed"
+        n = k_fail + 1 if stop_at_failure else n
+    else:
+        verdict = "undecided"
+    t = t[:n]
+    cut = {k: np.asarray(v)[:n] for k, v in cols.items()}
+    events = [{"t": te, "kind": "lift-off"} for te in crossings(t, cut["d"], rising=False)]
+    events += [{"t": te, "kind": "touch-down"} for te in crossings(t, cut["d"], rising=True)]
+    if verdict == "climbed":
+        k = n - 1
+        t_top = float(t[k]) if k == 0 or th[k] == HALF_PI else float(
+            t[k - 1] + (t[k] - t[k - 1]) * (th[k - 1] - HALF_PI) / (th[k - 1] - th[k]))
+        events.append({"t": t_top, "kind": "top"})
+    elif verdict == "failed":
+        events.append({"t": float(t[k_fail]), "kind": "failure proven"})
+    events.sort(key=lambda e: e["t"])
+    return ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, backend=backend, events=events,
+                       t=t, x=np.vstack([cut["th"], cut["c"], cut["th_dot"], cut["c_dot"]]),
+                       contact=cut["contact"].astype(float),
+                       work_in=cut.get("W_torque", np.full(n, math.nan)),
+                       dissipated=cut.get("E_dissipated", np.full(n, math.nan)), stats=dict(stats or {}),
+                       series_overrides={k: np.asarray(v)[:n] for k, v in (series or {}).items()})

@@ -1,0 +1,524 @@
+"""Hybrid simulation of the elastic-wheel cart with CasADi/IDAS.
+
+The equations of motion from `model` are posed as a semi-explicit index-1 DAE, x = (th, c, th',
+c'), z = (th'', c''), 0 = Lagrange residual, and integrated with IDAS (compiled with gcc when
+available).  The ground contact is a mode: the integration runs in windows, each window's dense
+output is scanned for the events
+
+* lift-off / touch-down: the ground penetration d changes sign (located by Hermite interpolation
+  on the output grid, then integrated exactly up to the event, the mode flipped, and restarted);
+* top: th reaches 90 deg (the climb succeeded);
+* failure proven: while the torque is constant the total energy H = K + U - T (al - th) can only
+  fall; once H is below the lowest-possible effective potential at some wheel angle between the
+  cart and the top, that angle can never be passed.  This never mistakes a slow climb for a
+  failure; if neither happens before ``t_max`` the verdict is "undecided".
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from . import model
+from ..core.errors import InputError, SimulationError
+from .inputs import TorqueInput
+from .params import CartParams
+from .result import ClimbResult, param_vector
+
+HALF_PI = 0.5 * math.pi
+DEFAULT_RTOL = 1e-8
+DEFAULT_ATOL = 1e-10
+DEFAULT_DT_OUT = 1e-3          # s, output grid (and event-detection grid)
+DEFAULT_WINDOW = 0.2           # s, integration window between restarts
+N_OUT = 200                    # output points per window (the grid is window / N_OUT)
+
+
+def check_step_height(params: CartParams, h) -> float:
+    if isinstance(h, bool) or not isinstance(h, (int, float)) or not math.isfinite(h):
+        raise InputError(f"step height must be a finite number of metres, got {h!r}")
+    if h <= 0:
+        raise InputError(f"step height must be > 0 m, got {h!r}")
+    if h >= params.r:
+        raise InputError(f"step height h = {h} m must be below the wheel radius r = {params.r} m")
+    return float(h)
+
+
+# ----------------------------------------------------------------------------------------------
+# Integrators (built once per torque expression and cached)
+# ----------------------------------------------------------------------------------------------
+@dataclass
+class _Integrator:
+    F: ca.Function           # IDAS, N_OUT outputs on the normalised window (0, 1]
+    tau: np.ndarray          # normalised output times
+    dae: dict
+    opts: dict
+    _fallback: ca.Function | None = None
+
+    def fallback(self) -> ca.Function:
+        """The same DAE without IDACalcIC: z0 is consistent already and IDAS corrects x' itself."""
+        if self._fallback is None:
+            self._fallback = ca.integrator(self.F.name() + "_noic", "idas", self.dae, 0.0, list(self.tau),
+                                           {**self.opts, "calc_ic": False})
+        return self._fallback
+
+
+def _build(torque_of_t, name: str, rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
+    S = model.symbols()
+    E = S.e
+    tau = ca.SX.sym("tau")
+    a0, a1, t0, span = (ca.SX.sym(n) for n in ("a0", "a1", "t0", "span"))
+    t = t0 + tau * span
+    torque = torque_of_t(t, a0, a1)
+    subst = lambda expr: ca.substitute(expr, S.torque, torque)
+    x = ca.vertcat(S.q, S.qd)
+    p_full = ca.vertcat(S.p, S.contact, a0, a1, t0, span)
+    dae = {
+        "x": x, "z": S.qdd, "p": p_full, "t": tau,
+        "ode": span * ca.vertcat(S.qd, S.qdd),
+        "alg": subst(E["residual"]),
+        "quad": span * ca.vertcat(subst(E["power_in"]), 2 * E["D"]),
+    }
+    grid = np.linspace(0, 1, n_out + 1)[1:]
+    opts = {"reltol": rtol, "abstol": atol, "suppress_algebraic": True, "max_num_steps": 100000,
+            "disable_internal_warnings": True, **model.jit_options()}
+    return _Integrator(F=ca.integrator(name, "idas", dae, 0.0, list(grid), opts), tau=grid, dae=dae, opts=opts)
+
+
+@lru_cache(maxsize=8)
+def _builtin_integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
+    return _build(lambda t, a0, a1: a0 + a1 * t, f"climb_affine_{n_out}", rtol, atol, n_out)
+
+
+def _callable_integrator(fn, rtol: float, atol: float) -> _Integrator:
+    key = (id(fn), rtol, atol)
+    if key not in _CALLABLE_CACHE:
+        def torque(t, a0, a1):
+            try:
+                expr = fn(t)
+                return ca.SX(expr) if not isinstance(expr, ca.SX) else expr
+            except Exception as exc:  # noqa: BLE001 - report what the user's function did
+                raise InputError(f"the torque callable must accept a CasADi symbol t and return an "
+                                 f"expression ({type(exc).__name__}: {exc})") from None
+        _CALLABLE_CACHE[key] = (fn, _build(torque, "climb_user", rtol, atol))
+    return _CALLABLE_CACHE[key][1]
+
+
+_CALLABLE_CACHE: dict = {}
+
+
+# ----------------------------------------------------------------------------------------------
+# Equilibrium and energy barrier
+# ----------------------------------------------------------------------------------------------
+def theta_init_rigid(r: float, h: float) -> float:
+    """Contact angle of the rigid wheel touching ground and corner, eq. (2)."""
+    return math.pi - math.acos(math.sqrt(h * (2 * r - h)) / r)
+
+
+@lru_cache(maxsize=512)
+def equilibrium(params: CartParams, h: float, torque: float) -> tuple[np.ndarray, int]:
+    """Static equilibrium (th, c) of the elastic cart at the base of the step under ``torque``.
+
+    Returns the coordinates and the contact mode (1: the tyre rests on the lower ground).
+    """
+    f = {"static": model.compiled("static"), "static_jac": model.compiled("static_jac"),
+         "geometry": model.functions()["geometry"]}
+    p = param_vector(params, h)
+    for contact in (1, 0):
+        q = np.array([theta_init_rigid(params.r, h), 0.0])
+        ok = False
+        for _ in range(60):
+            res = np.array(f["static"](q, p, contact, torque)).ravel()
+            J = np.array(f["static_jac"](q, p, contact, torque)[0])
+            try:
+                dq = np.linalg.solve(J, -res)
+            except np.linalg.LinAlgError:
+                break
+            step = 1.0
+            while step > 1e-6:       # damped Newton: keep th inside (90 deg, 180 deg)
+                cand = q + step * dq
+                if HALF_PI < cand[0] < math.pi and abs(cand[1]) < params.r:
+                    break
+                step *= 0.5
+            q = cand
+            if np.max(np.abs(step * dq)) < 1e-14:
+                ok = True
+                break
+        if not ok:
+            continue
+        d = float(f["geometry"](q, p)[0])
+        if (contact == 1 and d > 0) or (contact == 0 and d <= 0):
+            q.setflags(write=False)
+            return q, contact
+    raise SimulationError(f"no static equilibrium at the base of the step under the preload "
+                          f"{torque} N m (h = {h} m)")
+
+
+@dataclass
+class Barrier:
+    """Running maximum of V*(th) = min_c V(th, c) on a grid of wheel angles between 90 deg and th0."""
+    th: np.ndarray
+    Vmax: np.ndarray         # max of V* over grid angles <= th[i]
+    margin: float
+
+    def proves_failure(self, th_now: np.ndarray, H: np.ndarray) -> np.ndarray:
+        idx = np.searchsorted(self.th, th_now, side="left") - 1
+        bound = np.where(idx >= 0, self.Vmax[np.clip(idx, 0, None)], -np.inf)
+        return H < bound - self.margin
+
+
+BARRIER_POINTS = 256
+PEAKS_REFINED = 4
+def _min_over_c(params: CartParams, p: list, torque: float, th: np.ndarray, fm) -> np.ndarray:
+    """V*(th) = min over the compression c of the effective potential (convex in c).
+
+    Safeguarded Newton on V_c = 0 inside a sign-change bracket: the ground term makes V_c kinked
+    at d = 0, where plain Newton can cycle.
+    """
+    P = np.array(p)
+    lo = np.full(th.size, -0.5 * params.r)
+    hi = np.full(th.size, 0.9 * params.r)
+    c = np.zeros(th.size)
+    tol = 1e-14 * params.r
+    for _ in range(100):
+        V, Vc, Vcc = (np.array(a).ravel() for a in fm(np.vstack([th, c]), P, torque))
+        if np.any(Vcc <= 0):
+            raise SimulationError("effective potential not convex in the tyre compression")
+        lo = np.where(Vc < 0, c, lo)
+        hi = np.where(Vc >= 0, c, hi)
+        new = c - Vc / Vcc
+        new = np.where((new < lo) | (new > hi), 0.5 * (lo + hi), new)
+        done = (np.abs(new - c) < tol) | (hi - lo < tol)
+        c = new
+        if np.all(done):
+            break
+    else:
+        raise SimulationError("energy barrier: minimisation over the compression did not converge")
+    V, Vc, _ = (np.array(a).ravel() for a in fm(np.vstack([th, c]), P, torque))
+    return V
+
+
+def energy_barrier(params: CartParams, h: float, torque: float, th0: float) -> Barrier:
+    """Barrier for a constant torque: V*(th) on a grid, the highest local maxima refined by three
+    levels of zoom (near the quasi-static threshold the barrier is a narrow, low fold).  Every
+    evaluated point is a valid barrier, so the refinement can only sharpen the proof."""
+    n = BARRIER_POINTS
+    p = param_vector(params, h)
+    fm = model.compiled("landscape", n)
+    th = np.linspace(HALF_PI, th0, n)
+    V = _min_over_c(params, p, torque, th, fm)
+    peaks = [i for i in range(1, n - 1) if V[i] >= V[i - 1] and V[i] >= V[i + 1]]
+    peaks = sorted(peaks, key=lambda i: -V[i])[:PEAKS_REFINED]
+    extra_th, extra_V = [], []
+    m = n // PEAKS_REFINED
+    lo = np.array([th[i - 1] for i in peaks])
+    hi = np.array([th[i + 1] for i in peaks])
+    for _ in range(3 if peaks else 0):       # zoom in on each peak: 64 points a level, 3 levels
+        grid = np.concatenate([np.linspace(a, b, m) for a, b in zip(lo, hi)] +
+                              [np.full(n - m * len(peaks), th0)])
+        Vg = _min_over_c(params, p, torque, grid, fm)
+        extra_th.append(grid[: m * len(peaks)])
+        extra_V.append(Vg[: m * len(peaks)])
+        for j in range(len(peaks)):
+            seg = Vg[j * m:(j + 1) * m]
+            k = int(np.argmax(seg))
+            gseg = grid[j * m:(j + 1) * m]
+            lo[j], hi[j] = gseg[max(k - 1, 0)], gseg[min(k + 1, m - 1)]
+    extra_th = np.concatenate(extra_th) if extra_th else np.array([])
+    extra_V = np.concatenate(extra_V) if extra_V else np.array([])
+    th_all = np.concatenate([th, extra_th])
+    V_all = np.concatenate([V, extra_V])
+    order = np.argsort(th_all)
+    margin = 1e-8 * params.m * params.g * params.r
+    return Barrier(th=th_all[order], Vmax=np.maximum.accumulate(V_all[order]), margin=margin)
+
+
+# ----------------------------------------------------------------------------------------------
+# Stepping with a held torque (closed-loop co-simulation around the IDAS model)
+# ----------------------------------------------------------------------------------------------
+STEPPER_OUT = 8           # output points per communication step (event detection grid)
+
+
+class Stepper:
+    """The CasADi/IDAS model advanced by communication steps with the torque held over each step,
+    starting at rest in the equilibrium under ``T_init``: the IDAS counterpart of stepping the
+    co-simulation FMU.  Contact switches inside a step are located and integrated to exactly."""
+
+    def __init__(self, params: CartParams, h: float, T_init: float, *, rtol: float = DEFAULT_RTOL,
+                 atol: float = DEFAULT_ATOL):
+        self.h = check_step_height(params, h)
+        self.p = param_vector(params, self.h)
+        q0, self.contact = equilibrium(params, self.h, T_init)
+        self.x = np.array([q0[0], q0[1], 0.0, 0.0])
+        self.t = 0.0
+        self.integ = _builtin_integrator(rtol, atol, STEPPER_OUT)
+        self.accel = model.compiled("accel")
+        self.monitor = model.compiled("monitor", STEPPER_OUT + 1)
+        self.outputs_fn = model.functions()["outputs"]
+
+    def step(self, dt: float, T: float) -> dict:
+        t_end = self.t + dt
+        while self.t < t_end - 1e-12:
+            span = t_end - self.t
+            mode = self.p + [self.contact, T, 0.0]
+            z0 = np.array(self.accel(self.x[:2], self.x[2:], self.p, self.contact, T)).ravel()
+            out, _ = _advance(self.integ, self.x, z0, mode, self.t, span)
+            X = np.hstack([self.x[:, None], np.array(out["xf"])])
+            Z = np.hstack([z0[:, None], np.array(out["zf"])])
+            tg = np.concatenate([[self.t], self.t + span * self.integ.tau])
+            d, d_d, _ = (np.array(a).ravel() for a in self.monitor(X[:2], X[2:], np.array(self.p), T))
+            flip = np.nonzero((d[1:] > 0) != bool(self.contact))[0]
+            if not flip.size:
+                self.x, self.t = X[:, -1].copy(), t_end
+                break
+            k = flip[0] + 1
+            te = _hermite_root(tg[k - 1], tg[k], d[k - 1], d[k], d_d[k - 1], d_d[k])
+            self.x, _, _, _ = _integrate_to(self.integ, X[:, k - 1], Z[:, k - 1], mode, tg[k - 1], te, 0.0, 0.0)
+            self.t = te
+            self.contact = 1 - self.contact
+        return self.outputs(T)
+
+    def outputs(self, T: float) -> dict:
+        """The present state and the forces, with the torque T acting."""
+        o = self.outputs_fn(self.x[:2], self.x[2:], self.p, self.contact, T)
+        o = dict(zip(self.outputs_fn.name_out(), (float(v) for v in o)))
+        return {"th": float(self.x[0]), "c": float(self.x[1]), "th_dot": float(self.x[2]), "c_dot": float(self.x[3]),
+                "al": o["al"], "d": o["d"], "F_ground": o["F_ground"], "F_N": o["F_N"], "F_T": o["F_T"],
+                "contact": float(self.contact)}
+
+
+def _hermite_root(t0, t1, g0, g1, dg0, dg1) -> float:
+    """Root of the cubic Hermite interpolant of g on [t0, t1] (g0, g1 of opposite sign or g1 = 0)."""
+    hstep = t1 - t0
+
+    def g(s):
+        h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+        h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+        return h00 * g0 + h10 * hstep * dg0 + h01 * g1 + h11 * hstep * dg1
+
+    lo, hi = 0.0, 1.0
+    glo = g0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        gm = g(mid)
+        if (gm > 0) == (glo > 0) and gm != 0:
+            lo, glo = mid, gm
+        else:
+            hi = mid
+    return t0 + hi * hstep
+
+
+class _quiet_stderr:
+    """Silence the C-level stderr (SUNDIALS messages) for the duration of one call."""
+
+    def __enter__(self):
+        try:
+            sys.stderr.flush()
+            self.saved = os.dup(2)
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 2)
+            os.close(devnull)
+        except OSError:
+            self.saved = None
+        return self
+
+    def __exit__(self, *exc):
+        if self.saved is not None:
+            os.dup2(self.saved, 2)
+            os.close(self.saved)
+        return False
+
+
+def _advance(integ: _Integrator, x, z, p_mode: list, t: float, span: float):
+    """One IDAS call over [t, t + span] from a consistent (x, z).
+
+    IDAS's consistent-initialisation line search (IDACalcIC) fails on rare states although z is
+    consistent already; the call is then repeated without it (IDAS corrects x' in its first steps).
+    Returns the outputs and the integrator that produced them.
+    """
+    try:
+        with _quiet_stderr():      # IDAS prints its line-search complaint before we fall back
+            return integ.F(x0=x, z0=z, p=p_mode + [t, span]), integ.F
+    except RuntimeError:
+        pass
+    try:
+        F = integ.fallback()
+        return F(x0=x, z0=z, p=p_mode + [t, span]), F
+    except RuntimeError as exc:
+        raise SimulationError(f"IDAS failed at t = {t:.6g} s: {str(exc).splitlines()[-1]}") from None
+
+
+def _integrate_to(integ: _Integrator, x, z, p_mode: list, t0: float, t1: float, W: float, D: float):
+    """Integrate exactly from a grid point to an located event time; returns x(t1) and the
+    accumulated work and dissipation."""
+    if t1 - t0 <= 1e-12:
+        return np.array(x, dtype=float), W, D, integ.F
+    out, used = _advance(integ, x, z, p_mode, t0, t1 - t0)
+    q = np.array(out["qf"])[:, -1]
+    return np.array(out["xf"])[:, -1], W + float(q[0]), D + float(q[1]), used
+
+
+def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
+             rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, window: float = DEFAULT_WINDOW,
+             max_events: int = 200, stop_at_failure: bool = True) -> ClimbResult:
+    """Simulate the climb from the preload equilibrium; see the module docstring for the events.
+
+    With ``stop_at_failure=False`` a proven failure is recorded as an event but the integration
+    goes on to ``t_max`` (to look at, or compare, the whole stalled trajectory)."""
+    h = check_step_height(params, h)
+    wall0 = time.perf_counter()
+    tin = torque_input
+    if tin.kind == "callable":
+        integ = _callable_integrator(tin.fn, rtol, atol)
+    else:
+        integ = _builtin_integrator(rtol, atol)
+    fm = model.functions()
+    p = param_vector(params, h)
+    q0, contact = equilibrium(params, h, tin.T0)
+    t_const = tin.t_const
+    if t_max is None:
+        t_max = (t_const if math.isfinite(t_const) else tin.t_on) + 10.0
+    if t_max <= tin.t_start:
+        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    barrier = energy_barrier(params, h, tin.T1, float(q0[0])) if math.isfinite(t_const) else None
+
+    x = np.array([q0[0], q0[1], 0.0, 0.0])
+    t = tin.t_start
+    T_cols, X_cols, C_cols, W_cols, D_cols = [], [], [], [], []
+    W_acc = D_acc = 0.0
+    events: list[dict] = []
+    n_steps = n_calls = n_fallback = 0
+
+    def record(tt, xx, cc, ww, dd):
+        """Append output columns: times tt (n,), states xx (4, n), contact mode, work, dissipation."""
+        T_cols.append(np.atleast_1d(tt))
+        X_cols.append(xx)
+        C_cols.append(np.full(np.size(tt), cc))
+        W_cols.append(np.atleast_1d(ww))
+        D_cols.append(np.atleast_1d(dd))
+
+    accel = model.compiled("accel")
+    if t > 0:          # the cart rests in the preload equilibrium before the torque changes
+        record(np.array([0.0]), x[:, None], contact, 0.0, 0.0)
+
+    if tin.kind == "callable":
+        segments = [(0.0, t_max, 0.0, 0.0)]
+    else:
+        segments = tin.segments(t_max)
+
+    verdict = "undecided"
+    failure_seen = False
+    monitor = model.compiled("monitor", N_OUT + 1)
+    P_cols = np.array(p)                   # broadcast over the mapped columns
+
+    def torque_at(a0, a1, tt):
+        return tin.value(tt) if tin.kind == "callable" else a0 + a1 * tt
+
+    for (ta, tb, a0, a1) in segments:
+        first_window = True
+        while t < tb - 1e-12 and verdict == "undecided":
+            span = min(window, tb - t)
+            z0 = np.array(accel(x[:2], x[2:], p, contact, torque_at(a0, a1, t))).ravel()
+            if barrier is not None and not failure_seen and t >= t_const - 1e-12:
+                H_now = float(fm["monitor"](x[:2], x[2:], p, tin.T1)[2])
+                if barrier.proves_failure(np.array([x[0]]), np.array([H_now]))[0]:
+                    events.append({"t": float(t), "kind": "failure proven"})
+                    failure_seen = True
+                    if stop_at_failure:
+                        if first_window:
+                            record(np.array([t]), x[:, None], contact, W_acc, D_acc)
+                        verdict = "failed"
+                        break
+            if first_window:
+                record(np.array([t]), x[:, None], contact, W_acc, D_acc)
+                first_window = False
+            out, used = _advance(integ, x, z0, p + [contact, a0, a1], t, span)
+            n_fallback += used is not integ.F
+            n_calls += 1
+            n_steps += int(used.stats()["nsteps"])
+            X = np.hstack([x[:, None], np.array(out["xf"])])
+            Z = np.hstack([z0[:, None], np.array(out["zf"])])
+            Qd = np.hstack([np.zeros((2, 1)), np.array(out["qf"])])
+            tg = np.concatenate([[t], t + span * integ.tau])
+            mon = monitor(X[:2], X[2:], P_cols, tin.T1)
+            d, d_d, H = (np.array(a).ravel() for a in mon)
+
+            # first event in this window
+            cand = []
+            sgn = d > 0
+            flip = np.nonzero(sgn[1:] != bool(contact))[0]
+            if flip.size:
+                cand.append((flip[0] + 1, "contact"))
+            below = np.nonzero(X[0, 1:] <= HALF_PI)[0]
+            if below.size:
+                cand.append((below[0] + 1, "top"))
+            if barrier is not None and not failure_seen:
+                active = tg >= t_const - 1e-12
+                fail = np.nonzero(active & barrier.proves_failure(X[0], H))[0]
+                if fail.size:
+                    cand.append((max(fail[0], 0), "failure"))
+            cand.sort(key=lambda c: (c[0], {"failure": 0, "contact": 1, "top": 2}[c[1]]))
+            if cand and cand[0][1] == "failure" and not stop_at_failure:    # note it, keep going
+                events.append({"t": float(tg[cand[0][0]]), "kind": "failure proven"})
+                failure_seen = True
+                cand = cand[1:]
+
+            if not cand:
+                record(tg[1:], X[:, 1:], contact, W_acc + Qd[0, 1:], D_acc + Qd[1, 1:])
+                x = X[:, -1].copy()
+                W_acc += Qd[0, -1]
+                D_acc += Qd[1, -1]
+                t = tg[-1]
+                continue
+
+            k, kind = cand[0]
+            if kind == "failure":
+                record(tg[1:k + 1], X[:, 1:k + 1], contact, W_acc + Qd[0, 1:k + 1], D_acc + Qd[1, 1:k + 1])
+                t = tg[k]
+                events.append({"t": float(t), "kind": "failure proven"})
+                verdict = "failed"
+                break
+            def advance_to_event(te):
+                """Keep the grid up to tg[k-1], integrate exactly to te, record and return x(te)."""
+                nonlocal W_acc, D_acc, n_calls, n_fallback, n_steps
+                record(tg[1:k], X[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k])
+                xe, W_acc, D_acc, used = _integrate_to(integ, X[:, k - 1], Z[:, k - 1], p + [contact, a0, a1],
+                                                       tg[k - 1], te, W_acc + Qd[0, k - 1], D_acc + Qd[1, k - 1])
+                n_calls += 1
+                n_fallback += used is not integ.F
+                n_steps += int(used.stats()["nsteps"])
+                record(np.array([te]), xe[:, None], contact, W_acc, D_acc)
+                return xe
+
+            if kind == "top":        # (a contact switch in the same interval is handled first)
+                t = _hermite_root(tg[k - 1], tg[k], X[0, k - 1] - HALF_PI, X[0, k] - HALF_PI, X[2, k - 1], X[2, k])
+                advance_to_event(t)
+                events.append({"t": float(t), "kind": "top"})
+                verdict = "climbed"
+                break
+            # contact switch in (tg[k-1], tg[k]]: locate, integrate exactly to it, flip the mode
+            te = _hermite_root(tg[k - 1], tg[k], d[k - 1], d[k], d_d[k - 1], d_d[k])
+            xk = advance_to_event(te)
+            contact = 1 - contact
+            events.append({"t": float(te), "kind": "touch-down" if contact else "lift-off"})
+            if len(events) > max_events:
+                raise SimulationError(f"more than {max_events} contact events (chattering) by t = {te:.6g} s")
+            x = xk
+            t = te
+            first_window = True
+        if verdict != "undecided":
+            break
+
+    if failure_seen:
+        verdict = "failed"
+    stats = {"idas_steps": n_steps, "idas_calls": n_calls, "idas_calls_without_calc_ic": n_fallback,
+             "wall_s": time.perf_counter() - wall0, "rtol": rtol, "atol": atol}
+    return ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, events=events, backend="casadi",
+                       t=np.concatenate(T_cols), x=np.hstack(X_cols), contact=np.concatenate(C_cols).astype(float),
+                       work_in=np.concatenate(W_cols), dissipated=np.concatenate(D_cols), stats=stats)

@@ -1,0 +1,270 @@
+"""The step-climbing cart as an FMU: its variable table and generated code (from the CasADi
+equations of ``pysim.climb.model``), and the ``fmu-cs`` / ``fmu-me`` backends that drive it.
+
+* ``fmu-cs``: a Python master on fmpy's low-level API steps the Co-Simulation interface at a fixed
+  communication step (1 ms); the FMU's embedded Dormand-Prince solver handles the contact switches
+  inside each step.  The input is held over each step at its value at the step's midpoint.
+* ``fmu-me``: ``fmpy.simulate_fmu`` integrates the Model Exchange interface with its CVODE, with
+  the contact switches located through the FMU's event indicator; the input is given as a table.
+  fmpy 0.3 applies a continuous input only at its output points, so a ramp reaches CVODE as a
+  staircase of 1 ms steps (slow: every stair restarts the step-size control); a step input is an
+  input event and exact.
+
+Both return ``simulate.ClimbResult`` through ``simulate.sampled_result``: the same verdicts (top at
+th = 90 deg; failure proven by the energy barrier applied to the FMU's own output H).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import casadi as ca
+import numpy as np
+
+from ..climb import model
+from ..climb.inputs import TorqueInput
+from ..climb.params import SPECS, WILHELM2007, CartParams
+from ..climb.result import ClimbResult
+from ..climb.sampled import horizons, sampled_result
+from ..climb.simulate import check_step_height, energy_barrier, equilibrium
+from ..core.errors import InputError, SimulationError
+from .build import Spec, Var, generate_functions
+from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
+
+__all__ = ["SPEC", "variables", "OUTPUTS", "FMU_PARAMS", "OUTPUT_NAMES", "parameter_values", "CoSimCart",
+           "simulate_cs", "simulate_me"]
+
+MODEL_ID = "StepClimbingCart"
+DEFAULT_H = 0.016                  # m, the published 16 mm step
+DEFAULT_DT = 1e-3                  # s, communication step (CS) and output interval (ME)
+_SPEC_UNIT = {"kg": "kg", "kg m^2": "kg.m2", "m": "m", "N/m": "N/m", "N s/m": "N.s/m", "m/s^2": "m/s2",
+              "N m": "N.m", "s": "s"}
+
+
+# outputs computed by cart_outputs() in fmu/src/models/cart/cart.c, in this order
+OUTPUTS = [
+    ("al", "rad", "pitch angle of the cart, nose up positive"),
+    ("d", "m", "penetration of the undeformed tyre into the lower ground (event indicator: contact while > 0)"),
+    ("F_ground", "N", "vertical force of the lower ground on the tyre"),
+    ("F_N", "N", "normal force of the step corner on the tyre, along corner -> wheel centre"),
+    ("F_T", "N", "tangential force of the step corner on the tyre (T / R)"),
+    ("mu_c", "1", "friction coefficient the corner must provide, F_T / F_N (1e300 while F_N <= 0)"),
+    ("x_F", "m", "x of the wheel centre (step corner at the origin, climbing towards +x)"),
+    ("y_F", "m", "y of the wheel centre (lower ground at y = -h)"),
+    ("H", "J", "K + U - T (al - th); cannot rise while T is constant"),
+]
+TUNABLE = {"k_d", "k_dv"}          # changing damping mid-run keeps the state consistent
+
+
+def variables() -> list[Var]:
+    P = WILHELM2007
+    out = [Var("time", "time", 0, "s", "simulation time", "independent", "continuous")]
+    for i, name in enumerate(model.PARAM_NAMES):
+        if name in ("T0", "t_step"):
+            continue                 # the torque profile is the input's business, not the model's
+        if name == "h":
+            unit, doc, start = "m", "step height (the lower ground is y = -h)", DEFAULT_H
+        else:
+            unit, doc, start = _SPEC_UNIT[SPECS[name].unit], SPECS[name].doc, float(getattr(P, name))
+        out.append(Var(name, "param", i, unit, doc, "parameter",
+                       "tunable" if name in TUNABLE else "fixed", "exact", start))
+    out.append(Var("equilibrium_start", "flag", 0, None,
+                   "start at rest in the static equilibrium under the torque input (else at th_start, c_start)",
+                   "parameter", "fixed", "exact", True))
+    out.append(Var("th_start", "aux", 0, "rad", "start wheel angle if not equilibrium_start",
+                   "parameter", "fixed", "exact", 2.27046436562))
+    out.append(Var("c_start", "aux", 1, "m", "start tyre compression if not equilibrium_start",
+                   "parameter", "fixed", "exact", 1.90110155729e-4))
+    out.append(Var("T", "input", 0, "N.m", "drive torque between cart and wheel (positive climbs)",
+                   "input", "continuous", None, WILHELM2007.T0))
+    states = [("th", "rad", "wheel angle: corner -> wheel centre against the x axis (climbed at pi/2)"),
+              ("c", "m", "radial tyre compression at the corner"),
+              ("th_dot", "rad/s", "der(th)"), ("c_dot", "m/s", "der(c)")]
+    for i, (name, unit, doc) in enumerate(states):
+        caus = "output" if name in ("th", "c") else "local"
+        out.append(Var(name, "state", i, unit, doc, caus, "continuous", "calculated"))
+    dunits = ["rad/s", "m/s", "rad/s2", "m/s2"]
+    for i, (name, _, _) in enumerate(states):
+        out.append(Var(f"der({name})", "deriv", i, dunits[i], f"time derivative of {name}", "local",
+                       "continuous", "calculated", derivative_of=name))
+    for i, (name, unit, doc) in enumerate(OUTPUTS):
+        out.append(Var(name, "output", i, unit, doc, "output", "continuous", "calculated"))
+    out.append(Var("contact", "mode", 0, None, "the tyre rests on the lower ground", "output", "discrete",
+                   "calculated"))
+    return out
+
+
+def _cart_p_default() -> list[float]:
+    P = WILHELM2007
+    return [DEFAULT_H if n == "h" else float(getattr(P, n)) for n in model.PARAM_NAMES]
+
+
+def _cart_extra() -> list[str]:
+    return ["/* positions in the output vector of cart_out */", f"#define CART_NRAW {len(OUTPUTS) + 1}",
+            f"#define Y_D {[o[0] for o in OUTPUTS].index('d')}", f"#define Y_D_DOT {len(OUTPUTS)}"]
+
+
+def generate_casadi(dest: Path) -> Path:
+    """Write cart_casadi.c: the ODE right-hand side, the outputs and the static residual."""
+    f = model.functions()
+    x = ca.SX.sym("x", 4)
+    q, qd = x[:2], x[2:]
+    p = ca.SX.sym("p", len(model.PARAM_NAMES))
+    contact, T = ca.SX.sym("contact"), ca.SX.sym("T")
+    qdd = f["accel"](q, qd, p, contact, T)
+    ode = ca.Function("cart_ode", [x, p, contact, T], [ca.densify(ca.vertcat(qd, qdd))], ["x", "p", "contact", "T"], ["dx"])
+    o = f["outputs"](q=q, qd=qd, p=p, contact=contact, T=T)
+    H = f["monitor"](q, qd, p, T)[2]
+    mu_c = ca.if_else(o["F_N"] > 0, o["F_T"] / o["F_N"], 1e300)
+    # the exposed outputs in the order of OUTPUTS, then d' (for the contact logic, not exposed)
+    y = ca.vertcat(o["al"], o["d"], o["F_ground"], o["F_N"], o["F_T"], mu_c, o["xF"], o["yF"], H, o["d_d"])
+    outs = ca.Function("cart_out", [x, p, contact, T], [ca.densify(y)], ["x", "p", "contact", "T"], ["y"])
+    st = f["static"](q, p, contact, T)
+    J = f["static_jac"](q, p, contact, T)[0]
+    static = ca.Function("cart_static", [q, p, contact, T], [ca.densify(st), ca.densify(J)],
+                         ["q", "p", "contact", "T"], ["res", "J"])
+    return generate_functions(dest, "cart_casadi", (ode, outs, static))
+
+
+SPEC = Spec(key="cart", id=MODEL_ID,
+            description="Cart whose elastic front wheel climbs a step (Wilhelm et al. 2007): "
+                        "CasADi model equations, pysim FMI layer",
+            generated="cart_casadi", variables=variables, generate=generate_casadi,
+            p_names=tuple(model.PARAM_NAMES), p_default=_cart_p_default, extra_defines=_cart_extra,
+            nz=1, indicator="d")
+
+# The FMU's parameters and outputs, read from the variable table (the step height h is set apart)
+FMU_PARAMS = tuple(v.name for v in variables() if v.kind == "param" and v.name != "h")
+OUTPUT_NAMES = tuple(v.name for v in variables() if v.kind in ("state", "output"))
+
+
+def parameter_values(params: CartParams, h: float) -> dict[str, float]:
+    """Start values of the FMU's parameters for a cart and a step height."""
+    return {**{k: float(getattr(params, k)) for k in FMU_PARAMS}, "h": float(h)}
+
+
+class CoSimCart(CoSimFMU):
+    """The cart FMU, initialised at rest in the static equilibrium under ``T_init``."""
+
+    def __init__(self, params: CartParams, h: float, T_init: float, *, version: str = "3",
+                 rtol: float = DEFAULT_RTOL, t0: float = 0.0):
+        super().__init__(SPEC, {**parameter_values(params, h), "T": float(T_init)}, version=version,
+                         rtol=rtol, t0=t0)
+
+    def outputs(self) -> dict[str, float]:
+        out = dict(zip(OUTPUT_NAMES, self.get(OUTPUT_NAMES)))
+        out["contact"] = float(bool(self.fmu.getBoolean([self.vr["contact"]])[0]))
+        return out
+
+    def step(self, dt: float, T: float) -> dict[str, float]:
+        """Hold the torque T over [t, t + dt], step, and return the outputs at t + dt."""
+        self.set({"T": float(T)})
+        self.do_step(dt)
+        return self.outputs()
+
+
+def _check(params: CartParams, h: float, tin: TorqueInput, t_max):
+    h = check_step_height(params, h)
+    if tin.kind not in ("step", "ramp"):
+        raise InputError("the FMU backends take step and ramp inputs (drive the FMU yourself for others)")
+    if t_max is None:
+        t_max = tin.t_const + 10.0
+    if t_max <= tin.t_start:
+        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    return h, t_max
+
+
+def _columns(rows: list[dict], torque: list[float]) -> dict[str, np.ndarray]:
+    cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+    cols["torque"] = np.array(torque)
+    return cols
+
+
+# series keys the FMU reports itself -> its output columns; the rest (energies) come from its
+# states through the CasADi output functions; work and dissipation are not FMU outputs
+_MEASURED = {"th": "th", "c": "c", "th_dot": "th_dot", "c_dot": "c_dot", "al": "al", "d": "d",
+             "F_ground": "F_ground", "F_N": "F_N", "F_T": "F_T", "mu_c": "mu_c", "F_ground_vert": "F_ground",
+             "torque": "torque", "contact": "contact"}
+
+
+def _measured(cols: dict) -> dict:
+    return {key: cols[col] for key, col in _MEASURED.items()}
+
+
+def simulate_cs(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
+                rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT, version: str = "3",
+                stop_at_failure: bool = True) -> ClimbResult:
+    """The climb through the Co-Simulation FMU stepped at ``dt``; see the module docstring."""
+    tin = torque_input
+    h, t_max = _check(params, h, tin, t_max)
+    wall0 = time.perf_counter()
+    q0, _ = equilibrium(params, h, tin.T0)
+    barrier = energy_barrier(params, h, tin.T1, float(q0[0]))
+    rows, torque, times = [], [], []
+
+    def record(out, T, t):
+        rows.append(out)
+        torque.append(T)
+        times.append(t)
+
+    with CoSimCart(params, h, tin.T0, version=version, rtol=rtol) as cart:
+        record(cart.outputs(), tin.T0, 0.0)
+        if tin.t_on > 0:                          # at rest until the torque changes: one long step
+            record(cart.step(tin.t_on, tin.T0), tin.T0, tin.t_on)
+        n_steps = int(math.ceil((t_max - tin.t_on) / dt - 1e-9))
+        for i in range(n_steps):
+            t0 = tin.t_on + i * dt
+            step = min(dt, t_max - t0)
+            T = tin.value(t0 + 0.5 * step)
+            out = cart.step(step, T)
+            record(out, T, t0 + step)
+            if out["th"] <= 0.5 * math.pi:
+                break
+            if stop_at_failure and t0 + step >= tin.t_const - 1e-12:
+                H1 = out["H"] + (T - tin.T1) * (out["al"] - out["th"])
+                if barrier.proves_failure(np.array([out["th"]]), np.array([H1]))[0]:
+                    break
+        messages = list(cart.messages)
+    t = np.array(times)
+    cols = _columns(rows, torque)
+    stats = {"fmu": fmu_file(SPEC, version), "fmi_version": version, "interface": "CoSimulation",
+             "communication_step": dt, "steps": len(rows) - 1, "rtol": rtol,
+             "wall_s": time.perf_counter() - wall0, "log_messages": messages[-5:]}
+    return sampled_result(params, h, tin, "fmu-cs", t, cols, stop_at_failure=stop_at_failure, stats=stats,
+                          series=_measured(cols))
+
+
+def simulate_me(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
+                rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT, version: str = "3",
+                stop_at_failure: bool = True) -> ClimbResult:
+    """The climb through the Model Exchange FMU with fmpy's CVODE; see the module docstring."""
+    import fmpy
+    tin = torque_input
+    h, t_max = _check(params, h, tin, t_max)
+    wall0 = time.perf_counter()
+    if tin.kind == "step":
+        table = [(0.0, tin.T0), (tin.t_on, tin.T0), (tin.t_on, tin.T1), (t_max + 1.0, tin.T1)]
+    else:
+        table = [(0.0, tin.T0), (tin.t_on, tin.T0), (tin.t_const, tin.T1), (t_max + 1.0, tin.T1)]
+    signal = np.array(table, dtype=[("time", np.float64), ("T", np.float64)])
+    start = parameter_values(params, h)
+    start["T"] = tin.T0
+    for runs, horizon in enumerate(horizons(tin, t_max, stop_at_failure), start=1):
+        try:
+            out = fmpy.simulate_fmu(fmu_file(SPEC, version), fmi_type="ModelExchange", start_time=0.0, stop_time=horizon,
+                                    output_interval=dt, relative_tolerance=rtol, start_values=start,
+                                    input=signal, output=list(OUTPUT_NAMES) + ["contact", "T"])
+        except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status
+            raise SimulationError(f"the model-exchange FMU failed: {str(exc).splitlines()[0]}") from None
+        t = np.asarray(out["time"], dtype=float)
+        cols = {k: np.asarray(out[k], dtype=float) for k in OUTPUT_NAMES + ("contact",)}
+        cols["torque"] = np.asarray(out["T"], dtype=float)      # as applied (fmpy holds it between outputs)
+        stats = {"fmu": fmu_file(SPEC, version), "fmi_version": version, "interface": "ModelExchange", "runs": runs,
+                 "output_interval": dt, "rtol": rtol, "wall_s": time.perf_counter() - wall0}
+        res = sampled_result(params, h, tin, "fmu-me", t, cols, stop_at_failure=stop_at_failure, stats=stats,
+                             series=_measured(cols))
+        if res.verdict != "undecided":
+            break
+    return res
+

@@ -1,0 +1,98 @@
+"""Run the project's FMUs with fmpy: one Co-Simulation instance class for every model (FMI 3.0
+or 2.0, parameters and start inputs set, initialised; then ``step``/``get``).  Model-specific
+drivers are in ``cart`` and ``forklift``.
+"""
+
+from __future__ import annotations
+
+import atexit
+import shutil
+import tempfile
+from functools import lru_cache
+from pathlib import Path
+
+from ..core.errors import SimulationError
+from .build import Spec, ensure_built
+
+__all__ = ["DEFAULT_RTOL", "CoSimFMU", "fmu_file"]
+
+DEFAULT_RTOL = 1e-8
+
+
+@lru_cache(maxsize=4)
+def _unpacked(path: str, mtime: float):
+    """Model description and extraction folder of one FMU file (cached per file version)."""
+    from fmpy import extract, read_model_description
+    md = read_model_description(path)
+    folder = tempfile.mkdtemp(prefix="pysim_fmu_")
+    atexit.register(shutil.rmtree, folder, True)
+    extract(path, unzipdir=folder)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    return md, folder, vr
+
+
+def fmu_file(spec: Spec, version: str = "3") -> str:
+    """The FMU file of a model, built first if needed."""
+    return str(ensure_built(spec, version))
+
+
+class CoSimFMU:
+    """A Co-Simulation instance of one of the project's FMUs (FMI 3.0 or 2.0) on fmpy's low-level
+    API: parameters and start inputs set, initialised; then step() and get()."""
+
+    def __init__(self, spec: Spec, values: dict[str, float], *, version: str = "3",
+                 rtol: float = DEFAULT_RTOL, t0: float = 0.0):
+        from fmpy.fmi2 import FMU2Slave
+        from fmpy.fmi3 import FMU3Slave
+        path = fmu_file(spec, version)
+        md, folder, self.vr = _unpacked(path, Path(path).stat().st_mtime)
+        self.version = version
+        self.messages: list[str] = []
+        kw = dict(guid=md.guid, unzipDirectory=folder, modelIdentifier=md.coSimulation.modelIdentifier,
+                  instanceName=spec.key)
+        self.fmu = (FMU3Slave if version == "3" else FMU2Slave)(**kw)
+        if version == "3":
+            self.fmu.instantiate(logMessage=self._log3)
+            self.fmu.enterInitializationMode(tolerance=rtol, startTime=t0)
+        else:
+            self.fmu.instantiate(callbacks=None)
+            self.fmu.setupExperiment(tolerance=rtol, startTime=t0)
+            self.fmu.enterInitializationMode()
+        self.set(values)
+        self.fmu.exitInitializationMode()
+        self.t = t0
+
+    def _log3(self, env, status, category, message):
+        self.messages.append(message.decode() if isinstance(message, bytes) else str(message))
+
+    def set(self, values: dict[str, float]):
+        vrs, vals = [self.vr[k] for k in values], [float(v) for v in values.values()]
+        if self.version == "3":
+            self.fmu.setFloat64(vrs, vals)
+        else:
+            self.fmu.setReal(vrs, vals)
+
+    def get(self, names) -> list[float]:
+        get = self.fmu.getFloat64 if self.version == "3" else self.fmu.getReal
+        return list(get([self.vr[n] for n in names]))
+
+    def do_step(self, dt: float):
+        try:
+            self.fmu.doStep(currentCommunicationPoint=self.t, communicationStepSize=dt)
+        except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status
+            detail = self.messages[-1] if self.messages else str(exc)
+            raise SimulationError(f"the co-simulation FMU failed at t = {self.t:.6g} s: {detail}") from None
+        self.t += dt
+
+    def close(self):
+        try:
+            self.fmu.terminate()
+        finally:
+            self.fmu.freeInstance()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False

@@ -1,0 +1,315 @@
+"""Modelica backend: the library in ``modelica/WheelGround`` compiled and simulated by rumoca.
+
+The Modelica model is an independent formulation of the cart (acausal components, a closed
+kinematic loop, the contact as a state event); nothing here passes it CasADi equations.  What the
+two backends share is analysis, not physics:
+
+* the start state: rumoca 0.10 cannot solve the steady-state initial problem of the closed loop,
+  so the cart starts at rest at the static equilibrium found by ``simulate.equilibrium`` (the
+  Modelica model then has to *stay* at rest during the preload, which the tests check);
+* the failure proof: the Modelica model reports its own energy function H = K + U - T (al - th);
+  a run is "failed" once H falls below the energy barrier of ``simulate.energy_barrier``, the same
+  static property of the parameter set that the CasADi backend uses.
+
+The climb is detected by the model itself (a ``when`` clause terminates the run at th = 90 deg).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from ..core.errors import InputError, SimulationError
+from ..core.resources import modelica_root
+from ..climb.inputs import TorqueInput
+from ..climb.result import ClimbResult
+from ..climb.sampled import horizons, sampled_result
+from ..climb.simulate import check_step_height, equilibrium
+from ..climb.params import CartParams
+
+LIBRARY_ROOT = modelica_root()
+PACKAGE = "WheelGround"
+RUMOCA_PIN = "rumoca==0.10.2"
+CART_MODELS = {"step": f"{PACKAGE}.Vehicles.StepClimbingCartStep",
+               "ramp": f"{PACKAGE}.Vehicles.StepClimbingCartRamp"}
+DEFAULT_RTOL = 1e-8
+DEFAULT_DT_OUT = 1e-3      # s
+
+
+def _rumoca():
+    try:
+        import rumoca
+    except ImportError:
+        raise InputError(f"the Modelica backend needs rumoca ({RUMOCA_PIN}, in requirements.txt)") from None
+    return rumoca
+
+
+def available() -> bool:
+    try:
+        _rumoca()
+        return True
+    except InputError:
+        return False
+
+
+# ----------------------------------------------------------------------------------------------
+# The library's classes
+# ----------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ModelicaClass:
+    name: str            # fully qualified
+    kind: str            # model, package, connector, ...
+    partial: bool
+    path: Path
+    has_experiment: bool
+
+
+_EXPERIMENT = re.compile(r"\bexperiment\s*\(\s*\w+\s*=")
+_HEAD = re.compile(r"^\s*(partial\s+)?(model|package|connector|record|block|type|function)\s+(\w+)", re.M)
+
+
+def library_classes(root: Path = LIBRARY_ROOT) -> list[ModelicaClass]:
+    """Every class stored in its own file of the library (one class per file, as package.order)."""
+    out = []
+    for path in sorted((root / PACKAGE).rglob("*.mo")):
+        text = path.read_text()
+        m = _HEAD.search(text)
+        if not m:
+            raise SimulationError(f"{path}: no class definition found")
+        rel = path.relative_to(root).with_suffix("")
+        parts = list(rel.parts)
+        if parts[-1] == "package":
+            parts = parts[:-1]
+        out.append(ModelicaClass(".".join(parts), m.group(2), bool(m.group(1)), path,
+                                 bool(_EXPERIMENT.search(text))))
+    return out
+
+
+def examples(root: Path = LIBRARY_ROOT) -> list[ModelicaClass]:
+    return [c for c in library_classes(root) if c.name.startswith(f"{PACKAGE}.Examples.") and c.kind == "model"]
+
+
+def experiment(cls: ModelicaClass) -> dict:
+    """StartTime, StopTime, Interval and Tolerance of an example's experiment annotation."""
+    text = cls.path.read_text()
+    m = re.search(r"\bexperiment\s*\(\s*(\w+\s*=[^)]*)\)", text)
+    if not m:
+        raise SimulationError(f"{cls.name} has no experiment annotation")
+    out = {}
+    for key, val in re.findall(r"(\w+)\s*=\s*([-+0-9.eE]+)", m.group(1)):
+        out[key] = float(val)
+    return out
+
+
+def reference_path(cls: ModelicaClass) -> Path:
+    return cls.path.with_name(cls.path.stem + "_ref.csv")
+
+
+@lru_cache(maxsize=None)
+def _session():
+    rm = _rumoca()
+    return rm.Session(roots=[str(LIBRARY_ROOT)])
+
+
+@lru_cache(maxsize=None)
+def load(name: str):
+    """Compile one class of the library with rumoca (cached)."""
+    rm = _rumoca()
+    try:
+        return _session().load(str(LIBRARY_ROOT / PACKAGE / "package.mo"), model=name)
+    except rm.RumocaError as exc:
+        diags = [d.message.strip().splitlines()[0] for d in getattr(exc, "diagnostics", [])[:3]]
+        raise SimulationError(f"rumoca could not compile {name}: {str(exc).splitlines()[0]}"
+                              + (f" ({'; '.join(diags)})" if diags else "")) from None
+
+
+def diagnostics(cls: ModelicaClass) -> list:
+    """rumoca's diagnostics for one file (errors and warnings)."""
+    return list(_rumoca().validate(str(cls.path)))
+
+
+def run(name: str, t_end: float, *, params: dict | None = None, dt: float = DEFAULT_DT_OUT,
+        rtol: float = DEFAULT_RTOL, atol: float | None = None):
+    """Simulate a library model from 0 to t_end; returns rumoca's Result."""
+    rm = _rumoca()
+    model = load(name)
+    cfg = rm.SimConfig(rtol=rtol, atol=rtol * 1e-2 if atol is None else atol)
+    try:
+        return model.simulate(t=(0.0, float(t_end)), dt=dt, config=cfg, params=dict(params or {}))
+    except rm.RumocaError as exc:
+        raise SimulationError(f"rumoca failed to simulate {name}: {str(exc).splitlines()[0]}") from None
+
+
+# ----------------------------------------------------------------------------------------------
+# The step-climbing cart
+# ----------------------------------------------------------------------------------------------
+def cart_parameters(params: CartParams, h: float, tin: TorqueInput) -> dict[str, float]:
+    """Values of the Modelica cart's top-level parameters for a pysim parameter set and input."""
+    q0, _ = equilibrium(params, h, tin.T0)
+    out = {"m": params.m, "I": params.I, "b": params.b, "r": params.r, "c_x": params.c_x,
+           "c_y": params.c_y, "g": params.g, "K": params.K, "k_v": params.k_v, "k_d": params.k_d,
+           "k_dv": params.k_dv, "h": h, "T0": tin.T0, "t_on": tin.t_on,
+           "th_start": float(q0[0]), "c_start": float(q0[1])}
+    if tin.kind == "step":
+        out["T1"] = tin.T1
+    else:
+        out["T_max"] = tin.T1
+        out["rate"] = tin.rate
+    return out
+
+
+def _column(result, name: str) -> np.ndarray:
+    return np.asarray(result[name], dtype=float)
+
+
+def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
+             rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT_OUT, stop_at_failure: bool = True) -> ClimbResult:
+    """Simulate the climb with the Modelica model; returns a ``ClimbResult``.
+
+    Runs to t_const + 1 s, + 3 s and t_max until there is a verdict (a run is cheap and rumoca has
+    no continuation).  A proven failure ends the result there unless ``stop_at_failure=False``
+    (then the run goes on to ``t_max``, as ``simulate.simulate`` does with that flag)."""
+    h = check_step_height(params, h)
+    tin = torque_input
+    if tin.kind not in CART_MODELS:
+        raise InputError("the Modelica backend takes step and ramp inputs only (no Python callables)")
+    if tin.kind == "ramp" and tin.T1 < tin.T0:
+        raise InputError(f"the Modelica ramp needs a cap T = {tin.T1} N m not below the preload T0 = {tin.T0} N m")
+    wall0 = time.perf_counter()
+    name = CART_MODELS[tin.kind]
+    t_const = tin.t_const
+    if t_max is None:
+        t_max = t_const + 10.0
+    if t_max <= tin.t_start:
+        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    values = cart_parameters(params, h, tin)
+    for runs, horizon in enumerate(horizons(tin, t_max, stop_at_failure), start=1):
+        result = run(name, horizon, params=values, dt=dt, rtol=rtol)
+        t = np.asarray(result.time, dtype=float)
+        c = {col: _column(result, col) for col in MODELICA_COLUMNS}
+        cols = {"th": c["th"], "c": c["c"], "th_dot": c["th_dot"], "c_dot": c["c_dot"], "d": c["d"],
+                "contact": c["ground.contact"], "al": c["al"], "H": c["H"], "torque": c["T"],
+                "W_torque": c["W_torque"], "E_dissipated": c["E_dissipated"]}
+        F_T = c["T"] / c["tyre.slide.s"]          # tangential corner force T / R
+        series = {
+            "t": t, "th": c["th"], "al": c["al"], "c": c["c"], "th_dot": c["th_dot"], "al_dot": c["body.w"],
+            "c_dot": c["c_dot"], "d": c["d"], "F_ground": c["ground.F_ground"], "F_N": c["tyre.F_N"],
+            "F_T": F_T, "mu_c": F_T / c["tyre.F_N"], "F_ground_vert": c["ground.F_ground"],
+            "F_N_vert": c["tyre.F_N"] * np.sin(c["th"]), "F_T_vert": -F_T * np.cos(c["th"]),
+            "E_kin": c["body.E_kin"], "E_corner": c["tyre.E_spring"], "E_ground": c["ground.E_spring"],
+            "E_gravity": c["body.E_pot"] - c["body.E_pot"][0], "W_torque": c["W_torque"],
+            "E_dissipated": c["E_dissipated"], "torque": c["T"], "contact": c["ground.contact"],
+        }
+        stats = {"rumoca_runs": runs, "output_points": int(t.size),
+                 "rumoca_seconds": float((result.metrics or {}).get("simulate_seconds") or math.nan),
+                 "wall_s": time.perf_counter() - wall0, "rtol": rtol, "model": name,
+                 "rumoca": _rumoca().version(), "termination": result.termination}
+        res = sampled_result(params, h, tin, "modelica", t, cols, stop_at_failure=stop_at_failure,
+                             series=series, stats=stats)
+        if res.verdict != "undecided":
+            break
+    return res
+
+
+# the Modelica variables the result is made of
+MODELICA_COLUMNS = ("th", "c", "th_dot", "c_dot", "al", "d", "H", "T", "W_torque", "E_dissipated", "tyre.F_N",
+                    "tyre.slide.s", "ground.F_ground", "ground.contact", "body.w", "body.E_kin", "body.E_pot",
+                    "tyre.E_spring", "ground.E_spring")
+
+
+# ----------------------------------------------------------------------------------------------
+# Examples as regression cases: reference trajectories beside each example
+# ----------------------------------------------------------------------------------------------
+REFERENCE_VARIABLES = {
+    "Pendulum": ["joint.phi", "joint.w", "E"],
+    "SliderCrank": ["crank.phi", "crank.w", "guide.s", "E"],
+    "ForkliftSteadyTurn": ["v_R[1]", "v_R[2]", "omega", "F_N[1]", "F_N[3]", "right.phi_dot"],
+}
+CART_REFERENCE_VARIABLES = ["th", "c", "al", "d", "H", "T"]
+REFERENCE_STEP = 0.02       # s, sampling of the stored reference trajectories
+REFERENCE_RTOL = 1e-5       # deviation allowed, relative to the variable's range (or magnitude if larger)
+
+
+def reference_variables(cls: ModelicaClass) -> list[str]:
+    short = cls.name.rsplit(".", 1)[-1]
+    return REFERENCE_VARIABLES.get(short, CART_REFERENCE_VARIABLES)
+
+
+def simulate_example(cls: ModelicaClass) -> tuple[np.ndarray, dict[str, np.ndarray], str | None]:
+    """Run an example as its experiment annotation says; returns (t, columns, termination)."""
+    ex = experiment(cls)
+    res = run(cls.name, ex["StopTime"], dt=ex.get("Interval", DEFAULT_DT_OUT), rtol=ex.get("Tolerance", DEFAULT_RTOL))
+    t = np.asarray(res.time, dtype=float)
+    return t, {k: _column(res, k) for k in reference_variables(cls)}, res.termination
+
+
+def _sample(t: np.ndarray, cols: dict, step: float) -> tuple[np.ndarray, dict]:
+    ts = np.arange(t[0], t[-1], step)
+    ts = np.append(ts, t[-1]) if t[-1] - ts[-1] > 1e-9 else ts
+    return ts, {k: np.interp(ts, t, v) for k, v in cols.items()}
+
+
+def write_reference(cls: ModelicaClass) -> Path:
+    """Simulate an example and store its sampled trajectory as <Example>_ref.csv (atomically)."""
+    from ..core.fileio import write_csv
+    t, cols, _ = simulate_example(cls)
+    ts, sampled = _sample(t, cols, REFERENCE_STEP)
+    path = reference_path(cls)
+    write_csv(path, ["time"] + list(sampled), zip(ts, *sampled.values()), fmt="{:.9g}")
+    return path
+
+
+def read_reference(cls: ModelicaClass) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    path = reference_path(cls)
+    if not path.exists():
+        raise SimulationError(f"{cls.name}: no reference trajectory {path.name} (python -m pysim modelica references)")
+    data = np.genfromtxt(path, delimiter=",", names=True, deletechars="")
+    names = list(data.dtype.names)
+    return np.asarray(data[names[0]]), {k: np.asarray(data[k]) for k in names[1:]}
+
+
+def compare_reference(cls: ModelicaClass) -> dict:
+    """Deviation of a fresh simulation from the stored reference, relative to each variable's range."""
+    t_ref, ref = read_reference(cls)
+    t, cols, _ = simulate_example(cls)
+    out = {"example": cls.name, "t_end": float(t[-1]), "t_end_ref": float(t_ref[-1]), "deviation": {}}
+    if abs(t[-1] - t_ref[-1]) > 1e-6:
+        out["ok"] = False
+        return out
+    for k, v_ref in ref.items():
+        if k not in cols:
+            out["deviation"][k] = math.inf
+            continue
+        scale = max(float(np.ptp(v_ref)), float(np.max(np.abs(v_ref))), 1e-12)
+        out["deviation"][k] = float(np.max(np.abs(np.interp(t_ref, t, cols[k]) - v_ref)) / scale)
+    out["ok"] = all(d <= REFERENCE_RTOL for d in out["deviation"].values())
+    return out
+
+
+def check_library() -> dict:
+    """Compile every class (no error diagnostics), check every example is balanced and still matches
+    its reference trajectory.  Returns a report with ``ok``."""
+    classes = library_classes()
+    report = {"rumoca": _rumoca().version(), "classes": [], "examples": []}
+    for cls in classes:
+        errors = [d.message.strip().splitlines()[0] for d in diagnostics(cls) if d.level == "error"]
+        entry = {"class": cls.name, "kind": cls.kind, "errors": errors}
+        if cls.kind == "model" and not cls.partial and not errors:
+            try:
+                st = load(cls.name).structure()
+                entry.update(balanced=bool(st.is_balanced), equations=int(st.n_equations),
+                             unknowns=int(st.n_unknowns))
+            except SimulationError as exc:
+                entry["errors"].append(str(exc))
+        report["classes"].append(entry)
+    for cls in examples():
+        report["examples"].append(compare_reference(cls))
+    report["ok"] = (all(not c["errors"] and c.get("balanced", True) for c in report["classes"])
+                    and all(e["ok"] for e in report["examples"]))
+    return report

@@ -1,0 +1,225 @@
+"""Design sweeps: thresholds over any grid of cart parameters and step heights.
+
+Every grid point computes the rigid static torque, the quasi-static elastic threshold and the
+dynamic step and ramp thresholds (``thresholds.min_torque``).  Points run in parallel over local
+processes (default) or on a dask.distributed cluster (``scheduler``), and every finished point is
+appended to ``<out>/sweep.csv`` at once, so an interrupted sweep keeps its results and a re-run with
+the same output folder computes only the missing points.  At the end ``sweep.json`` (the same
+rows) and ``sweep.png`` are written.
+
+    python -m pysim sweep --param K=50,146,500,2000 --h-over-r 0.05:0.5:10 --out out/sweep
+    python -m pysim sweep ... --scheduler tcp://10.0.0.5:8786
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import math
+import os
+import sys
+import signal
+import threading
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from pathlib import Path
+
+import numpy as np
+
+from ..core.errors import InputError, SimulationError
+from ..core.fileio import write_json
+from ..climb.params import DERIVED, SPECS, CartParams, with_overrides
+
+QUANTITIES = ("static", "quasi_static", "step", "ramp")
+UNITS = {"static": "N m", "quasi_static": "N m", "step": "N m", "ramp": "N m", "h": "m", "h_over_r": "1"}
+
+
+def parse_values(text: str, what: str) -> list[float]:
+    """'a,b,c' or 'start:stop:count' (count values, both ends included)."""
+    try:
+        if ":" in text:
+            a, b, n = text.split(":")
+            n = int(n)
+            if n < 1:
+                raise ValueError
+            return [float(v) for v in np.round(np.linspace(float(a), float(b), n), 10)]
+        vals = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise InputError(f"{what}: expected numbers a,b,c or start:stop:count, got {text!r}") from None
+    if not vals or not all(math.isfinite(v) for v in vals):
+        raise InputError(f"{what}: expected finite numbers, got {text!r}")
+    return vals
+
+
+def grid(base: CartParams, params: dict[str, list[float]], heights: list[float] | None,
+         h_over_r: list[float] | None) -> list[dict]:
+    """The points: every combination of the parameter values and step heights (h in m, or h/r)."""
+    for k in params:
+        if k not in SPECS and k not in DERIVED:
+            raise InputError(f"unknown parameter {k!r}; known: {', '.join([*SPECS, *DERIVED])}")
+    if (heights is None) == (h_over_r is None):
+        raise InputError("give the step heights either as --step-height (m) or as --h-over-r")
+    keys = list(params)
+    points = []
+    for combo in itertools.product(*(params[k] for k in keys)):
+        changes = dict(zip(keys, combo))
+        cart = with_overrides(base, changes, "sweep") if changes else base
+        for hv in (heights or h_over_r):
+            h = hv if heights is not None else hv * cart.r
+            if not 0 < h < cart.r:
+                raise InputError(f"step height {h} m is not between 0 and r = {cart.r} m")
+            points.append({"changes": changes, "h": float(h), "h_over_r": float(h / cart.r),
+                           "values": cart.values()})
+    return points
+
+
+def point_key(pt: dict) -> str:
+    return json.dumps({"changes": pt["changes"], "h": round(pt["h"], 12)}, sort_keys=True)
+
+
+def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5) -> dict:
+    """One grid point (runs in a worker process)."""
+    from ..climb.statics import quasi_static_threshold, rigid_static
+    from ..climb.thresholds import min_torque
+    cart = CartParams(**pt["values"], name="sweep")
+    row = {"key": point_key(pt), **{f"param_{k}": v for k, v in pt["changes"].items()},
+           "h": pt["h"], "h_over_r": pt["h_over_r"]}
+    for q in QUANTITIES:
+        row[q] = math.nan
+    row["error"] = ""
+    try:
+        if "static" in quantities:
+            row["static"] = rigid_static(cart, pt["h"])["torque"]
+        if "quasi_static" in quantities:
+            row["quasi_static"] = quasi_static_threshold(cart, pt["h"])["torque"]
+        if "step" in quantities:
+            row["step"] = min_torque(cart, pt["h"], "step")["torque"]
+        if "ramp" in quantities:
+            row["ramp"] = min_torque(cart, pt["h"], "ramp", rate)["torque"]
+    except (SimulationError, InputError) as exc:       # the point is reported, never guessed
+        row["error"] = str(exc).splitlines()[0]
+    return row
+
+
+def _ignore_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)       # the parent decides when a sweep stops
+
+
+def _columns(param_keys: list[str]) -> list[str]:
+    return ["key"] + [f"param_{k}" for k in param_keys] + ["h", "h_over_r", *QUANTITIES, "error"]
+
+
+def read_rows(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    with open(path, newline="") as fh:
+        rows = []
+        for r in csv.DictReader(fh):
+            rows.append({k: (v if k in ("key", "error") else float(v)) for k, v in r.items()})
+        return rows
+
+
+def _append(path: Path, columns: list[str], row: dict):
+    new = not path.exists()
+    with open(path, "a", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore")
+        if new:
+            w.writeheader()
+        w.writerow({k: (repr(float(v)) if isinstance(v, (float, np.floating)) else v) for k, v in row.items()})
+        fh.flush()
+        os.fsync(fh.fileno())
+
+
+def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: float = 0.5, workers: int | None = None,
+        scheduler: str | None = None, progress: bool = True) -> dict:
+    """Run the missing points of a sweep into ``out`` (resuming what is there).  Ctrl-C lets the
+    running points finish and be written, then raises KeyboardInterrupt."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    csv_path = out / "sweep.csv"
+    param_keys = list(points[0]["changes"]) if points else []
+    columns = _columns(param_keys)
+    done = {r["key"] for r in read_rows(csv_path)}
+    todo = [p for p in points if point_key(p) not in done]
+    from tqdm import tqdm
+    bar = tqdm(total=len(points), initial=len(points) - len(todo), desc="sweep points", unit="pt",
+               disable=not progress or not sys.stderr.isatty())
+    stop = {"now": False}
+
+    def on_sigint(signum, frame):            # finish the running points, keep them, then stop
+        stop["now"] = True
+
+    previous = signal.signal(signal.SIGINT, on_sigint) if threading.current_thread() is threading.main_thread() else None
+    try:
+        if scheduler:
+            from distributed import Client, as_completed as dask_completed
+            with Client(scheduler, timeout="30s") as client:
+                futures = client.map(compute_point, todo, quantities=tuple(quantities), rate=rate, pure=False)
+                for fut in dask_completed(futures):
+                    _append(csv_path, columns, fut.result())
+                    bar.update()
+                    if stop["now"]:
+                        client.cancel(futures)
+                        break
+        elif todo:
+            n = workers or os.cpu_count() or 1
+            if n == 1:
+                for p in todo:
+                    _append(csv_path, columns, compute_point(p, tuple(quantities), rate))
+                    bar.update()
+                    if stop["now"]:
+                        break
+            else:
+                with ProcessPoolExecutor(max_workers=n, initializer=_ignore_sigint) as pool:
+                    futs = [pool.submit(compute_point, p, tuple(quantities), rate) for p in todo]
+                    pending = set(futs)
+                    while pending:
+                        finished, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+                        for fut in finished:
+                            if not fut.cancelled():
+                                _append(csv_path, columns, fut.result())
+                                bar.update()
+                        if stop["now"]:
+                            for f in pending:
+                                f.cancel()
+    finally:
+        bar.close()
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
+    if stop["now"]:
+        raise KeyboardInterrupt
+    wanted = {point_key(p) for p in points}
+    rows = [r for r in read_rows(csv_path) if r["key"] in wanted]
+    order = {point_key(p): i for i, p in enumerate(points)}
+    rows.sort(key=lambda r: order[r["key"]])
+    result = {"points": len(points), "computed_now": len(todo), "resumed": len(points) - len(todo),
+              "quantities": list(quantities), "ramp_rate": rate, "units": UNITS, "rows": rows,
+              "csv": str(csv_path), "json": str(out / "sweep.json"), "plot": str(out / "sweep.png")}
+    write_json(out / "sweep.json", result, indent=1)
+    plot(rows, param_keys, out / "sweep.png", quantities)
+    return result
+
+
+def plot(rows: list[dict], param_keys: list[str], path: Path, quantities=QUANTITIES):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    groups = {}
+    for r in rows:
+        groups.setdefault(tuple(r.get(f"param_{k}") for k in param_keys), []).append(r)
+    styles = {"static": "-", "quasi_static": "--", "step": "-o", "ramp": ":s"}
+    for gi, (g, rs) in enumerate(groups.items()):
+        x = [r["h_over_r"] for r in rs]
+        label = ", ".join(f"{k} = {v:g}" for k, v in zip(param_keys, g)) or "cart"
+        for q in quantities:
+            ax.plot(x, [r[q] for r in rs], styles[q], color=f"C{gi % 10}", ms=3, lw=1,
+                    label=f"{q} ({label})")
+    ax.set_xlabel("step height / wheel radius h/r [-]")
+    ax.set_ylabel("torque [N m]")
+    ax.set_title("Sweep: static, quasi-static and dynamic thresholds")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

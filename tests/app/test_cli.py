@@ -1,0 +1,72 @@
+"""The command line: JSON answers and clean failures on bad input."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT  # noqa: E402
+
+
+def run(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "pysim", *args], cwd=ROOT, capture_output=True, text=True, **kw)
+
+
+def test_static_json():
+    r = run("static", "--step-height", "0.016", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["torque"] == pytest.approx(4.6554, abs=1e-3)
+    assert out["theta_init_deg"] > 90
+
+
+def test_climb_json_and_csv(tmp_path):
+    csv = tmp_path / "climb.csv"
+    r = run("climb", "--step-height", "0.016", "--torque", "3.92", "--json", "--csv", str(csv))
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["climbed"] is True and out["t_top"] > out["t_liftoff"] > 3.0
+    header = csv.read_text().splitlines()[0]
+    assert header.startswith("t [s],th [rad]")
+
+
+def test_toml_robot(tmp_path):
+    f = tmp_path / "cart.toml"
+    f.write_text('[step_climbing]\npreset = "wilhelm2007"\nm = 25.0\n')
+    r = run("static", "--step-height", "0.016", "--json", "--robot", str(f))
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["params"]["m"] == 25.0
+
+
+@pytest.mark.parametrize("args", [
+    ["static", "--step-height", "0"],
+    ["static", "--step-height", "-0.01"],
+    ["static", "--step-height", "0.08"],                  # >= r
+    ["static", "--step-height", "nan"],
+    ["static", "--step-height", "0.016", "--param", "m=-1"],
+    ["static", "--step-height", "0.016", "--param", "bogus=1"],
+    ["static", "--step-height", "0.016", "--param", "k_c=nan"],
+    ["climb", "--step-height", "0.016", "--torque", "4", "--input", "ramp"],   # no rate
+    ["min-torque", "--step-height", "0.016", "--input", "ramp", "--rate", "-1"],
+    ["static"],
+])
+def test_bad_input_exits_2_with_one_line(args):
+    r = run(*args)
+    assert r.returncode == 2
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in r.stderr
+
+
+def test_malformed_toml(tmp_path):
+    f = tmp_path / "bad.toml"
+    f.write_text("m = = 3\n")
+    r = run("static", "--step-height", "0.016", "--robot", str(f))
+    assert r.returncode == 2 and "malformed TOML" in r.stderr
+
+
+def test_no_half_written_csv_on_bad_input(tmp_path):
+    csv = tmp_path / "x.csv"
+    r = run("climb", "--step-height", "0.2", "--torque", "4", "--csv", str(csv))
+    assert r.returncode == 2 and not csv.exists()
+    assert not list(tmp_path.iterdir())

@@ -1,0 +1,34 @@
+"""`make run`'s report: it builds, every image it references exists, every section is there."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from conftest import ROOT
+from pysim.app import htmlreport
+
+
+def test_make_run_writes_the_report(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "pysim", "run", "--out", str(tmp_path), "--json"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=1800)
+    assert p.returncode == 0, p.stderr[-2000:]
+    out = json.loads(p.stdout)
+    report = tmp_path / "report.html"
+    assert out["report"] == str(report) and report.exists()
+    images = htmlreport.referenced_images(report)
+    assert len(images) >= 10
+    for name in images:
+        assert (tmp_path / name).stat().st_size > 1000, name
+    text = report.read_text()
+    for section in ("Step climbing", "Three toolchains", "Kinematics", "slip odometry", "Benchmark"):
+        assert section in text, section
+    assert text.count("<figcaption>") == len(images)
+    res = json.loads((tmp_path / "results.json").read_text())
+    eq = res["equivalence"]
+    assert set(eq) == {"casadi", "fmu-me", "fmu-cs", "modelica"}
+    for name, v in eq.items():
+        assert abs(v["threshold"] - eq["casadi"]["threshold"]) < 0.01, name
+        assert v["max_dtheta_deg"] < 0.1, name
+    assert {m["file"]: m["mobility"] for m in res["mobility"]}["mecanum4_x.toml"] == 3
