@@ -28,10 +28,10 @@ class ClimbResult:
     states th (rad), c (m), th' (rad/s), c' (m/s); ``contact`` 1 while the tyre touches the lower
     ground, else 0; ``work_in`` the work of the drive torque since t = 0 (J); ``dissipated`` the
     energy dissipated by the dampers since t = 0 (J) (NaN where a backend does not report it).
-    ``events`` are dicts {"t": s, "kind": "lift-off" | "touch-down" | "top" | "failure proven"}
-    in time order.  ``series()`` gives every derived quantity with the units of SERIES_UNITS.
+    ``events`` are dicts {"t": s, "kind": "lift-off" | "touch-down" | "top" | "failure proven" |
+    "invalid"} in time order.  ``series()`` gives every derived quantity with the units of SERIES_UNITS.
     """
-    verdict: str                     # "climbed", "failed" or "undecided"
+    verdict: str                     # "climbed", "failed", "undecided" or "invalid"
     params: CartParams
     h: float                         # m, step height
     torque_input: TorqueInput
@@ -44,6 +44,12 @@ class ClimbResult:
     dissipated: np.ndarray
     stats: dict
     series_overrides: dict = field(default_factory=dict)   # columns a backend measured itself
+    invalid_reason: str = ""         # why the run left the model's domain (verdict "invalid"), with the time
+
+    @property
+    def valid(self) -> bool:
+        """False when the state left the model's domain of validity during the run."""
+        return self.verdict != "invalid"
 
     @property
     def t_end(self) -> float:
