@@ -17,8 +17,7 @@ Subpackages: ``core`` (errors, files, JSON), ``climb`` (the step-climbing model 
 (FMU build and run), ``studies`` (sweeps), ``app`` (command line, report, benchmark).
 """
 
-__version__ = "0.2.0"
-
+from .core.version import __version__  # noqa: E402
 from .api import (ESTIMATORS, WILHELM2007, CartParams, ClimbResult, Geometry, Log, Mobility, PathError,  # noqa: E402
                   Robot, StaticTorque, Threshold, climb, estimate, load_cart, load_robot, min_torque, mobility,
                   read_log, static_torque)

@@ -21,6 +21,9 @@ from ..climb.params import WILHELM2007
 from ..climb.simulate import HALF_PI, DEFAULT_ATOL, DEFAULT_RTOL, energy_barrier, equilibrium, simulate
 from ..climb.thresholds import make_input, min_torque
 
+__all__ = ["H", "T_CLIMB", "baseline_simulate", "PAPER_TABLE4_US", "estimator_cost", "fig7_sweep_time",
+           "run_bench"]
+
 H = 0.016
 T_CLIMB = 3.92
 
@@ -135,6 +138,8 @@ def fig7_sweep_time(workers: int = 2, n_h: int = 30) -> dict:
 
 
 def run_bench(repeat: int = 5, sweep: bool = True) -> dict:
+    """The benchmark of ``make bench``: median wall times (s) of one climb and one threshold search per
+    backend beside the scipy baseline of the same run, the Fig. 7 sweep and the estimator cost."""
     from .. import backends as B
     fmu_cs, mo = B.get("fmu-cs"), B.get("modelica")
     baseline = FunctionBackend("scipy", "solve_ivp baseline", lambda: lambda pp, hh, ti, **kw: baseline_simulate(pp, hh, ti))

@@ -17,6 +17,9 @@ import numpy as np
 from .. import backends
 from ..core.errors import InputError, SimulationError
 from ..core.jsonutil import jsonable
+from ..core.version import __version__
+
+__all__ = ["build_parser", "main", "emit", "write_csv_atomic", "COMMANDS"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -88,9 +91,16 @@ def _robot(args):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every command (``pysim --help``)."""
     ap = _Parser(prog="pysim",
-                 description="Step climbing of a cart with an elastic driven wheel (Wilhelm et al. 2007): "
-                             "rigid statics, dynamic simulation with CasADi/IDAS, torque thresholds. SI units.")
+                 description="Wheel-ground interaction of wheeled mobile robots. Step climbing with an elastic "
+                             "driven wheel (after Wilhelm et al. 2007): rigid statics, dynamic simulation "
+                             "(CasADi/IDAS, Modelica/rumoca, FMUs), torque thresholds, sweeps. Kinematics with "
+                             "slip and forklift slip odometry (after Gracia & Tornero 2007). SI units.",
+                 epilog="exit status: 0 success, 1 a check found a problem (modelica check, fmu validate), "
+                        "2 bad input (one line on stderr), 3 a simulation or solver did not converge, "
+                        "130 interrupted")
+    ap.add_argument("--version", action="version", version=f"pysim {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("static", help="rigid static torque to hold the cart at the base of the step")
@@ -224,6 +234,7 @@ def _params(args):
 
 
 def emit(args, data: dict, text_lines: list[str]):
+    """Print ``data`` as one JSON object with ``--json``, else the text lines."""
     if getattr(args, "json", False):
         print(json.dumps(jsonable(data)))
     else:
@@ -231,6 +242,7 @@ def emit(args, data: dict, text_lines: list[str]):
 
 
 def write_csv_atomic(path: str, columns: dict[str, np.ndarray], units: dict[str, str]):
+    """Write columns (SI values) as a CSV whose header names each column with its unit."""
     from ..core.fileio import write_csv
     keys = list(columns)
     write_csv(path, [f"{k} [{units.get(k, '')}]" for k in keys], zip(*(columns[k] for k in keys)), fmt="{:.12g}")
@@ -517,6 +529,8 @@ COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torq
 
 
 def main(argv=None) -> int:
+    """Run one command; returns the exit status (0 ok, 1 a check found a problem, 2 bad input,
+    3 no convergence, 130 interrupted)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

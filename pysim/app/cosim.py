@@ -20,6 +20,8 @@ import numpy as np
 from ..core.errors import InputError
 from ..climb.params import CartParams
 
+__all__ = ["HALF_PI", "LiftOffController", "run_fmu", "run_idas"]
+
 HALF_PI = 0.5 * math.pi
 
 
@@ -81,6 +83,8 @@ def _run(plant_step, first_outputs, controller, dt: float, t_end: float) -> dict
 
 def run_fmu(params: CartParams, h: float, controller: LiftOffController, *, dt: float = 1e-3,
             t_end: float = 8.0, version: str = "3") -> dict:
+    """The closed-loop co-simulation with the cart FMU (fmpy) as the plant: a dict of the
+    controller's events, the top time and the sampled series."""
     from ..fmi.cart import CoSimCart
     wall = time.perf_counter()
     with CoSimCart(params, h, controller.T0, version=version) as cart:
@@ -92,6 +96,7 @@ def run_fmu(params: CartParams, h: float, controller: LiftOffController, *, dt: 
 
 def run_idas(params: CartParams, h: float, controller: LiftOffController, *, dt: float = 1e-3,
              t_end: float = 8.0) -> dict:
+    """The same closed-loop co-simulation with the CasADi/IDAS model stepped as the plant."""
     from ..climb.simulate import Stepper
     wall = time.perf_counter()
     plant = Stepper(params, h, controller.T0)

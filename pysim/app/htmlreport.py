@@ -16,7 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from ..core.version import __version__
+
+__all__ = ["FIGURES", "equivalence", "mobility_table", "write", "referenced_images"]
 
 
 def _fmt(v, nd=4):
@@ -89,6 +91,7 @@ def equivalence(P, h: float = 0.016, T: float = 3.92) -> dict:
 
 
 def mobility_table(root: Path) -> list[dict]:
+    """Mobility of every example robot in ``root`` (one row per TOML file)."""
     from ..wmr import kinematics, robot
     rows = []
     for f in sorted(root.glob("*.toml")):
@@ -101,6 +104,7 @@ def mobility_table(root: Path) -> list[dict]:
 
 
 def write(outdir: Path, results: dict) -> Path:
+    """Write ``outdir/report.html`` from the results of ``make run``; returns its path."""
     t2 = results["table2"]
     rows = []
     for r in t2:
@@ -192,5 +196,6 @@ def write(outdir: Path, results: dict) -> Path:
 
 
 def referenced_images(path: Path) -> list[str]:
+    """The image files a written report refers to (for the test that all exist)."""
     import re
     return re.findall(r'<img src="([^"]+)"', path.read_text())

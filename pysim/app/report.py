@@ -17,13 +17,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from ..core.version import __version__
 from ..core.fileio import write_json
 from ..core.resources import robots_dir
 from ..climb.params import STEP_HEIGHTS_PAPER, CartParams
 from ..climb.simulate import simulate
 from ..climb.statics import nondimensional_static, quasi_static_threshold, rigid_static
 from ..climb.thresholds import make_input, min_torque
+
+__all__ = ["RAMP_RATE", "FIG7_K", "FIG7_H_OVER_R", "STIFF", "PUBLISHED", "table2", "fig7", "plot_all",
+           "slip_odometry", "run_all"]
 
 RAMP_RATE = 0.5            # N m/s, Table II ramp input
 FIG7_K = (50.0, 146.0, 500.0, 2000.0)
@@ -69,6 +72,8 @@ def _progress(iterable, total, desc):
 
 
 def table2(P: CartParams) -> list[dict]:
+    """The rows of the paper's Table II computed for a cart: static torques, step and ramp
+    thresholds (N m) at both step heights."""
     rows = []
     for h in _progress(STEP_HEIGHTS_PAPER, len(STEP_HEIGHTS_PAPER), "Table II"):
         st = rigid_static(P, h)
@@ -105,6 +110,7 @@ def fig7(P: CartParams) -> dict:
 
 
 def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
+    """Draw the paper's figures (2, 4-7) and the friction figure into ``outdir``."""
     plt = _plt()
     # Fig. 2: non-dimensional static torque map (c_x = b/2 as in eq. 3)
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -219,6 +225,7 @@ def slip_odometry(outdir: Path) -> dict:
 
 
 def run_all(P: CartParams, out: str) -> dict:
+    """Everything ``make run`` writes into ``out``: results.json, Table II, figures, report.html."""
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     rows = table2(P)

@@ -14,6 +14,8 @@ from typing import Callable
 
 from ..core.errors import InputError
 
+__all__ = ["TorqueInput", "step", "ramp", "from_callable"]
+
 
 @dataclass(frozen=True)
 class TorqueInput:
@@ -79,12 +81,15 @@ class TorqueInput:
 
 
 def step(T1: float, T0: float, t_on: float) -> TorqueInput:
+    """A torque step from T0 to T1 (N m) at t_on (s)."""
     return TorqueInput("step", T0=T0, T1=T1, t_on=t_on)
 
 
 def ramp(T_cap: float, rate: float, T0: float, t_on: float) -> TorqueInput:
+    """A torque ramp from T0 (N m) at t_on (s) rising at ``rate`` (N m/s), capped at T_cap (N m)."""
     return TorqueInput("ramp", T0=T0, T1=T_cap, t_on=t_on, rate=rate)
 
 
 def from_callable(fn: Callable, T0: float) -> TorqueInput:
+    """A torque input given by a Python function T(t) (N m of s), traced by CasADi."""
     return TorqueInput("callable", T0=T0, T1=T0, t_on=0.0, fn=fn)

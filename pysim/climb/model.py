@@ -33,6 +33,8 @@ import casadi as ca
 from ..core.jit import jit_options
 from .params import SPECS
 
+__all__ = ["PARAM_NAMES", "Symbols", "geometry", "symbols", "functions", "compiled"]
+
 PARAM_NAMES = list(SPECS) + ["h"]      # CasADi parameter vector: cart parameters, then step height
 
 

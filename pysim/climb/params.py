@@ -20,6 +20,9 @@ from pathlib import Path
 from ..core.errors import InputError
 from ..core.fileio import read_toml
 
+__all__ = ["Spec", "SPECS", "DERIVED", "CartParams", "with_overrides", "KV_CALIBRATED", "KV_PROVENANCE",
+           "WILHELM2007", "PRESETS", "STEP_HEIGHTS_PAPER", "preset", "load_toml", "parse_overrides"]
+
 
 @dataclass(frozen=True)
 class Spec:
@@ -187,6 +190,7 @@ STEP_HEIGHTS_PAPER = (0.00842, 0.016)   # m, Sec. IV.A
 
 
 def preset(name: str = "wilhelm2007") -> CartParams:
+    """A named parameter set (``wilhelm2007``: the paper's cart, Table I)."""
     try:
         return PRESETS[name]
     except KeyError:

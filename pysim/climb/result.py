@@ -112,6 +112,8 @@ SERIES_UNITS = {
 
 
 def derived_series(res: ClimbResult) -> dict[str, np.ndarray]:
+    """Every quantity of SERIES_UNITS over the result's time grid, from its states through the
+    CasADi output functions."""
     f = model.functions()["outputs"]
     n = res.t.size
     p = np.tile(np.array(param_vector(res.params, res.h))[:, None], (1, n))

@@ -32,6 +32,10 @@ from .inputs import TorqueInput
 from .params import CartParams
 from .result import ClimbResult, param_vector
 
+__all__ = ["HALF_PI", "DEFAULT_RTOL", "DEFAULT_ATOL", "DEFAULT_DT_OUT", "DEFAULT_WINDOW", "N_OUT",
+           "check_step_height", "theta_init_rigid", "equilibrium", "Barrier", "BARRIER_POINTS",
+           "PEAKS_REFINED", "energy_barrier", "STEPPER_OUT", "Stepper", "simulate"]
+
 HALF_PI = 0.5 * math.pi
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
@@ -41,6 +45,7 @@ N_OUT = 200                    # output points per window (the grid is window / 
 
 
 def check_step_height(params: CartParams, h) -> float:
+    """The step height as a float (m), or an InputError unless 0 < h < r."""
     if isinstance(h, bool) or not isinstance(h, (int, float)) or not math.isfinite(h):
         raise InputError(f"step height must be a finite number of metres, got {h!r}")
     if h <= 0:

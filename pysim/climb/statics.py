@@ -24,6 +24,8 @@ from .params import CartParams
 from .result import param_vector
 from .simulate import HALF_PI, check_step_height, theta_init_rigid
 
+__all__ = ["rigid_torque_curve", "rigid_static", "nondimensional_static", "quasi_static_threshold"]
+
 
 def rigid_torque_curve(params: CartParams, h: float, n: int = 401) -> dict:
     """Static torque T(th) (N m) and pitch al(th) (rad) from the base of the step to the top."""
@@ -36,6 +38,8 @@ def rigid_torque_curve(params: CartParams, h: float, n: int = 401) -> dict:
 
 
 def rigid_static(params: CartParams, h: float) -> dict:
+    """Rigid-wheel static torque (N m) at the base of a step of height h (m), its peak along the
+    climb and the contact angle (deg), by virtual work on the rigid geometry."""
     curve = rigid_torque_curve(params, h)
     i = int(np.argmax(curve["T"]))
     th0 = curve["th"][0]

@@ -11,6 +11,8 @@ from ..core.errors import InputError, SimulationError
 from .params import CartParams
 from .statics import rigid_static
 
+__all__ = ["DEFAULT_TOL", "make_input", "min_torque", "calibrate_kv"]
+
 DEFAULT_TOL = 1e-3      # N m
 
 

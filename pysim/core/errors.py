@@ -6,6 +6,8 @@ means the numerics did not deliver (an integrator or Newton failure): it is repo
 into a verdict.
 """
 
+__all__ = ["InputError", "SimulationError"]
+
 
 class InputError(ValueError):
     """Bad user input: a clear, single-line message naming the problem."""

@@ -13,6 +13,8 @@ from pathlib import Path
 from .errors import InputError
 from .jsonutil import jsonable
 
+__all__ = ["write_csv", "write_json", "read_toml"]
+
 
 def _atomic_write(path: str | Path, suffix: str, write, newline: str | None = None) -> Path:
     """Write through ``write(fh)`` into a temporary file beside ``path``, then rename it over

@@ -150,6 +150,7 @@ def _fmt(v) -> str:
 
 
 def model_description3(spec: Spec, vars_: list[Var]) -> str:
+    """The FMI 3.0 modelDescription.xml of a model."""
     vr = {v.name: i for i, v in enumerate(vars_)}
     now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     head = (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiModelDescription fmiVersion="3.0" '
@@ -182,6 +183,7 @@ def model_description3(spec: Spec, vars_: list[Var]) -> str:
 
 
 def model_description2(spec: Spec, vars_: list[Var]) -> str:
+    """The FMI 2.0 modelDescription.xml of a model (same value references as FMI 3.0)."""
     vars2 = [v for v in vars_ if v.kind != "time"]        # FMI 2.0 has no time variable
     idx = {v.name: i + 1 for i, v in enumerate(vars2)}    # 1-based indices of ScalarVariables
     now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
@@ -230,6 +232,7 @@ FMI_SOURCES = {"3": "fmi3.c", "2": "fmi2.c"}
 
 
 def fmi_headers() -> Path:
+    """The folder of the FMI 2.0/3.0 C headers (shipped with fmpy)."""
     import fmpy
     path = Path(fmpy.__file__).parent / "c-code"
     if not (path / "fmi3Functions.h").exists():

@@ -58,6 +58,7 @@ TUNABLE = {"k_d", "k_dv"}          # changing damping mid-run keeps the state co
 
 
 def variables() -> list[Var]:
+    """The cart FMU's variable table: parameters, flags, the input T, states, derivatives, outputs."""
     P = WILHELM2007
     out = [Var("time", "time", 0, "s", "simulation time", "independent", "continuous")]
     for i, name in enumerate(model.PARAM_NAMES):

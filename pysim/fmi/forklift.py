@@ -45,6 +45,7 @@ def _forklift_defaults():
 
 
 def forklift_variables() -> list[Var]:
+    """The forklift FMU's variable table: plant parameters, start pose, inputs, states, loads."""
     P = _forklift_defaults()
     out = [Var("time", "time", 0, "s", "simulation time", "independent", "continuous")]
     for i, name in enumerate(F.PLANT_PARAMS):

@@ -33,6 +33,13 @@ from ..climb.sampled import horizons, sampled_result
 from ..climb.simulate import check_step_height, equilibrium
 from ..climb.params import CartParams
 
+__all__ = ["LIBRARY_ROOT", "PACKAGE", "RUMOCA_PIN", "CART_MODELS", "DEFAULT_RTOL", "DEFAULT_DT_OUT",
+           "available", "ModelicaClass", "library_classes", "examples", "experiment", "reference_path",
+           "load", "diagnostics", "run", "cart_parameters", "simulate", "MODELICA_COLUMNS",
+           "REFERENCE_VARIABLES", "CART_REFERENCE_VARIABLES", "REFERENCE_STEP", "REFERENCE_RTOL",
+           "reference_variables", "simulate_example", "write_reference", "read_reference",
+           "compare_reference", "check_library"]
+
 LIBRARY_ROOT = modelica_root()
 PACKAGE = "WheelGround"
 RUMOCA_PIN = "rumoca==0.10.2"
@@ -51,6 +58,7 @@ def _rumoca():
 
 
 def available() -> bool:
+    """True if rumoca can be imported."""
     try:
         _rumoca()
         return True
@@ -92,6 +100,7 @@ def library_classes(root: Path = LIBRARY_ROOT) -> list[ModelicaClass]:
 
 
 def examples(root: Path = LIBRARY_ROOT) -> list[ModelicaClass]:
+    """The library's classes with an experiment annotation (the examples)."""
     return [c for c in library_classes(root) if c.name.startswith(f"{PACKAGE}.Examples.") and c.kind == "model"]
 
 
@@ -108,6 +117,7 @@ def experiment(cls: ModelicaClass) -> dict:
 
 
 def reference_path(cls: ModelicaClass) -> Path:
+    """The reference CSV stored beside an example."""
     return cls.path.with_name(cls.path.stem + "_ref.csv")
 
 
@@ -237,6 +247,7 @@ REFERENCE_RTOL = 1e-5       # deviation allowed, relative to the variable's rang
 
 
 def reference_variables(cls: ModelicaClass) -> list[str]:
+    """The variables compared against an example's reference."""
     short = cls.name.rsplit(".", 1)[-1]
     return REFERENCE_VARIABLES.get(short, CART_REFERENCE_VARIABLES)
 
@@ -266,6 +277,7 @@ def write_reference(cls: ModelicaClass) -> Path:
 
 
 def read_reference(cls: ModelicaClass) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """An example's stored reference trajectory: times (s) and columns."""
     path = reference_path(cls)
     if not path.exists():
         raise SimulationError(f"{cls.name}: no reference trajectory {path.name} (python -m pysim modelica references)")

@@ -7,8 +7,12 @@ appended to ``<out>/sweep.csv`` at once, so an interrupted sweep keeps its resul
 the same output folder computes only the missing points.  At the end ``sweep.json`` (the same
 rows) and ``sweep.png`` are written.
 
-    python -m pysim sweep --param K=50,146,500,2000 --h-over-r 0.05:0.5:10 --out out/sweep
-    python -m pysim sweep ... --scheduler tcp://10.0.0.5:8786
+    pysim sweep --param K=50,146,500,2000 --h-over-r 0.05:0.5:10 --out out/sweep
+    pysim sweep ... --scheduler tcp://10.0.0.5:8786
+
+On a cluster, the scheduler and every worker must run in an environment with the same pysim
+installed (``pip install .``): the scheduler unpickles the tasks and the workers run them.  This
+is checked before any point is sent.
 """
 
 from __future__ import annotations
@@ -29,6 +33,9 @@ import numpy as np
 from ..core.errors import InputError, SimulationError
 from ..core.fileio import write_json
 from ..climb.params import DERIVED, SPECS, CartParams, with_overrides
+
+__all__ = ["QUANTITIES", "UNITS", "parse_values", "grid", "point_key", "compute_point", "read_rows", "run",
+           "plot"]
 
 QUANTITIES = ("static", "quasi_static", "step", "ramp")
 UNITS = {"static": "N m", "quasi_static": "N m", "step": "N m", "ramp": "N m", "h": "m", "h_over_r": "1"}
@@ -74,6 +81,7 @@ def grid(base: CartParams, params: dict[str, list[float]], heights: list[float] 
 
 
 def point_key(pt: dict) -> str:
+    """The key of a grid point in sweep.csv."""
     return json.dumps({"changes": pt["changes"], "h": round(pt["h"], 12)}, sort_keys=True)
 
 
@@ -110,6 +118,7 @@ def _columns(param_keys: list[str]) -> list[str]:
 
 
 def read_rows(path: Path) -> list[dict]:
+    """The rows of a sweep.csv (numbers as floats); no file gives no rows."""
     if not path.exists():
         return []
     with open(path, newline="") as fh:
@@ -128,6 +137,58 @@ def _append(path: Path, columns: list[str], row: dict):
         w.writerow({k: (repr(float(v)) if isinstance(v, (float, np.floating)) else v) for k, v in row.items()})
         fh.flush()
         os.fsync(fh.fileno())
+
+
+# ----------------------------------------------------------------------------------------------
+# dask.distributed: the cluster must run the same pysim as this process
+# ----------------------------------------------------------------------------------------------
+_PROBE_SOURCE = """
+def probe():
+    import importlib, platform, sys
+    try:
+        module = importlib.import_module("pysim.core.version")
+        return platform.node(), module.__version__, sys.executable, ""
+    except Exception as exc:
+        return platform.node(), None, sys.executable, f"{type(exc).__name__}: {exc}"
+"""
+
+
+def _probe():
+    """A function that reports whether pysim imports where it runs.  Defined as if in __main__ so
+    that dask ships it by value: it must run on hosts where pysim does not import."""
+    namespace = {"__name__": "__main__"}
+    exec(_PROBE_SOURCE, namespace)
+    return namespace["probe"]
+
+
+def _connect(address: str, timeout: float = 20.0):
+    """A dask.distributed Client for ``address``, after checking that the scheduler and every
+    worker import the same pysim version as this process (the scheduler unpickles the tasks, the
+    workers run them).  Any problem is one InputError that names the host and what it lacks."""
+    from distributed import Client
+    from ..core.version import __version__
+    try:
+        client = Client(address, timeout=f"{timeout}s")
+    except (OSError, TimeoutError) as exc:
+        raise InputError(f"cannot reach the dask scheduler at {address}: {str(exc).splitlines()[0]}") from None
+    try:
+        probe = _probe()
+        found = {"scheduler": client.run_on_scheduler(probe)}
+        workers = client.run(probe)
+        if not workers:
+            raise InputError(f"the dask cluster at {address} has no workers (start some with: dask worker {address})")
+        found.update({f"worker {addr}": res for addr, res in workers.items()})
+        for role, (host, version, python, error) in found.items():
+            if version is None:
+                raise InputError(f"dask cluster {address}: the {role} on host {host} cannot import pysim ({error}); "
+                                 f"install pysim into its Python ({python}) and restart it")
+            if version != __version__:
+                raise InputError(f"dask cluster {address}: the {role} on host {host} has pysim {version}, "
+                                 f"this process {__version__}; install the same version everywhere")
+    except BaseException:
+        client.close()
+        raise
+    return client
 
 
 def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: float = 0.5, workers: int | None = None,
@@ -153,7 +214,7 @@ def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: flo
     try:
         if scheduler:
             from distributed import Client, as_completed as dask_completed
-            with Client(scheduler, timeout="30s") as client:
+            with _connect(scheduler) as client:
                 futures = client.map(compute_point, todo, quantities=tuple(quantities), rate=rate, pure=False)
                 for fut in dask_completed(futures):
                     _append(csv_path, columns, fut.result())
@@ -201,6 +262,7 @@ def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: flo
 
 
 def plot(rows: list[dict], param_keys: list[str], path: Path, quantities=QUANTITIES):
+    """Draw the sweep's thresholds against h/r, one line per parameter combination."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

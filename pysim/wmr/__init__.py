@@ -15,3 +15,5 @@ a wheel's slip velocity is resolved in its frame (x along the wheel axle, y alon
 and a positive wheel rate moves the contact point along +y, so a wheel rolling forwards turns
 with a negative rate.
 """
+
+__all__ = []

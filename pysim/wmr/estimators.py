@@ -28,6 +28,10 @@ import numpy as np
 
 from ..core.errors import InputError
 
+__all__ = ["MODELS", "DEFAULTS", "Geometry", "geometry_from_forklift", "wls_velocity",
+           "wls_velocity_normal_equations", "dm_velocity", "kf_matrices", "K13", "KF_CHUNK",
+           "kf_run_compiled", "Estimator", "se2_step", "integrate", "path_length_and_angle"]
+
 MODELS = ("wls", "ls", "kf1", "kf2", "dm")
 DEFAULTS = {"wls": {"k11": 3.2e-3, "k12": 19.2}, "ls": {}, "dm": {},
             "kf1": {"k14": 0.31, "k15": 1.09}, "kf2": {"k16": 0.28, "k17": 3.57, "k18": 0.28}}
@@ -48,6 +52,7 @@ class Geometry:
 
 
 def geometry_from_forklift(fk) -> Geometry:
+    """The estimators' geometry (l12, l3, r in m) of a forklift description."""
     return Geometry(l12=fk.l12, l3=fk.l3, r=fk.r)
 
 
@@ -100,11 +105,14 @@ def wls_velocity_normal_equations(geo: Geometry, phi1: float, phi2: float, beta:
 
 
 def dm_velocity(geo: Geometry, phi1, phi2):
+    """Differential-drive odometry (eq. 81): body velocities (vx, vy in m/s, omega in rad/s)
+    from the drive-wheel rates (rad/s)."""
     phi1, phi2 = np.asarray(phi1, float), np.asarray(phi2, float)
     return np.stack([np.zeros_like(phi1), -geo.r * (phi1 + phi2) / 2, geo.r * (phi2 - phi1) / (2 * geo.l12)])
 
 
 def kf_matrices(geo: Geometry, kind: str, phi1: float, phi2: float, beta: float, p: dict):
+    """The Kalman filter's matrices of one sample (KF1 eq. 73 or KF2 eq. 74)."""
     c, s = math.cos(beta), math.sin(beta)
     if kind == "kf1":
         C = np.array([[0, -1, -geo.l12], [0, -1, geo.l12], [c, s, geo.l3 * c]])
@@ -256,5 +264,6 @@ def integrate(t: np.ndarray, vel: np.ndarray, pose0=(0.0, 0.0, 0.0)) -> np.ndarr
 
 
 def path_length_and_angle(poses: np.ndarray) -> tuple[float, float]:
+    """Distance (m) and angle (rad, sum of |d theta|) travelled by a path of poses."""
     d = np.diff(poses, axis=0)
     return float(np.sum(np.hypot(d[:, 0], d[:, 1]))), float(np.sum(np.abs(d[:, 2])))

@@ -32,6 +32,9 @@ from ..core.errors import InputError
 from . import estimators as E
 from .logs import Log, from_array
 
+__all__ = ["FIT_PARAMS", "PathError", "nearest_net_rotation", "path_error", "estimate", "Dataset",
+           "make_dataset", "J_of", "calibrate", "benchmark"]
+
 FIT_PARAMS = {"wls": ("k11", "k12"), "kf1": ("k14", "k15"), "kf2": ("k16", "k17", "k18"), "ls": (), "dm": ()}
 
 
@@ -59,6 +62,7 @@ def _terms(end, D: float, A: float, ref_xy, ref_th: float) -> tuple[float, float
 
 
 def path_error(log: Log, vel: np.ndarray, net_rotation: float | None = None) -> PathError:
+    """J of an estimated path (velocities integrated to poses) against the log's reference poses."""
     pose0 = tuple(log.truth[0]) if log.has_truth else (0.0, 0.0, 0.0)
     poses = E.integrate(log.t, vel, pose0)
     D, A = E.path_length_and_angle(poses)
@@ -71,6 +75,7 @@ def path_error(log: Log, vel: np.ndarray, net_rotation: float | None = None) -> 
 
 def estimate(log: Log, model: str, geo: E.Geometry, params: dict | None = None,
              net_rotation: float | None = None) -> PathError:
+    """Run one estimator on a log and evaluate its path (J, final pose, distance, angle)."""
     est = E.Estimator(model, geo, dict(params or {}))
     return path_error(log, est.run(log.phi1, log.phi2, log.beta), net_rotation)
 
@@ -88,6 +93,7 @@ class Dataset:
 
 
 def make_dataset(scenario: str, n: int, seed0: int = 0, fk=None, progress=None) -> Dataset:
+    """Simulate ``n`` synthetic experiments of a scenario (paths, speeds, seeds) into sensor logs."""
     from . import forklift as F
     if scenario not in F.SCENARIOS:
         raise InputError(f"unknown scenario {scenario!r} ({', '.join(F.SCENARIOS)})")
@@ -123,10 +129,13 @@ def _residuals(model, geo, logs, rots, params, use_truth: bool) -> np.ndarray:
 
 
 def J_of(model, geo, logs, rots, params, use_truth=True) -> float:
+    """Mean J (and J_true) of one estimator with given parameters over a dataset."""
     return float(np.sum(_residuals(model, geo, logs, rots, params, use_truth) ** 2))
 
 
 def calibrate(model: str, geo: E.Geometry, logs, rots, *, use_truth: bool = True, x0: dict | None = None) -> dict:
+    """Fit an estimator's parameters on a training dataset by least squares on residuals whose
+    squares sum to J."""
     names = FIT_PARAMS[model]
     if not names:
         return {"params": {}, "J": J_of(model, geo, logs, rots, {}, use_truth), "evaluations": 1}

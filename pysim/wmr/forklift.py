@@ -41,6 +41,11 @@ from ..core.resources import robot_file
 from . import traction
 from .robot import Robot
 
+__all__ = ["DEFAULT_FILE", "SUBSTEPS", "STATE", "PLANT_PARAMS", "Forklift", "from_robot", "load",
+           "rhs_function", "plant_functions", "Scenario", "SCENARIOS", "plant_parameters", "PATHS",
+           "NET_ROTATION", "path_points", "Experiment", "speed_control", "simulate", "experiments",
+           "steady_turn"]
+
 DEFAULT_FILE = robot_file("tricycle_forklift.toml")
 SUBSTEPS = 20
 STATE = ("X", "Y", "theta", "vx", "vy", "omega", "phi1_dot", "phi2_dot", "phi1", "phi2", "beta3", "ax_f", "ay_f")
@@ -80,6 +85,7 @@ _PLANT_DEFAULTS = {
 
 
 def from_robot(robot: Robot, table: dict | None = None) -> Forklift:
+    """The forklift plant description from a robot description with a [slip_plant] table."""
     src = robot.source
     fixed = [w for w in robot.wheels if w.type == "fixed"]
     steer = [w for w in robot.wheels if w.type == "orientable"]
@@ -112,6 +118,7 @@ def from_robot(robot: Robot, table: dict | None = None) -> Forklift:
 
 
 def load(path: str | Path = DEFAULT_FILE) -> Forklift:
+    """The forklift description from a TOML file (default: examples/robots/tricycle_forklift.toml)."""
     from ..core.fileio import read_toml
     from .robot import parse
     data = read_toml(path)
@@ -255,6 +262,7 @@ SCENARIOS = {
 
 
 def plant_parameters(fk: Forklift, scenario: Scenario, rng: np.random.Generator | None = None) -> np.ndarray:
+    """The plant parameter vector of one experiment (tyre variation drawn from ``rng``)."""
     pl = fk.plant
     mism = pl["radius_mismatch"] if scenario.radius_errors else 0.0
     k_tyre = pl["tyre_radial_stiffness"] if scenario.radius_errors else 1e15

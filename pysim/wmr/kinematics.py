@@ -23,6 +23,9 @@ from scipy.linalg import null_space
 from ..core.errors import InputError
 from .robot import Robot
 
+__all__ = ["BODY_VELOCITIES", "BODY_UNITS", "RANK_RTOL", "DET_TOL", "rank", "rot_z", "Kinematics", "generic",
+           "mobility_report"]
+
 BODY_VELOCITIES = ("vx", "vy", "omega")
 BODY_UNITS = {"vx": "m/s", "vy": "m/s", "omega": "rad/s"}
 RANK_RTOL = 1e-9
@@ -30,6 +33,7 @@ DET_TOL = 1e-9            # on the row-normalised determinant |det B_a| / prod |
 
 
 def rank(M: np.ndarray) -> int:
+    """Numerical rank of a matrix (SVD, relative tolerance)."""
     if M.size == 0:
         return 0
     s = np.linalg.svd(M, compute_uv=False)
@@ -37,6 +41,7 @@ def rank(M: np.ndarray) -> int:
 
 
 def rot_z(theta: float) -> np.ndarray:
+    """The rotation about z by ``theta`` (rad), 3x3, acting on (vx, vy, omega)."""
     c, s = math.cos(theta), math.sin(theta)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 

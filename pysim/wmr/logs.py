@@ -16,6 +16,8 @@ import numpy as np
 
 from ..core.errors import InputError
 
+__all__ = ["SENSOR_COLUMNS", "TRUTH_COLUMNS", "UNITS", "Log", "from_array", "read", "write"]
+
 SENSOR_COLUMNS = ("t", "phi1_dot", "phi2_dot", "beta3")
 TRUTH_COLUMNS = ("x", "y", "theta")
 UNITS = {"t": "s", "phi1_dot": "rad/s", "phi2_dot": "rad/s", "beta3": "rad", "x": "m", "y": "m", "theta": "rad"}
@@ -36,11 +38,13 @@ class Log:
 
 
 def from_array(a: np.ndarray, source: str = "<memory>") -> Log:
+    """A Log from an array with columns t, phi1_dot, phi2_dot, beta3[, x, y, theta]."""
     a = np.asarray(a, dtype=float)
     return Log(a[:, 0], a[:, 1], a[:, 2], a[:, 3], a[:, 4:7] if a.shape[1] >= 7 else None, source)
 
 
 def read(path: str | Path) -> Log:
+    """Read a sensor log CSV; malformed files are an InputError naming the line."""
     path = Path(path)
     try:
         fh = open(path, newline="")

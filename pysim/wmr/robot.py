@@ -34,6 +34,8 @@ from pathlib import Path
 from ..core.errors import InputError
 from .wheels import VELOCITIES, WHEEL_TYPES, Wheel
 
+__all__ = ["Body", "Robot", "parse", "load", "step_climbing_values"]
+
 
 @dataclass(frozen=True)
 class Body:
@@ -123,6 +125,7 @@ _BODY_KEYS = {"mass", "cm", "yaw_inertia", "cm_height", "pitch_inertia", "note"}
 
 
 def parse(data: dict, source: str = "<memory>") -> Robot:
+    """A Robot from a parsed TOML dict; errors name the file and field."""
     rd = _Reader(source)
     name = data.get("name", Path(source).stem)
     if not isinstance(name, str):
@@ -205,6 +208,7 @@ def parse(data: dict, source: str = "<memory>") -> Robot:
 
 
 def load(path: str | Path) -> Robot:
+    """A Robot from a TOML file."""
     from ..core.fileio import read_toml
     return parse(read_toml(path), str(path))
 

@@ -27,6 +27,9 @@ from ..core.errors import InputError, SimulationError
 from .kinematics import Kinematics, rank
 from .robot import Robot
 
+__all__ = ["weights", "wls", "ls", "three_row_ls", "normal_loads", "quasi_static",
+           "linear_friction_equivalent", "two_wheel_counterexample"]
+
 
 def _split(kin: Kinematics, assigned: dict[str, float]):
     names = list(assigned)

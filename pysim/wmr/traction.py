@@ -16,6 +16,9 @@ import numpy as np
 
 from ..core.errors import InputError
 
+__all__ = ["Linear", "Viscous", "Coulomb", "Stribeck", "magic_formula", "slip_ratio", "slip_angle",
+           "MagicFormula", "LAWS"]
+
 
 def _check(**kw):
     for k, v in kw.items():

@@ -24,6 +24,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+__all__ = ["WHEEL_TYPES", "VELOCITIES", "VELOCITY_UNITS", "Wheel"]
+
 WHEEL_TYPES = ("fixed", "orientable", "castor", "swedish")
 VELOCITIES = {"fixed": ("phi",), "orientable": ("phi",), "castor": ("beta_dot", "phi"),
               "swedish": ("phi", "phi_r")}

@@ -6,10 +6,13 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from conftest import ROOT
 from pysim.app import htmlreport
 
 
+@pytest.mark.slow
 def test_make_run_writes_the_report(tmp_path):
     p = subprocess.run([sys.executable, "-m", "pysim", "run", "--out", str(tmp_path), "--json"], cwd=ROOT,
                        capture_output=True, text=True, timeout=1800)

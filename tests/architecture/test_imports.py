@@ -13,7 +13,7 @@ The rule (a layer may import only the layers listed for it; nothing imports ``ap
     backends  -> core, climb, modelica, fmi
     studies   -> core, climb, backends
     api       -> core, climb, wmr, backends, studies
-    pysim     -> api                     (the package's __init__: the public API)
+    pysim     -> api, core               (the package's __init__: the public API, the version)
     app       -> everything but __main__
     __main__  -> app
 """
@@ -36,7 +36,7 @@ RULE = {
     "backends": {"core", "climb", "modelica", "fmi"},
     "studies": {"core", "climb", "backends"},
     "api": {"core", "climb", "wmr", "backends", "studies"},
-    "pysim": {"api"},
+    "pysim": {"api", "core"},
     "app": {"core", "climb", "wmr", "modelica", "fmi", "backends", "studies", "api", "pysim"},
     "__main__": {"app"},
 }
