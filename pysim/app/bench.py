@@ -18,7 +18,8 @@ from ..climb import model
 from ..climb.backend import FunctionBackend
 from ..core.jit import jit_enabled
 from ..climb.params import WILHELM2007
-from ..climb.simulate import HALF_PI, DEFAULT_ATOL, DEFAULT_RTOL, energy_barrier, equilibrium, simulate
+from ..climb.domain import HALF_PI
+from ..climb.simulate import DEFAULT_ATOL, DEFAULT_RTOL, energy_barrier, equilibrium, simulate
 from ..climb.thresholds import make_input, min_torque
 
 __all__ = ["H", "T_CLIMB", "baseline_simulate", "PAPER_TABLE4_US", "estimator_cost", "fig7_sweep_time",

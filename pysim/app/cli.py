@@ -16,13 +16,37 @@ import numpy as np
 
 from .. import backends
 from ..core.errors import InputError, SimulationError
+from ..core.fileio import check_output_dir, check_output_file
 from ..core.jsonutil import jsonable
 from ..core.version import __version__
 
 __all__ = ["build_parser", "main", "emit", "write_csv_atomic", "COMMANDS"]
 
 
+EXIT_STATUSES = ("exit status: 0 success; 1 a check found a problem (modelica check, fmu validate); 2 bad input or "
+                 "a case outside the model's domain (one line on stderr, no output file); 3 a simulation or solver "
+                 "did not converge (no verdict); 130 interrupted")
+
+
+class _Help(argparse.HelpFormatter):
+    """Shows each option's default unless its help already states it."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "default" in text or action.default in (None, False, [], argparse.SUPPRESS) or not action.option_strings:
+            return text
+        return text + " (default: %(default)s)"
+
+
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kw):
+        kw.setdefault("formatter_class", _Help)
+        kw.setdefault("epilog", EXIT_STATUSES)
+        if "help" in kw and "description" not in kw:        # a subcommand: its one-line description
+            kw["description"] = kw["help"][0].upper() + kw["help"][1:] + "."
+        kw.pop("help", None)
+        super().__init__(*args, **kw)
+
     def error(self, message):          # one line, exit 2 (argparse prints usage + message)
         sys.stderr.write(f"{self.prog}: error: {message}\n")
         raise SystemExit(2)
@@ -97,9 +121,7 @@ def build_parser() -> argparse.ArgumentParser:
                              "driven wheel (after Wilhelm et al. 2007): rigid statics, dynamic simulation "
                              "(CasADi/IDAS, Modelica/rumoca, FMUs), torque thresholds, sweeps. Kinematics with "
                              "slip and forklift slip odometry (after Gracia & Tornero 2007). SI units.",
-                 epilog="exit status: 0 success, 1 a check found a problem (modelica check, fmu validate), "
-                        "2 bad input (one line on stderr), 3 a simulation or solver did not converge, "
-                        "130 interrupted")
+                 epilog=EXIT_STATUSES)
     ap.add_argument("--version", action="version", version=f"pysim {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -206,7 +228,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quantities", default="static,quasi_static,step,ramp",
                    help="any of static, quasi_static, step, ramp (default all)")
     p.add_argument("--rate", type=_finite_float, default=0.5, metavar="R", help="ramp rate in N m/s (default 0.5)")
-    p.add_argument("--out", default="out/sweep", metavar="DIR", help="output folder: sweep.csv (resumable), sweep.json, sweep.png")
+    p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bisection tolerance of the thresholds in N m (default 1e-3)")
+    p.add_argument("--backend", choices=backends.names(), default=backends.DEFAULT, help="backend of the thresholds")
+    p.add_argument("--out", default="out/sweep", metavar="DIR",
+                   help="output folder: sweep.csv (resumable with the same configuration), sweep.json, sweep.png, "
+                        "sweep_config.json")
+    p.add_argument("--restart", action="store_true",
+                   help="discard the results already in --out (needed when they were computed with another "
+                        "configuration: base cart, quantities, rate, tolerance, backend or pysim version)")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -264,20 +293,23 @@ def cmd_static(args):
 def cmd_climb(args):
     from ..climb.result import SERIES_UNITS
     from ..climb.thresholds import make_input
+    if args.csv is not None:
+        check_output_file(args.csv, "--csv")
     P = _params(args)
     tin = make_input(P, args.input, args.torque, args.rate)
     res = backends.get(args.backend).simulate(P, args.step_height, tin, t_max=args.t_max)
     out = res.summary()
-    if args.csv:
+    if args.csv is not None:
         write_csv_atomic(args.csv, res.series(), SERIES_UNITS)
         out["csv"] = args.csv
-    lines = [f"verdict: {res.verdict}"]
+    lines = [f"verdict: {res.verdict}" + (f" ({res.invalid_reason})" if res.invalid_reason else "")]
     if res.t_liftoff is not None:
         lines.append(f"ground lift-off at {res.t_liftoff:.4f} s")
     if res.t_top is not None:
         lines.append(f"top of the step at {res.t_top:.4f} s")
-    lines += [f"peak radial compression c_max = {out['c_max'] * 1e3:.3f} mm",
-              f"largest required corner friction mu_c = {out['mu_max']:.3g} (F_N min {out['F_N_min']:.3g} N)"]
+    lines.append(f"peak radial compression c_max = {out['c_max'] * 1e3:.3f} mm")
+    if out["mu_max"] is not None:
+        lines.append(f"largest required corner friction mu_c = {out['mu_max']:.3g} (F_N min {out['F_N_min']:.3g} N)")
     emit(args, out, lines)
 
 
@@ -421,6 +453,8 @@ def _forklift(args):
 
 def cmd_estimate(args):
     from ..wmr import estimators as E, evaluate as V, logs
+    if args.csv is not None:
+        check_output_file(args.csv, "--csv", not_same_as=args.log)
     fk = _forklift(args)
     geo = dict(l12=fk.l12, l3=fk.l3, r=fk.r)
     est_params = {}
@@ -433,12 +467,15 @@ def cmd_estimate(args):
     log = logs.read(args.log)
     rot = None if args.net_rotation is None else math.radians(args.net_rotation)
     res = V.estimate(log, args.model, E.Geometry(**geo), est_params, rot)
+    if not (math.isfinite(res.J) and res.distance > 0 and res.angle > 0):
+        raise InputError(f"{args.log}: J is undefined for this log: the estimated path travels {res.distance:.3g} m "
+                         f"and turns {res.angle:.3g} rad (J divides by both; it is meant for closed paths)")
     out = {"model": args.model, "log": args.log, "final_pose": [float(v) for v in res.final_pose],
            "distance": res.distance, "angle": res.angle, "J": res.J, "J_true": res.J_true,
            "samples": int(log.t.size), "geometry": geo,
            "params": E.Estimator(args.model, E.Geometry(**geo), est_params).params,
            "units": {"final_pose": ["m", "m", "rad"], "distance": "m", "angle": "rad", "J": "1"}}
-    if args.csv:
+    if args.csv is not None:
         write_csv_atomic(args.csv, {"t": log.t, "x": res.poses[:, 0], "y": res.poses[:, 1], "theta": res.poses[:, 2]},
                          {"t": "s", "x": "m", "y": "m", "theta": "rad"})
         out["csv"] = args.csv
@@ -449,6 +486,7 @@ def cmd_estimate(args):
 
 def cmd_simulate_forklift(args):
     from ..wmr import forklift as F, logs
+    check_output_file(args.csv, "--csv")
     if not 0.2 <= args.size <= 5:
         raise InputError(f"--size must be in [0.2, 5], got {args.size}")
     if not 0.2 <= args.speed <= 4:
@@ -465,8 +503,8 @@ def cmd_simulate_forklift(args):
 
 def cmd_slip_benchmark(args):
     from ..wmr import evaluate as V
-    if args.train < 1 or args.test < 1:
-        raise InputError("--train and --test must be >= 1")
+    if not (1 <= args.train <= 500 and 1 <= args.test <= 500):
+        raise InputError(f"--train and --test must be between 1 and 500, got {args.train} and {args.test}")
     scen = tuple(args.scenario or ("linear", "saturating"))
     total = len(scen) * (args.train + args.test)
     from tqdm import tqdm
@@ -495,13 +533,15 @@ def cmd_sweep(args):
     bad = [q for q in qs if q not in sweep.QUANTITIES]
     if bad or not qs:
         raise InputError(f"--quantities: unknown {bad[0] if bad else '(none)'!r} (static, quasi_static, step, ramp)")
-    if args.workers is not None and args.workers < 1:
-        raise InputError("--workers must be >= 1")
+    if args.workers is not None and not 1 <= args.workers <= 256:
+        raise InputError(f"--workers must be between 1 and 256, got {args.workers}")
+    if not (args.tol > 0 and args.rate > 0):
+        raise InputError(f"--tol and --rate must be > 0, got {args.tol} and {args.rate}")
     heights = sweep.parse_values(args.step_height, "--step-height") if args.step_height else None
     ratios = sweep.parse_values(args.h_over_r, "--h-over-r") if args.h_over_r else None
     points = sweep.grid(base, params, heights, ratios)
-    res = sweep.run(points, args.out, quantities=qs, rate=args.rate, workers=args.workers, scheduler=args.scheduler,
-                    progress=not args.json)
+    res = sweep.run(points, args.out, quantities=qs, rate=args.rate, tol=args.tol, backend=args.backend,
+                    workers=args.workers, scheduler=args.scheduler, progress=not args.json, restart=args.restart)
     failed = [r for r in res["rows"] if r["error"]]
     emit(args, {k: v for k, v in res.items() if k != "rows" or args.json},
          [f"{res['points']} points ({res['resumed']} resumed, {res['computed_now']} computed), "
@@ -510,6 +550,7 @@ def cmd_sweep(args):
 
 def cmd_run(args):
     from .report import run_all
+    check_output_dir(args.out, "--out")
     P = _params(args)
     res = run_all(P, args.out)
     emit(args, {"out": args.out, "results": str(Path(args.out) / "results.json"), "report": res["report"]},
@@ -518,6 +559,8 @@ def cmd_run(args):
 
 def cmd_bench(args):
     from .bench import run_bench
+    if not 1 <= args.repeat <= 100:
+        raise InputError(f"--repeat must be between 1 and 100, got {args.repeat}")
     res = run_bench(repeat=args.repeat)
     emit(args, res, [f"{k}: {v}" for k, v in res.items()])
 

@@ -161,8 +161,8 @@ def functions() -> dict[str, ca.Function]:
     T_rigid = _param(S.p, "m") * _param(S.p, "g") * ca.jacobian(yB0, th) / (ca.jacobian(al0, th) - 1)
     f["static_rigid"] = ca.Function("static_rigid", [th, S.p], [T_rigid, al0], ["th", "p"], ["T", "al"])
     f["monitor"] = ca.Function("monitor", [S.q, S.qd, S.p, S.torque],
-                               [E["d"], E["d_d"], E["kinetic"] + V], ["q", "qd", "p", "T"],
-                               ["d", "d_d", "H"])
+                               [E["d"], E["d_d"], E["kinetic"] + V, E["F_N"]], ["q", "qd", "p", "T"],
+                               ["d", "d_d", "H", "F_N"])
     f["geometry"] = ca.Function("geometry", [S.q, S.p], [E["d"], E["al"], E["yB"]], ["q", "p"], ["d", "al", "yB"])
     return f
 

@@ -26,26 +26,34 @@ __all__ = ["Spec", "SPECS", "DERIVED", "CartParams", "with_overrides", "KV_CALIB
 
 @dataclass(frozen=True)
 class Spec:
+    """One parameter: unit, meaning and its plausibility bounds (inclusive; ``positive`` means
+    strictly > 0).  The bounds keep inputs in the range the model and its solvers are meant for
+    (from a toy robot to a small vehicle); values outside are refused with the reason."""
     unit: str
     doc: str
-    minimum: float | None = None      # inclusive lower bound
-    positive: bool = False            # strictly > 0
+    minimum: float | None = None
+    maximum: float | None = None
+    positive: bool = False
 
 
+# Plausibility bounds: a cart between 10 g and 10 t, wheels between 1 mm and 5 m radius, tyre
+# stiffness between 1 N/m and 1e10 N/m (softer than a sponge to stiffer than steel contact),
+# gravity between a small moon and 10 g.
 SPECS: dict[str, Spec] = {
-    "m": Spec("kg", "cart mass", positive=True),
-    "I": Spec("kg m^2", "pitch inertia of the cart about its centre of mass", positive=True),
-    "b": Spec("m", "wheelbase (front wheel centre to rear wheel centre)", positive=True),
-    "r": Spec("m", "undeformed radius of the front (driven) wheel", positive=True),
-    "c_x": Spec("m", "centre of mass behind the front wheel centre, along the body axis"),
-    "c_y": Spec("m", "centre of mass above the front wheel centre, normal to the body axis"),
-    "k_c": Spec("N/m", "radial tyre stiffness at the step corner", positive=True),
-    "k_v": Spec("N/m", "vertical tyre stiffness on the lower ground", positive=True),
-    "k_d": Spec("N s/m", "radial tyre damping at the corner", minimum=0.0),
-    "k_dv": Spec("N s/m", "vertical tyre damping on the ground", minimum=0.0),
-    "g": Spec("m/s^2", "gravitational acceleration", positive=True),
-    "T0": Spec("N m", "preload torque holding the wheel against the corner", minimum=0.0),
-    "t_step": Spec("s", "time at which the torque leaves the preload", minimum=0.0),
+    "m": Spec("kg", "cart mass", minimum=1e-2, maximum=1e4, positive=True),
+    "I": Spec("kg m^2", "pitch inertia of the cart about its centre of mass", minimum=1e-6, maximum=1e5, positive=True),
+    "b": Spec("m", "wheelbase (front wheel centre to rear wheel centre)", minimum=1e-2, maximum=20.0, positive=True),
+    "r": Spec("m", "undeformed radius of the front (driven) wheel", minimum=1e-3, maximum=5.0, positive=True),
+    "c_x": Spec("m", "centre of mass behind the front wheel centre, along the body axis (0 <= c_x <= b)",
+                minimum=0.0, maximum=20.0),
+    "c_y": Spec("m", "centre of mass above the front wheel centre, normal to the body axis", minimum=-20.0, maximum=20.0),
+    "k_c": Spec("N/m", "radial tyre stiffness at the step corner", minimum=1.0, maximum=1e10, positive=True),
+    "k_v": Spec("N/m", "vertical tyre stiffness on the lower ground", minimum=1.0, maximum=1e10, positive=True),
+    "k_d": Spec("N s/m", "radial tyre damping at the corner", minimum=0.0, maximum=1e7),
+    "k_dv": Spec("N s/m", "vertical tyre damping on the ground", minimum=0.0, maximum=1e7),
+    "g": Spec("m/s^2", "gravitational acceleration", minimum=0.1, maximum=100.0, positive=True),
+    "T0": Spec("N m", "preload torque holding the wheel against the corner", minimum=0.0, maximum=1e5),
+    "t_step": Spec("s", "time at which the torque leaves the preload", minimum=0.0, maximum=1e4),
 }
 
 # Derived inputs accepted wherever a parameter may be set (TOML or --param).
@@ -84,9 +92,15 @@ class CartParams:
                 raise InputError(f"parameter {key} ({spec.doc}) must be > 0 {spec.unit}, got {value!r}")
             if spec.minimum is not None and value < spec.minimum:
                 raise InputError(
-                    f"parameter {key} ({spec.doc}) must be >= {spec.minimum} {spec.unit}, got {value!r}")
+                    f"parameter {key} ({spec.doc}) must be >= {spec.minimum:g} {spec.unit}, got {value!r}")
+            if spec.maximum is not None and value > spec.maximum:
+                raise InputError(
+                    f"parameter {key} ({spec.doc}) must be <= {spec.maximum:g} {spec.unit}, got {value!r}")
         if self.b <= self.r:
             raise InputError(f"wheelbase b = {self.b} m must exceed the wheel radius r = {self.r} m")
+        if self.c_x > self.b:
+            raise InputError(f"centre of mass c_x = {self.c_x} m behind the front wheel lies outside the wheelbase "
+                             f"b = {self.b} m (the cart would tip over its rear axle)")
 
     # --- conveniences -------------------------------------------------------------------------
     @property

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -27,7 +26,10 @@ class ClimbResult:
     Arrays are sampled on the backend's output grid (n points): ``t`` in s; ``x`` (4, n) the
     states th (rad), c (m), th' (rad/s), c' (m/s); ``contact`` 1 while the tyre touches the lower
     ground, else 0; ``work_in`` the work of the drive torque since t = 0 (J); ``dissipated`` the
-    energy dissipated by the dampers since t = 0 (J) (NaN where a backend does not report it).
+    energy dissipated by the dampers since t = 0 (J) (NaN where a backend does not report it);
+    ``torque`` the drive torque acting at each sample (N m).  At an input step and at every event
+    the grid holds the time twice: the state just before (old torque or contact mode) and just
+    after.
     ``events`` are dicts {"t": s, "kind": "lift-off" | "touch-down" | "top" | "failure proven" |
     "invalid"} in time order.  ``series()`` gives every derived quantity with the units of SERIES_UNITS.
     """
@@ -42,6 +44,7 @@ class ClimbResult:
     contact: np.ndarray
     work_in: np.ndarray
     dissipated: np.ndarray
+    torque: np.ndarray
     stats: dict
     series_overrides: dict = field(default_factory=dict)   # columns a backend measured itself
     invalid_reason: str = ""         # why the run left the model's domain (verdict "invalid"), with the time
@@ -58,9 +61,11 @@ class ClimbResult:
 
     @property
     def climbed(self) -> bool | None:
+        """True if climbed, False if a failure was proven, None if undecided or invalid."""
         return {"climbed": True, "failed": False}.get(self.verdict)
 
     def event_time(self, kind: str) -> float | None:
+        """Time (s) of the first event of a kind, or None."""
         for ev in self.events:
             if ev["kind"] == kind:
                 return ev["t"]
@@ -68,10 +73,12 @@ class ClimbResult:
 
     @property
     def t_liftoff(self):
+        """Time (s) the tyre first leaves the lower ground, or None."""
         return self.event_time("lift-off")
 
     @property
     def t_top(self):
+        """Time (s) the wheel reaches the top of the step (th = 90 deg), or None."""
         return self.event_time("top")
 
     @cached_property
@@ -84,19 +91,24 @@ class ClimbResult:
         return self._series
 
     def summary(self) -> dict:
+        """The run in one dict (SI units): verdict, validity, event times (s), peak compression
+        c_max (m), the largest friction factor the corner must provide mu_max (1, over the samples
+        with a compressive corner force; the run is invalid where F_N < 0), F_N_min (N)."""
         s = self.series()
-        mu = s["mu_c"]
+        pushing = s["F_N"] > 0
         return {
             "backend": self.backend,
             "verdict": self.verdict,
             "climbed": self.climbed,
+            "valid": self.valid,
+            "invalid_reason": self.invalid_reason or None,
             "step_height": self.h,
             **self.torque_input.describe(),
             "t_liftoff": self.t_liftoff,
             "t_top": self.t_top,
             "t_end": self.t_end,
             "c_max": float(np.max(s["c"])),
-            "mu_max": float(np.max(mu)) if np.all(s["F_N"] > 0) else math.inf,
+            "mu_max": float(np.max(s["mu_c"][pushing])) if np.any(pushing) else None,
             "F_N_min": float(np.min(s["F_N"])),
             "events": self.events,
             "stats": self.stats,
@@ -117,7 +129,7 @@ def derived_series(res: ClimbResult) -> dict[str, np.ndarray]:
     f = model.functions()["outputs"]
     n = res.t.size
     p = np.tile(np.array(param_vector(res.params, res.h))[:, None], (1, n))
-    T = np.array([res.torque_input.value(t) for t in res.t])
+    T = res.torque
     out = f.map(n)(res.x[:2], res.x[2:], p, res.contact[None, :], T[None, :])
     o = dict(zip(f.name_out(), (np.array(a).ravel() for a in out)))
     yB0 = o["yB"][0]

@@ -9,8 +9,10 @@ import numpy as np
 
 from .inputs import TorqueInput
 from .params import CartParams
-from .result import ClimbResult
-from .simulate import HALF_PI, energy_barrier, equilibrium
+from . import model
+from .domain import HALF_PI, first_violation
+from .result import ClimbResult, param_vector
+from .simulate import energy_barrier, equilibrium
 
 __all__ = ["crossings", "horizons", "sampled_result"]
 
@@ -40,11 +42,18 @@ def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str,
 
     climbed: the first sample with th <= 90 deg (the top time interpolated); failed: the first
     sample after the torque became constant whose energy, taken with the final torque, lies below
-    the energy barrier; else undecided."""
+    the energy barrier; invalid: the first sample outside the model's domain
+    (``domain.first_violation``, with the corner force of the model's own definition); whichever
+    comes first; else undecided."""
     th = cols["th"]
     n = t.size
     top = np.nonzero(th <= HALF_PI)[0]
     k_top = int(top[0]) if top.size else None
+    mon = model.functions()["monitor"].map(n)
+    F_N = np.array(mon(np.vstack([th, cols["c"]]), np.vstack([cols["th_dot"], cols["c_dot"]]),
+                       np.array(param_vector(params, h)), 0.0)[3]).ravel()
+    bad = first_violation(params, h, t, np.asarray(cols["c"]), F_N)
+    k_bad = bad[0] if bad else None
     k_fail = None
     if math.isfinite(tin.t_const):
         q0, _ = equilibrium(params, h, tin.T0)
@@ -52,7 +61,9 @@ def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str,
         H1 = cols["H"] + (cols["torque"] - tin.T1) * (cols["al"] - th)
         proven = np.nonzero((t >= tin.t_const - 1e-12) & barrier.proves_failure(th, H1))[0]
         k_fail = int(proven[0]) if proven.size else None
-    if k_top is not None and (k_fail is None or k_top <= k_fail):
+    if k_bad is not None and all(k is None or k_bad <= k for k in (k_top, k_fail)):
+        verdict, n = "invalid", k_bad + 1
+    elif k_top is not None and (k_fail is None or k_top <= k_fail):
         verdict, n = "climbed", k_top + 1
     elif k_fail is not None:
         verdict = "failed"
@@ -70,10 +81,13 @@ def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str,
         events.append({"t": t_top, "kind": "top"})
     elif verdict == "failed":
         events.append({"t": float(t[k_fail]), "kind": "failure proven"})
+    elif verdict == "invalid":
+        events.append({"t": float(t[k_bad]), "kind": "invalid"})
     events.sort(key=lambda e: e["t"])
     return ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, backend=backend, events=events,
                        t=t, x=np.vstack([cut["th"], cut["c"], cut["th_dot"], cut["c_dot"]]),
                        contact=cut["contact"].astype(float),
                        work_in=cut.get("W_torque", np.full(n, math.nan)),
-                       dissipated=cut.get("E_dissipated", np.full(n, math.nan)), stats=dict(stats or {}),
+                       dissipated=cut.get("E_dissipated", np.full(n, math.nan)), torque=cut["torque"],
+                       stats=dict(stats or {}), invalid_reason=bad[1] if verdict == "invalid" else "",
                        series_overrides={k: np.asarray(v)[:n] for k, v in (series or {}).items()})

@@ -30,29 +30,18 @@ from . import model
 from ..core.errors import InputError, SimulationError
 from .inputs import TorqueInput
 from .params import CartParams
+from .domain import HALF_PI, check_case, check_start, check_step_height, first_violation, theta_init_rigid
 from .result import ClimbResult, param_vector
 
 __all__ = ["HALF_PI", "DEFAULT_RTOL", "DEFAULT_ATOL", "DEFAULT_DT_OUT", "DEFAULT_WINDOW", "N_OUT",
            "check_step_height", "theta_init_rigid", "equilibrium", "Barrier", "BARRIER_POINTS",
            "PEAKS_REFINED", "energy_barrier", "STEPPER_OUT", "Stepper", "simulate"]
 
-HALF_PI = 0.5 * math.pi
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
 DEFAULT_DT_OUT = 1e-3          # s, output grid (and event-detection grid)
 DEFAULT_WINDOW = 0.2           # s, integration window between restarts
 N_OUT = 200                    # output points per window (the grid is window / N_OUT)
-
-
-def check_step_height(params: CartParams, h) -> float:
-    """The step height as a float (m), or an InputError unless 0 < h < r."""
-    if isinstance(h, bool) or not isinstance(h, (int, float)) or not math.isfinite(h):
-        raise InputError(f"step height must be a finite number of metres, got {h!r}")
-    if h <= 0:
-        raise InputError(f"step height must be > 0 m, got {h!r}")
-    if h >= params.r:
-        raise InputError(f"step height h = {h} m must be below the wheel radius r = {params.r} m")
-    return float(h)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -121,11 +110,6 @@ _CALLABLE_CACHE: dict = {}
 # ----------------------------------------------------------------------------------------------
 # Equilibrium and energy barrier
 # ----------------------------------------------------------------------------------------------
-def theta_init_rigid(r: float, h: float) -> float:
-    """Contact angle of the rigid wheel touching ground and corner, eq. (2)."""
-    return math.pi - math.acos(math.sqrt(h * (2 * r - h)) / r)
-
-
 @lru_cache(maxsize=512)
 def equilibrium(params: CartParams, h: float, torque: float) -> tuple[np.ndarray, int]:
     """Static equilibrium (th, c) of the elastic cart at the base of the step under ``torque``.
@@ -277,7 +261,7 @@ class Stepper:
             X = np.hstack([self.x[:, None], np.array(out["xf"])])
             Z = np.hstack([z0[:, None], np.array(out["zf"])])
             tg = np.concatenate([[self.t], self.t + span * self.integ.tau])
-            d, d_d, _ = (np.array(a).ravel() for a in self.monitor(X[:2], X[2:], np.array(self.p), T))
+            d, d_d, _, _ = (np.array(a).ravel() for a in self.monitor(X[:2], X[2:], np.array(self.p), T))
             flip = np.nonzero((d[1:] > 0) != bool(self.contact))[0]
             if not flip.size:
                 self.x, self.t = X[:, -1].copy(), t_end
@@ -374,11 +358,17 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
              max_events: int = 200, stop_at_failure: bool = True) -> ClimbResult:
     """Simulate the climb from the preload equilibrium; see the module docstring for the events.
 
+    Events are taken in time order.  A window's output grid is trusted only up to the first sample
+    past a contact switch (those samples were integrated in the old mode): the switch is located
+    and integrated to exactly, the mode flipped, and the rest of the window integrated again.
+    A failure proof, a domain violation (``domain.first_violation``: verdict "invalid") or the top
+    are therefore always drawn from states of the right mode.
+
     With ``stop_at_failure=False`` a proven failure is recorded as an event but the integration
     goes on to ``t_max`` (to look at, or compare, the whole stalled trajectory)."""
-    h = check_step_height(params, h)
-    wall0 = time.perf_counter()
     tin = torque_input
+    h = check_case(params, h, tin)
+    wall0 = time.perf_counter()
     if tin.kind == "callable":
         integ = _callable_integrator(tin.fn, rtol, atol)
     else:
@@ -386,6 +376,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     fm = model.functions()
     p = param_vector(params, h)
     q0, contact = equilibrium(params, h, tin.T0)
+    check_start(params, h, q0)
     t_const = tin.t_const
     if t_max is None:
         t_max = (t_const if math.isfinite(t_const) else tin.t_on) + 10.0
@@ -395,35 +386,39 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
 
     x = np.array([q0[0], q0[1], 0.0, 0.0])
     t = tin.t_start
-    T_cols, X_cols, C_cols, W_cols, D_cols = [], [], [], [], []
+    T_cols, X_cols, C_cols, W_cols, D_cols, Q_cols = [], [], [], [], [], []
     W_acc = D_acc = 0.0
     events: list[dict] = []
     n_steps = n_calls = n_fallback = 0
+    invalid_reason = ""
 
-    def record(tt, xx, cc, ww, dd):
-        """Append output columns: times tt (n,), states xx (4, n), contact mode, work, dissipation."""
-        T_cols.append(np.atleast_1d(tt))
+    def record(tt, xx, cc, ww, dd, torque):
+        """Append output columns: times tt (n,), states xx (4, n), contact mode, work, dissipation,
+        and the torque acting at those times (N m)."""
+        tt = np.atleast_1d(tt)
+        T_cols.append(tt)
         X_cols.append(xx)
-        C_cols.append(np.full(np.size(tt), cc))
+        C_cols.append(np.full(tt.size, cc))
         W_cols.append(np.atleast_1d(ww))
         D_cols.append(np.atleast_1d(dd))
+        Q_cols.append(np.broadcast_to(np.asarray(torque, dtype=float), tt.shape).copy())
+
+    def torque_at(a0, a1, tt):
+        if tin.kind == "callable":
+            return np.array([tin.value(v) for v in np.atleast_1d(tt)]) if np.ndim(tt) else tin.value(tt)
+        return a0 + a1 * tt
 
     accel = model.compiled("accel")
-    if t > 0:          # the cart rests in the preload equilibrium before the torque changes
-        record(np.array([0.0]), x[:, None], contact, 0.0, 0.0)
-
-    if tin.kind == "callable":
-        segments = [(0.0, t_max, 0.0, 0.0)]
-    else:
-        segments = tin.segments(t_max)
+    segments = [(0.0, t_max, 0.0, 0.0)] if tin.kind == "callable" else tin.segments(t_max)
+    if t > 0:          # at rest in the preload equilibrium until the torque changes
+        record(np.array([0.0]), x[:, None], contact, 0.0, 0.0, tin.T0)
+        if torque_at(segments[0][2], segments[0][3], t) != tin.T0:      # a step: the state just before it
+            record(np.array([t]), x[:, None], contact, 0.0, 0.0, tin.T0)
 
     verdict = "undecided"
     failure_seen = False
     monitor = model.compiled("monitor", N_OUT + 1)
     P_cols = np.array(p)                   # broadcast over the mapped columns
-
-    def torque_at(a0, a1, tt):
-        return tin.value(tt) if tin.kind == "callable" else a0 + a1 * tt
 
     for (ta, tb, a0, a1) in segments:
         first_window = True
@@ -437,11 +432,11 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
                     failure_seen = True
                     if stop_at_failure:
                         if first_window:
-                            record(np.array([t]), x[:, None], contact, W_acc, D_acc)
+                            record(np.array([t]), x[:, None], contact, W_acc, D_acc, torque_at(a0, a1, t))
                         verdict = "failed"
                         break
             if first_window:
-                record(np.array([t]), x[:, None], contact, W_acc, D_acc)
+                record(np.array([t]), x[:, None], contact, W_acc, D_acc, torque_at(a0, a1, t))
                 first_window = False
             out, used = _advance(integ, x, z0, p + [contact, a0, a1], t, span)
             n_fallback += used is not integ.F
@@ -452,61 +447,79 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
             Qd = np.hstack([np.zeros((2, 1)), np.array(out["qf"])])
             tg = np.concatenate([[t], t + span * integ.tau])
             mon = monitor(X[:2], X[2:], P_cols, tin.T1)
-            d, d_d, H = (np.array(a).ravel() for a in mon)
+            d, d_d, H, F_N = (np.array(a).ravel() for a in mon)
 
-            # first event in this window
+            # The grid is in the right mode up to (not including) the first sample past a contact
+            # switch; every other event is looked for only there.
+            flip = np.nonzero((d[1:] > 0) != bool(contact))[0]
+            k_flip = int(flip[0]) + 1 if flip.size else None
+            valid_to = k_flip if k_flip is not None else tg.size          # samples [0, valid_to)
             cand = []
-            sgn = d > 0
-            flip = np.nonzero(sgn[1:] != bool(contact))[0]
-            if flip.size:
-                cand.append((flip[0] + 1, "contact"))
-            below = np.nonzero(X[0, 1:] <= HALF_PI)[0]
+            if k_flip is not None:
+                cand.append((k_flip, 2, "contact"))
+            bad = first_violation(params, h, tg[1:valid_to], X[1, 1:valid_to], F_N[1:valid_to])
+            if bad is not None:
+                cand.append((bad[0] + 1, 0, "invalid"))
+            upto = valid_to + 1 if k_flip is not None else valid_to    # the top may lie before the switch
+            below = np.nonzero(X[0, 1:upto] <= HALF_PI)[0]
             if below.size:
-                cand.append((below[0] + 1, "top"))
+                cand.append((int(below[0]) + 1, 3, "top"))
             if barrier is not None and not failure_seen:
-                active = tg >= t_const - 1e-12
-                fail = np.nonzero(active & barrier.proves_failure(X[0], H))[0]
+                active = tg[:valid_to] >= t_const - 1e-12
+                fail = np.nonzero(active & barrier.proves_failure(X[0, :valid_to], H[:valid_to]))[0]
                 if fail.size:
-                    cand.append((max(fail[0], 0), "failure"))
-            cand.sort(key=lambda c: (c[0], {"failure": 0, "contact": 1, "top": 2}[c[1]]))
-            if cand and cand[0][1] == "failure" and not stop_at_failure:    # note it, keep going
+                    cand.append((int(fail[0]), 1, "failure"))
+            cand.sort()
+            if cand and cand[0][2] == "failure" and not stop_at_failure:    # note it, keep going
                 events.append({"t": float(tg[cand[0][0]]), "kind": "failure proven"})
                 failure_seen = True
                 cand = cand[1:]
 
             if not cand:
-                record(tg[1:], X[:, 1:], contact, W_acc + Qd[0, 1:], D_acc + Qd[1, 1:])
+                record(tg[1:], X[:, 1:], contact, W_acc + Qd[0, 1:], D_acc + Qd[1, 1:], torque_at(a0, a1, tg[1:]))
                 x = X[:, -1].copy()
                 W_acc += Qd[0, -1]
                 D_acc += Qd[1, -1]
                 t = tg[-1]
                 continue
 
-            k, kind = cand[0]
-            if kind == "failure":
-                record(tg[1:k + 1], X[:, 1:k + 1], contact, W_acc + Qd[0, 1:k + 1], D_acc + Qd[1, 1:k + 1])
+            k, _, kind = cand[0]
+            if kind in ("failure", "invalid"):
+                record(tg[1:k + 1], X[:, 1:k + 1], contact, W_acc + Qd[0, 1:k + 1], D_acc + Qd[1, 1:k + 1],
+                       torque_at(a0, a1, tg[1:k + 1]))
                 t = tg[k]
-                events.append({"t": float(t), "kind": "failure proven"})
-                verdict = "failed"
+                if kind == "failure":
+                    events.append({"t": float(t), "kind": "failure proven"})
+                    verdict = "failed"
+                else:
+                    invalid_reason = bad[1]
+                    events.append({"t": float(t), "kind": "invalid"})
+                    verdict = "invalid"
                 break
+
             def advance_to_event(te):
                 """Keep the grid up to tg[k-1], integrate exactly to te, record and return x(te)."""
                 nonlocal W_acc, D_acc, n_calls, n_fallback, n_steps
-                record(tg[1:k], X[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k])
+                record(tg[1:k], X[:, 1:k], contact, W_acc + Qd[0, 1:k], D_acc + Qd[1, 1:k], torque_at(a0, a1, tg[1:k]))
                 xe, W_acc, D_acc, used = _integrate_to(integ, X[:, k - 1], Z[:, k - 1], p + [contact, a0, a1],
                                                        tg[k - 1], te, W_acc + Qd[0, k - 1], D_acc + Qd[1, k - 1])
                 n_calls += 1
                 n_fallback += used is not integ.F
                 n_steps += int(used.stats()["nsteps"])
-                record(np.array([te]), xe[:, None], contact, W_acc, D_acc)
+                record(np.array([te]), xe[:, None], contact, W_acc, D_acc, torque_at(a0, a1, te))
                 return xe
 
-            if kind == "top":        # (a contact switch in the same interval is handled first)
+            if kind == "top":
                 t = _hermite_root(tg[k - 1], tg[k], X[0, k - 1] - HALF_PI, X[0, k] - HALF_PI, X[2, k - 1], X[2, k])
-                advance_to_event(t)
-                events.append({"t": float(t), "kind": "top"})
-                verdict = "climbed"
-                break
+                if k == k_flip:     # the switch in the same interval: only a top before it counts
+                    te = _hermite_root(tg[k - 1], tg[k], d[k - 1], d[k], d_d[k - 1], d_d[k])
+                    if te < t:
+                        kind = "contact"
+                if kind == "top":
+                    advance_to_event(t)
+                    events.append({"t": float(t), "kind": "top"})
+                    verdict = "climbed"
+                    break
             # contact switch in (tg[k-1], tg[k]]: locate, integrate exactly to it, flip the mode
             te = _hermite_root(tg[k - 1], tg[k], d[k - 1], d[k], d_d[k - 1], d_d[k])
             xk = advance_to_event(te)
@@ -520,10 +533,14 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
         if verdict != "undecided":
             break
 
-    if failure_seen:
+    if failure_seen and verdict == "climbed":
+        raise SimulationError("a failure was proven and the same run reached the top: the energy barrier "
+                              "is not valid for this case")
+    if failure_seen and verdict == "undecided":
         verdict = "failed"
     stats = {"idas_steps": n_steps, "idas_calls": n_calls, "idas_calls_without_calc_ic": n_fallback,
              "wall_s": time.perf_counter() - wall0, "rtol": rtol, "atol": atol}
     return ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, events=events, backend="casadi",
                        t=np.concatenate(T_cols), x=np.hstack(X_cols), contact=np.concatenate(C_cols).astype(float),
-                       work_in=np.concatenate(W_cols), dissipated=np.concatenate(D_cols), stats=stats)
+                       work_in=np.concatenate(W_cols), dissipated=np.concatenate(D_cols),
+                       torque=np.concatenate(Q_cols), stats=stats, invalid_reason=invalid_reason)

@@ -22,7 +22,7 @@ from . import model
 from ..core.errors import SimulationError
 from .params import CartParams
 from .result import param_vector
-from .simulate import HALF_PI, check_step_height, theta_init_rigid
+from .domain import HALF_PI, check_step_height, theta_init_rigid
 
 __all__ = ["rigid_torque_curve", "rigid_static", "nondimensional_static", "quasi_static_threshold"]
 

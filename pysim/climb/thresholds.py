@@ -7,6 +7,7 @@ from typing import Callable
 
 from . import inputs
 from .backend import CASADI, Backend
+from .domain import DomainError
 from ..core.errors import InputError, SimulationError
 from .params import CartParams
 from .statics import rigid_static
@@ -28,9 +29,10 @@ def make_input(params: CartParams, kind: str, torque: float, rate: float | None 
     raise InputError(f"unknown input type {kind!r} (step, ramp)")
 
 
-def _verdict(run: Callable, T: float) -> bool:
-    """True if the cart climbs with T; a run that is undecided is repeated once with a 4x longer
-    horizon (near the quasi-static threshold the cart can hang close to a very low barrier)."""
+def _verdict(run: Callable, T: float):
+    """The verdict of a run with T ("climbed", "failed" or "invalid") and the run; a run that is
+    undecided is repeated once with a 4x longer horizon (near the quasi-static threshold the cart
+    can hang close to a very low barrier), then it is an error."""
     res = run(T)
     if res.verdict == "undecided":
         horizon = res.t_end - res.torque_input.t_start
@@ -38,7 +40,7 @@ def _verdict(run: Callable, T: float) -> bool:
     if res.verdict == "undecided":
         raise SimulationError(f"the simulation at T = {T:.6g} N m neither climbed nor proved a failure "
                               f"by t = {res.t_end:.3g} s")
-    return res.verdict == "climbed"
+    return res.verdict, res
 
 
 def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | None = None,
@@ -46,8 +48,12 @@ def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | N
     """Smallest torque (to ``tol``) with which the cart climbs, for a step or capped-ramp input.
 
     The lower end of the bracket is the preload T0 (the cart rests there), checked to fail; the
-    upper end starts at the rigid static torque and grows until a climb is seen.  Every bisection
-    point is simulated to a verdict; an undecided simulation stops the search with an error.
+    upper end starts at the rigid static torque and grows until a climb is seen.  A run that
+    leaves the model's domain (verdict "invalid", e.g. a torque step so hard that it throws the
+    wheel off the corner) is no bracket end: below such a torque a valid climbing torque is looked
+    for by halving the gap.  Every bracket end is simulated to a verdict; an undecided simulation
+    stops the search with an error, and an invalid run inside the final bracket makes the
+    threshold undefined (a DomainError with the reason).
     Returns a dict: ``torque`` (N m) the smallest torque seen to climb, ``bracket`` [fails, climbs]
     (N m), ``simulations`` (count), the input, rate (N m/s), step height (m) and tolerance (N m).
     """
@@ -60,19 +66,49 @@ def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | N
         n += 1
         return backend.simulate(params, h, make_input(params, kind, T, rate), **{**sim_kw, **extra})
 
+    def invalid(T, res):
+        return DomainError(f"at T = {T:.6g} N m the run leaves the model's domain, so no threshold is given: "
+                           f"{res.invalid_reason}")
+
     lo = params.T0
-    if _verdict(run, lo):
+    verdict, res = _verdict(run, lo)
+    if verdict == "invalid":
+        raise invalid(lo, res)
+    if verdict == "climbed":
         raise SimulationError(f"the cart climbs already under the preload T0 = {lo} N m")
     hi = 1.05 * rigid_static(params, h)["torque_peak"]
     for _ in range(8):
-        if _verdict(run, hi):
+        verdict, res = _verdict(run, hi)
+        if verdict == "climbed":
             break
-        lo, hi = hi, 1.5 * hi
+        if verdict == "failed":
+            lo, hi = hi, 1.5 * hi
+            continue
+        first_invalid = (hi, res)            # look below for a valid climb
+        for _ in range(12):
+            if hi - lo <= tol:
+                raise invalid(*first_invalid)
+            mid = 0.5 * (lo + hi)
+            verdict, res = _verdict(run, mid)
+            if verdict == "climbed":
+                hi = mid
+                break
+            if verdict == "failed":
+                lo = mid
+            else:
+                hi = mid
+        else:
+            raise invalid(*first_invalid)
+        if verdict == "climbed":
+            break
     else:
         raise SimulationError(f"no climb found up to {hi:.4g} N m")
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
-        if _verdict(run, mid):
+        verdict, res = _verdict(run, mid)
+        if verdict == "invalid":
+            raise invalid(mid, res)
+        if verdict == "climbed":
             hi = mid
         else:
             lo = mid

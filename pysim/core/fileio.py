@@ -13,7 +13,7 @@ from pathlib import Path
 from .errors import InputError
 from .jsonutil import jsonable
 
-__all__ = ["write_csv", "write_json", "read_toml"]
+__all__ = ["write_csv", "write_json", "read_toml", "check_output_file", "check_output_dir"]
 
 
 def _atomic_write(path: str | Path, suffix: str, write, newline: str | None = None) -> Path:
@@ -36,6 +36,42 @@ def _atomic_write(path: str | Path, suffix: str, write, newline: str | None = No
     return path
 
 
+def check_output_file(path: str | Path, what: str = "output file", not_same_as: str | Path | None = None) -> Path:
+    """Refuse, before any work is done, a file target that a writer could not write: an empty
+    name, a directory, a missing or read-only folder, or (``not_same_as``) an input file."""
+    if str(path).strip() == "":
+        raise InputError(f"{what}: empty file name")
+    path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{what} {path} is a directory")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"{what} {path}: folder {parent} does not exist")
+    if not os.access(parent, os.W_OK | os.X_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise InputError(f"{what} {path}: not writable")
+    if not_same_as is not None and path.exists() and Path(not_same_as).exists() and \
+            os.path.samefile(path, not_same_as):
+        raise InputError(f"{what} {path} is the input file {not_same_as}: it would be overwritten")
+    return path
+
+
+def check_output_dir(path: str | Path, what: str = "output folder") -> Path:
+    """Refuse, before any work is done, a folder target that cannot hold the outputs: an empty
+    name, an existing file, or a folder (or its nearest existing parent) that is not writable.
+    Nothing is created here."""
+    if str(path).strip() == "":
+        raise InputError(f"{what}: empty folder name")
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{what} {path} is an existing file, not a folder")
+    probe = path
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(f"{what} {path}: {probe} is not writable")
+    return path
+
+
 def write_csv(path: str | Path, header: list[str], rows, fmt: str = "{:.10g}") -> Path:
     """Write a CSV with one header row; ``rows`` yields sequences of numbers."""
     def write(fh):
@@ -52,12 +88,14 @@ def write_json(path: str | Path, data, indent: int | None = 1) -> Path:
 
 
 def read_toml(path: str | Path) -> dict:
-    """A robot file's TOML as a dict; unreadable or malformed files are an InputError."""
+    """A robot file's TOML as a dict; unreadable, non-UTF-8 or malformed files are an InputError."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
         raise InputError(f"cannot read robot file {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: not a text (UTF-8) TOML file (byte {exc.start}: {exc.reason})") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -27,7 +27,8 @@ from ..climb.inputs import TorqueInput
 from ..climb.params import SPECS, WILHELM2007, CartParams
 from ..climb.result import ClimbResult
 from ..climb.sampled import horizons, sampled_result
-from ..climb.simulate import check_step_height, energy_barrier, equilibrium
+from ..climb.domain import check_case, check_start
+from ..climb.simulate import energy_barrier, equilibrium
 from ..core.errors import InputError, SimulationError
 from .build import Spec, Var, generate_functions
 from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
@@ -166,7 +167,8 @@ class CoSimCart(CoSimFMU):
 
 
 def _check(params: CartParams, h: float, tin: TorqueInput, t_max):
-    h = check_step_height(params, h)
+    h = check_case(params, h, tin)
+    check_start(params, h, equilibrium(params, h, tin.T0)[0])
     if tin.kind not in ("step", "ramp"):
         raise InputError("the FMU backends take step and ramp inputs (drive the FMU yourself for others)")
     if t_max is None:

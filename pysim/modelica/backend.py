@@ -30,7 +30,8 @@ from ..core.resources import modelica_root
 from ..climb.inputs import TorqueInput
 from ..climb.result import ClimbResult
 from ..climb.sampled import horizons, sampled_result
-from ..climb.simulate import check_step_height, equilibrium
+from ..climb.domain import check_case, check_start
+from ..climb.simulate import equilibrium
 from ..climb.params import CartParams
 
 __all__ = ["LIBRARY_ROOT", "PACKAGE", "RUMOCA_PIN", "CART_MODELS", "DEFAULT_RTOL", "DEFAULT_DT_OUT",
@@ -185,8 +186,9 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     Runs to t_const + 1 s, + 3 s and t_max until there is a verdict (a run is cheap and rumoca has
     no continuation).  A proven failure ends the result there unless ``stop_at_failure=False``
     (then the run goes on to ``t_max``, as ``simulate.simulate`` does with that flag)."""
-    h = check_step_height(params, h)
     tin = torque_input
+    h = check_case(params, h, tin)
+    check_start(params, h, equilibrium(params, h, tin.T0)[0])
     if tin.kind not in CART_MODELS:
         raise InputError("the Modelica backend takes step and ramp inputs only (no Python callables)")
     if tin.kind == "ramp" and tin.T1 < tin.T0:

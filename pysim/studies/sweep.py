@@ -31,8 +31,10 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError, SimulationError
-from ..core.fileio import write_json
+from ..core.fileio import check_output_dir, write_json
+from .. import backends
 from ..climb.params import DERIVED, SPECS, CartParams, with_overrides
+from ..climb.thresholds import DEFAULT_TOL
 
 __all__ = ["QUANTITIES", "UNITS", "parse_values", "grid", "point_key", "compute_point", "read_rows", "run",
            "plot"]
@@ -76,8 +78,24 @@ def grid(base: CartParams, params: dict[str, list[float]], heights: list[float] 
             if not 0 < h < cart.r:
                 raise InputError(f"step height {h} m is not between 0 and r = {cart.r} m")
             points.append({"changes": changes, "h": float(h), "h_over_r": float(h / cart.r),
-                           "values": cart.values()})
+                           "values": cart.values(), "base": base.values()})
     return points
+
+
+def configuration(points: list[dict], quantities, rate: float, tol: float, backend: str) -> dict:
+    """Everything besides the grid that decides a row's numbers: the base cart, the swept
+    parameters, the quantities, the ramp rate, the bisection tolerance, the backend and the pysim
+    version.  A folder holds the rows of one configuration only."""
+    from ..core.version import __version__
+    return {"base": points[0]["base"] if points else {}, "swept": sorted(points[0]["changes"]) if points else [],
+            "quantities": sorted(quantities), "ramp_rate": float(rate), "tol": float(tol), "backend": backend,
+            "pysim": __version__}
+
+
+def config_hash(config: dict) -> str:
+    """A short fingerprint of a configuration (stored with every row)."""
+    import hashlib
+    return hashlib.sha256(json.dumps(config, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def point_key(pt: dict) -> str:
@@ -85,12 +103,15 @@ def point_key(pt: dict) -> str:
     return json.dumps({"changes": pt["changes"], "h": round(pt["h"], 12)}, sort_keys=True)
 
 
-def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5) -> dict:
-    """One grid point (runs in a worker process)."""
+def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5, tol: float = DEFAULT_TOL,
+                  backend: str = backends.DEFAULT, config: str = "") -> dict:
+    """One grid point (runs in a worker process): the requested quantities in N m, or the reason
+    why there is none."""
     from ..climb.statics import quasi_static_threshold, rigid_static
     from ..climb.thresholds import min_torque
     cart = CartParams(**pt["values"], name="sweep")
-    row = {"key": point_key(pt), **{f"param_{k}": v for k, v in pt["changes"].items()},
+    b = backends.get(backend)
+    row = {"key": point_key(pt), "config": config, **{f"param_{k}": v for k, v in pt["changes"].items()},
            "h": pt["h"], "h_over_r": pt["h_over_r"]}
     for q in QUANTITIES:
         row[q] = math.nan
@@ -101,9 +122,9 @@ def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5) -> dict:
         if "quasi_static" in quantities:
             row["quasi_static"] = quasi_static_threshold(cart, pt["h"])["torque"]
         if "step" in quantities:
-            row["step"] = min_torque(cart, pt["h"], "step")["torque"]
+            row["step"] = min_torque(cart, pt["h"], "step", tol=tol, backend=b)["torque"]
         if "ramp" in quantities:
-            row["ramp"] = min_torque(cart, pt["h"], "ramp", rate)["torque"]
+            row["ramp"] = min_torque(cart, pt["h"], "ramp", rate, tol=tol, backend=b)["torque"]
     except (SimulationError, InputError) as exc:       # the point is reported, never guessed
         row["error"] = str(exc).splitlines()[0]
     return row
@@ -114,7 +135,7 @@ def _ignore_sigint():
 
 
 def _columns(param_keys: list[str]) -> list[str]:
-    return ["key"] + [f"param_{k}" for k in param_keys] + ["h", "h_over_r", *QUANTITIES, "error"]
+    return ["key", "config"] + [f"param_{k}" for k in param_keys] + ["h", "h_over_r", *QUANTITIES, "error"]
 
 
 def read_rows(path: Path) -> list[dict]:
@@ -124,7 +145,7 @@ def read_rows(path: Path) -> list[dict]:
     with open(path, newline="") as fh:
         rows = []
         for r in csv.DictReader(fh):
-            rows.append({k: (v if k in ("key", "error") else float(v)) for k, v in r.items()})
+            rows.append({k: (v if k in ("key", "config", "error") else float(v)) for k, v in r.items()})
         return rows
 
 
@@ -191,16 +212,62 @@ def _connect(address: str, timeout: float = 20.0):
     return client
 
 
-def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: float = 0.5, workers: int | None = None,
-        scheduler: str | None = None, progress: bool = True) -> dict:
-    """Run the missing points of a sweep into ``out`` (resuming what is there).  Ctrl-C lets the
-    running points finish and be written, then raises KeyboardInterrupt."""
-    out = Path(out)
+CONFIG_FILE = "sweep_config.json"
+OUTPUTS = ("sweep.csv", "sweep.json", "sweep.png", CONFIG_FILE)
+
+
+def _claim(out: Path, config: dict, restart: bool) -> str:
+    """Make ``out`` the folder of this configuration: a folder with the rows of another one is
+    refused (naming what differs) unless ``restart``, which discards them."""
+    check_output_dir(out, "sweep output folder")
+    path = out / CONFIG_FILE
+    if restart:
+        for name in OUTPUTS:
+            (out / name).unlink(missing_ok=True)
+    elif (out / "sweep.csv").exists():
+        try:
+            old = json.loads(path.read_text())["config"]
+        except (OSError, ValueError, KeyError):
+            raise InputError(f"{out} holds sweep results without a readable {CONFIG_FILE}: use another --out, "
+                             "or --restart to discard them") from None
+        if old != config:
+            diff = [k for k in sorted(set(old) | set(config)) if old.get(k) != config.get(k)]
+            detail = "; ".join(f"{k}: {old.get(k)!r} there, {config.get(k)!r} now" for k in diff if k != "base")
+            if "base" in diff:
+                changed = sorted(k for k in set(old.get("base", {})) | set(config["base"])
+                                 if old.get("base", {}).get(k) != config["base"].get(k))
+                detail = "; ".join(filter(None, [detail, f"base cart differs in {', '.join(changed)}"]))
+            raise InputError(f"{out} holds a sweep of another configuration ({detail}): use another --out, "
+                             "or --restart to discard it")
     out.mkdir(parents=True, exist_ok=True)
+    write_json(path, {"config": config, "config_hash": config_hash(config)}, indent=1)
+    return config_hash(config)
+
+
+def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: float = 0.5, tol: float = DEFAULT_TOL,
+        backend: str = backends.DEFAULT, workers: int | None = None, scheduler: str | None = None,
+        progress: bool = True, restart: bool = False) -> dict:
+    """Run the missing points of a sweep into ``out`` (resuming what is there, if the folder holds
+    the same configuration, see ``configuration``).  Ctrl-C lets the running points finish and be
+    written, then raises KeyboardInterrupt."""
+    out = Path(out)
+    backends.get(backend)                       # an unknown backend is refused before any work
+    config = configuration(points, quantities, rate, tol, backend)
+    check_output_dir(out, "sweep output folder")
+    client = _connect(scheduler) if scheduler else None        # an unusable cluster: nothing written
+    try:
+        return _run(points, out, config, client, quantities, rate, tol, backend, workers, progress, restart)
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _run(points, out, config, client, quantities, rate, tol, backend, workers, progress, restart) -> dict:
+    chash = _claim(out, config, restart)
     csv_path = out / "sweep.csv"
     param_keys = list(points[0]["changes"]) if points else []
     columns = _columns(param_keys)
-    done = {r["key"] for r in read_rows(csv_path)}
+    done = {r["key"] for r in read_rows(csv_path) if r.get("config") == chash}
     todo = [p for p in points if point_key(p) not in done]
     from tqdm import tqdm
     bar = tqdm(total=len(points), initial=len(points) - len(todo), desc="sweep points", unit="pt",
@@ -212,27 +279,27 @@ def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: flo
 
     previous = signal.signal(signal.SIGINT, on_sigint) if threading.current_thread() is threading.main_thread() else None
     try:
-        if scheduler:
-            from distributed import Client, as_completed as dask_completed
-            with _connect(scheduler) as client:
-                futures = client.map(compute_point, todo, quantities=tuple(quantities), rate=rate, pure=False)
-                for fut in dask_completed(futures):
-                    _append(csv_path, columns, fut.result())
-                    bar.update()
-                    if stop["now"]:
-                        client.cancel(futures)
-                        break
+        if client is not None:
+            from distributed import as_completed as dask_completed
+            futures = client.map(compute_point, todo, quantities=tuple(quantities), rate=rate, tol=tol,
+                                 backend=backend, config=chash, pure=False)
+            for fut in dask_completed(futures):
+                _append(csv_path, columns, fut.result())
+                bar.update()
+                if stop["now"]:
+                    client.cancel(futures)
+                    break
         elif todo:
             n = workers or os.cpu_count() or 1
             if n == 1:
                 for p in todo:
-                    _append(csv_path, columns, compute_point(p, tuple(quantities), rate))
+                    _append(csv_path, columns, compute_point(p, tuple(quantities), rate, tol, backend, chash))
                     bar.update()
                     if stop["now"]:
                         break
             else:
                 with ProcessPoolExecutor(max_workers=n, initializer=_ignore_sigint) as pool:
-                    futs = [pool.submit(compute_point, p, tuple(quantities), rate) for p in todo]
+                    futs = [pool.submit(compute_point, p, tuple(quantities), rate, tol, backend, chash) for p in todo]
                     pending = set(futs)
                     while pending:
                         finished, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
@@ -250,11 +317,12 @@ def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: flo
     if stop["now"]:
         raise KeyboardInterrupt
     wanted = {point_key(p) for p in points}
-    rows = [r for r in read_rows(csv_path) if r["key"] in wanted]
+    rows = [r for r in read_rows(csv_path) if r["key"] in wanted and r.get("config") == chash]
     order = {point_key(p): i for i, p in enumerate(points)}
     rows.sort(key=lambda r: order[r["key"]])
     result = {"points": len(points), "computed_now": len(todo), "resumed": len(points) - len(todo),
-              "quantities": list(quantities), "ramp_rate": rate, "units": UNITS, "rows": rows,
+              "quantities": list(quantities), "ramp_rate": rate, "tol": tol, "backend": backend,
+              "config_hash": chash, "units": UNITS, "rows": rows,
               "csv": str(csv_path), "json": str(out / "sweep.json"), "plot": str(out / "sweep.png")}
     write_json(out / "sweep.json", result, indent=1)
     plot(rows, param_keys, out / "sweep.png", quantities)

@@ -16,11 +16,15 @@ import numpy as np
 
 from ..core.errors import InputError
 
-__all__ = ["SENSOR_COLUMNS", "TRUTH_COLUMNS", "UNITS", "Log", "from_array", "read", "write"]
+__all__ = ["BOUNDS", "MIN_ROWS", "SENSOR_COLUMNS", "TRUTH_COLUMNS", "UNITS", "Log", "from_array", "read", "write"]
 
 SENSOR_COLUMNS = ("t", "phi1_dot", "phi2_dot", "beta3")
 TRUTH_COLUMNS = ("x", "y", "theta")
 UNITS = {"t": "s", "phi1_dot": "rad/s", "phi2_dot": "rad/s", "beta3": "rad", "x": "m", "y": "m", "theta": "rad"}
+# Plausibility bounds of the logged values (|value| <= bound): 1e4 rad/s is about 95 000 rpm; the
+# steering angle is an angle; the truth pose of a factory-floor vehicle stays within 1000 km.
+BOUNDS = {"t": 1e7, "phi1_dot": 1e4, "phi2_dot": 1e4, "beta3": 2 * math.pi, "x": 1e6, "y": 1e6, "theta": 1e6}
+MIN_ROWS = 10            # fewer samples than this (0.1 s at 10 ms) is no experiment
 
 
 @dataclass
@@ -47,43 +51,53 @@ def read(path: str | Path) -> Log:
     """Read a sensor log CSV; malformed files are an InputError naming the line."""
     path = Path(path)
     try:
-        fh = open(path, newline="")
+        fh = open(path, newline="", encoding="utf-8-sig")     # -sig: a spreadsheet's byte-order mark
     except OSError as exc:
         raise InputError(f"cannot read log {path}: {exc.strerror or exc}") from None
-    with fh:
-        reader = csv.reader(fh)
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise InputError(f"{path}: empty log") from None
-        names = [h.split("[")[0].strip() for h in header]
-        missing = [c for c in SENSOR_COLUMNS if c not in names]
-        if missing:
-            raise InputError(f"{path}:1: missing column {missing[0]!r} (need {','.join(SENSOR_COLUMNS)})")
-        truth_present = [c for c in TRUTH_COLUMNS if c in names]
-        if truth_present and len(truth_present) != 3:
-            raise InputError(f"{path}:1: truth columns must be all of x,y,theta or none")
-        cols = [names.index(c) for c in SENSOR_COLUMNS + (TRUTH_COLUMNS if truth_present else ())]
-        rows = []
-        for lineno, row in enumerate(reader, start=2):
-            if not row or all(not c.strip() for c in row):
-                continue
-            if len(row) < len(header):
-                raise InputError(f"{path}:{lineno}: {len(row)} fields, the header has {len(header)}")
-            vals = []
-            for j in cols:
-                try:
-                    v = float(row[j])
-                except ValueError:
-                    raise InputError(f"{path}:{lineno}: {names[j]} = {row[j]!r} is not a number") from None
-                if not math.isfinite(v):
-                    raise InputError(f"{path}:{lineno}: {names[j]} = {row[j]!r} is not finite")
-                vals.append(v)
-            if rows and vals[0] <= rows[-1][0]:
-                raise InputError(f"{path}:{lineno}: time {vals[0]} s does not increase (previous {rows[-1][0]} s)")
-            rows.append(vals)
-    if len(rows) < 2:
-        raise InputError(f"{path}: a log needs at least two rows")
+    try:
+        with fh:
+            return _parse(path, csv.reader(fh))
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: not a text (UTF-8) CSV file (byte {exc.start}: {exc.reason})") from None
+
+
+def _parse(path: Path, reader) -> Log:
+    """The rows of an open log file, checked; see ``read``."""
+    try:
+        header = [h.strip() for h in next(reader)]
+    except StopIteration:
+        raise InputError(f"{path}: empty log") from None
+    names = [h.split("[")[0].strip() for h in header]
+    missing = [c for c in SENSOR_COLUMNS if c not in names]
+    if missing:
+        raise InputError(f"{path}:1: missing column {missing[0]!r} (need {','.join(SENSOR_COLUMNS)})")
+    truth_present = [c for c in TRUTH_COLUMNS if c in names]
+    if truth_present and len(truth_present) != 3:
+        raise InputError(f"{path}:1: truth columns must be all of x,y,theta or none")
+    cols = [names.index(c) for c in SENSOR_COLUMNS + (TRUTH_COLUMNS if truth_present else ())]
+    rows = []
+    for lineno, row in enumerate(reader, start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) < len(header):
+            raise InputError(f"{path}:{lineno}: {len(row)} fields, the header has {len(header)}")
+        vals = []
+        for j in cols:
+            try:
+                v = float(row[j])
+            except ValueError:
+                raise InputError(f"{path}:{lineno}: {names[j]} = {row[j]!r} is not a number") from None
+            if not math.isfinite(v):
+                raise InputError(f"{path}:{lineno}: {names[j]} = {row[j]!r} is not finite")
+            if abs(v) > BOUNDS[names[j]]:
+                raise InputError(f"{path}:{lineno}: {names[j]} = {row[j]} {UNITS[names[j]]} is beyond the "
+                                 f"plausible range |{names[j]}| <= {BOUNDS[names[j]]:g} {UNITS[names[j]]}")
+            vals.append(v)
+        if rows and vals[0] <= rows[-1][0]:
+            raise InputError(f"{path}:{lineno}: time {vals[0]} s does not increase (previous {rows[-1][0]} s)")
+        rows.append(vals)
+    if len(rows) < MIN_ROWS:
+        raise InputError(f"{path}: {len(rows)} samples; a log needs at least {MIN_ROWS}")
     return from_array(np.array(rows), str(path))
 
 

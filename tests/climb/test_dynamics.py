@@ -21,10 +21,14 @@ def test_zero_residual_at_preload_equilibrium(cart):
 
 
 def test_energy_balance_without_damping_across_contact_switches(cart):
+    # Without damping the tyre rebounds until the corner would have to pull (F_N < 0): the run ends
+    # there as invalid, after a lift-off, a touch-down and a second lift-off; energy is conserved
+    # over all of it.
     P = cart.replace(k_d=0.0, k_dv=0.0)
-    r = simulate(P, 0.016, inputs.step(4.2, P.T0, P.t_step), rtol=1e-10, atol=1e-12)
+    r = simulate(P, 0.016, inputs.step(3.9, P.T0, P.t_step), rtol=1e-10, atol=1e-12)
     kinds = [e["kind"] for e in r.events]
-    assert "lift-off" in kinds and r.verdict == "climbed"
+    assert kinds == ["lift-off", "touch-down", "lift-off", "invalid"] and r.verdict == "invalid"
+    assert "leaves the corner" in r.invalid_reason
     s = r.series()
     E = s["E_kin"] + s["E_corner"] + s["E_ground"] + s["E_gravity"] - s["W_torque"]
     scale = np.max(np.abs(s["W_torque"]))

@@ -21,7 +21,7 @@ QUANT = ("static", "quasi_static", "step")
 
 
 def _points():
-    return sweep.grid(WILHELM2007, {"K": [146.0, 500.0]}, None, [0.1, 0.2])
+    return sweep.grid(WILHELM2007, {"K": [146.0, 500.0]}, None, [0.1, 0.25])
 
 
 def _same(a, b):
@@ -98,3 +98,45 @@ def test_sweep_bad_input(tmp_path):
                  ["--h-over-r", "1.5"], ["--h-over-r", "0.1", "--quantities", "speed"]):
         p = run(*args)
         assert p.returncode == 2 and p.stderr.count("\n") == 1 and "Traceback" not in p.stderr, (args, p.stderr)
+
+
+def _cli_sweep(out, *extra):
+    return subprocess.run([sys.executable, "-m", "pysim", "sweep", "--param", "K=146", "--step-height", "0.016",
+                           "--quantities", "static,ramp", "--rate", "0.5", "--out", str(out), "--json", *extra],
+                          cwd=ROOT, capture_output=True, text=True, timeout=600)
+
+
+@pytest.mark.parametrize("change, what", [
+    (["--rate", "2.0"], "ramp_rate"),
+    (["--quantities", "static,step"], "quantities"),
+    (["--tol", "0.01"], "tol"),
+    (["--backend", "fmu-cs"], "backend"),
+    (["--robot", "heavier.toml"], "base cart differs in m"),
+])
+def test_a_sweep_folder_of_another_configuration_is_refused(tmp_path, change, what):
+    """Defect: rows were keyed by the swept parameters and h only, so a re-run with another rate,
+    cart, quantity set, tolerance or backend reused them (0.5 N m/s thresholds labelled 2 N m/s)."""
+    (tmp_path / "heavier.toml").write_text('preset = "wilhelm2007"\nm = 25.0\n')
+    change = [str(tmp_path / c) if c.endswith(".toml") else c for c in change]
+    out = tmp_path / "sweep"
+    first = _cli_sweep(out)
+    assert first.returncode == 0, first.stderr
+    before = (out / "sweep.csv").read_text()
+    again = _cli_sweep(out, *change)                     # the later option wins
+    assert again.returncode == 2, again.stderr
+    assert again.stderr.count("\n") == 1 and what in again.stderr and "--restart" in again.stderr, again.stderr
+    assert (out / "sweep.csv").read_text() == before            # nothing mixed in
+
+
+def test_restart_discards_the_old_configuration_and_same_configuration_resumes(tmp_path):
+    assert _cli_sweep(tmp_path).returncode == 0
+    same = _cli_sweep(tmp_path)
+    assert same.returncode == 0 and json.loads(same.stdout)["resumed"] == 1
+    fast = _cli_sweep(tmp_path, "--rate", "2.0", "--restart")
+    assert fast.returncode == 0, fast.stderr
+    d = json.loads(fast.stdout)
+    assert d["resumed"] == 0 and d["computed_now"] == 1 and d["ramp_rate"] == 2.0
+    slow = json.loads(same.stdout)["rows"][0]["ramp"]
+    assert d["rows"][0]["ramp"] != slow                                 # really recomputed
+    cfg = json.loads((tmp_path / "sweep_config.json").read_text())
+    assert cfg["config"]["ramp_rate"] == 2.0 and all(r["config"] == cfg["config_hash"] for r in d["rows"])
