@@ -131,7 +131,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("action", choices=["check", "references", "list"],
                    help="check: compile every class, check balance, compare each example with its reference "
                         "CSV (exit 1 on a finding); references: re-simulate the examples and rewrite "
-                        "Examples/<Example>_ref.csv; list: the library's classes")
+                        "Resources/Reference/WheelGround/Examples/<Example>/reference.csv; list: the library's classes")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("fmu", help="build the FMUs of the cart and the forklift plant (FMI 3.0 and 2.0, ME+CS) into fmu/build/")

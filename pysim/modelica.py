@@ -67,7 +67,7 @@ class ModelicaClass:
 
 
 _EXPERIMENT = re.compile(r"\bexperiment\s*\(\s*\w+\s*=")
-_HEAD = re.compile(r"^\s*(partial\s+)?(model|package|connector|record|block|type|function)\s+(\w+)", re.M)
+_HEAD = re.compile(r"^\s*(partial\s+)?(model|package|connector|record|block|type|function|class)\s+(\w+)", re.M)
 
 
 def library_classes(root: Path = LIBRARY_ROOT) -> list[ModelicaClass]:
@@ -103,8 +103,16 @@ def experiment(cls: ModelicaClass) -> dict:
     return out
 
 
+REFERENCE_ROOT = LIBRARY_ROOT / PACKAGE / "Resources" / "Reference"
+
+
+def reference_dir(cls: ModelicaClass) -> Path:
+    """Resources/Reference/<Package>/<path>/<Model>/ of an example (the layout Modelica libraries use)."""
+    return REFERENCE_ROOT.joinpath(*cls.name.split("."))
+
+
 def reference_path(cls: ModelicaClass) -> Path:
-    return cls.path.with_name(cls.path.stem + "_ref.csv")
+    return reference_dir(cls) / "reference.csv"
 
 
 @lru_cache(maxsize=None)
@@ -113,12 +121,28 @@ def _session():
     return rm.Session(roots=[str(LIBRARY_ROOT)])
 
 
+# What the rumoca path sets explicitly: the library's default steadyStart = true asks for the
+# steady-state initial problem of the cart's closed loop, which rumoca 0.10 does not solve, so
+# every class that has the parameter is compiled with steadyStart = false (the start state is then
+# the equilibrium pysim computes, see cart_parameters).
+RUMOCA_MODIFIERS = (("steadyStart", "false"),)
+GROUND_LAWS = ("penetration", "clipped")
+
+
 @lru_cache(maxsize=None)
-def load(name: str):
-    """Compile one class of the library with rumoca (cached)."""
+def load(name: str, modifiers: tuple = ()):
+    """Compile one class of the library with rumoca (cached), with RUMOCA_MODIFIERS and the given
+    (name, value) modifiers on the parameters the class has (a wrapper model that extends it)."""
     rm = _rumoca()
     try:
-        return _session().load(str(LIBRARY_ROOT / PACKAGE / "package.mo"), model=name)
+        model = _session().load(str(LIBRARY_ROOT / PACKAGE / "package.mo"), model=name)
+        mods = [(k, v) for k, v in RUMOCA_MODIFIERS + tuple(modifiers) if k in model.parameters]
+        if mods:
+            wrapper = "RumocaPath_" + name.replace(".", "_")
+            source = (f"model {wrapper}\n  extends {name}({', '.join(f'{k} = {v}' for k, v in mods)});\n"
+                      f"end {wrapper};\n")
+            model = _session().loads(source, model=wrapper, filename=f"{wrapper}.mo")
+        return model
     except rm.RumocaError as exc:
         diags = [d.message.strip().splitlines()[0] for d in getattr(exc, "diagnostics", [])[:3]]
         raise SimulationError(f"rumoca could not compile {name}: {str(exc).splitlines()[0]}"
@@ -131,10 +155,10 @@ def diagnostics(cls: ModelicaClass) -> list:
 
 
 def run(name: str, t_end: float, *, params: dict | None = None, dt: float = DEFAULT_DT_OUT,
-        rtol: float = DEFAULT_RTOL, atol: float | None = None):
+        rtol: float = DEFAULT_RTOL, atol: float | None = None, modifiers: tuple = ()):
     """Simulate a library model from 0 to t_end; returns rumoca's Result."""
     rm = _rumoca()
-    model = load(name)
+    model = load(name, tuple(modifiers))
     cfg = rm.SimConfig(rtol=rtol, atol=rtol * 1e-2 if atol is None else atol)
     try:
         return model.simulate(t=(0.0, float(t_end)), dt=dt, config=cfg, params=dict(params or {}))
@@ -166,12 +190,14 @@ def _column(result, name: str) -> np.ndarray:
 
 
 def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
-             rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT_OUT, stop_at_failure: bool = True):
+             rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT_OUT, stop_at_failure: bool = True,
+             ground_law: str = "penetration"):
     """Simulate the climb with the Modelica model; returns a ``simulate.ClimbResult``.
 
     Runs to t_const + 1 s, + 3 s and t_max until there is a verdict (a run is cheap and rumoca has
     no continuation).  A proven failure ends the result there unless ``stop_at_failure=False``
-    (then the run goes on to ``t_max``, as ``simulate.simulate`` does with that flag)."""
+    (then the run goes on to ``t_max``, as ``simulate.simulate`` does with that flag).
+    ``ground_law``: the cart's ``groundLaw``, penetration (the paper's, default) or clipped."""
     from .simulate import check_step_height, horizons, sampled_result
     h = check_step_height(params, h)
     tin = torque_input
@@ -186,9 +212,12 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
         t_max = t_const + 10.0
     if t_max <= tin.t_start:
         raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    if ground_law not in GROUND_LAWS:
+        raise InputError(f"unknown ground law {ground_law!r} (one of {', '.join(GROUND_LAWS)})")
+    modifiers = (("groundLaw", f"{PACKAGE}.Types.GroundLaw.{ground_law}"),)
     values = cart_parameters(params, h, tin)
     for runs, horizon in enumerate(horizons(tin, t_max, stop_at_failure), start=1):
-        result = run(name, horizon, params=values, dt=dt, rtol=rtol)
+        result = run(name, horizon, params=values, dt=dt, rtol=rtol, modifiers=modifiers)
         t = np.asarray(result.time, dtype=float)
         c = {col: _column(result, col) for col in MODELICA_COLUMNS}
         cols = {"th": c["th"], "c": c["c"], "th_dot": c["th_dot"], "c_dot": c["c_dot"], "d": c["d"],
@@ -224,19 +253,21 @@ MODELICA_COLUMNS = ("th", "c", "th_dot", "c_dot", "al", "d", "H", "T", "W_torque
 # ----------------------------------------------------------------------------------------------
 # Examples as regression cases: reference trajectories beside each example
 # ----------------------------------------------------------------------------------------------
-REFERENCE_VARIABLES = {
-    "Pendulum": ["joint.phi", "joint.w", "E"],
-    "SliderCrank": ["crank.phi", "crank.w", "guide.s", "E"],
-    "ForkliftSteadyTurn": ["v_R[1]", "v_R[2]", "omega", "F_N[1]", "F_N[3]", "right.phi_dot"],
-}
-CART_REFERENCE_VARIABLES = ["th", "c", "al", "d", "H", "T"]
 REFERENCE_STEP = 0.02       # s, sampling of the stored reference trajectories
 REFERENCE_RTOL = 1e-5       # deviation allowed, relative to the variable's range (or magnitude if larger)
 
 
 def reference_variables(cls: ModelicaClass) -> list[str]:
-    short = cls.name.rsplit(".", 1)[-1]
-    return REFERENCE_VARIABLES.get(short, CART_REFERENCE_VARIABLES)
+    """The compared variables of an example: comparisonSignals.txt beside its reference, one a line
+    (``time`` first, as BuildingsPy's layout has it; blank lines and ``//`` comments ignored)."""
+    path = reference_dir(cls) / "comparisonSignals.txt"
+    if not path.exists():
+        raise SimulationError(f"{cls.name}: no {path.relative_to(LIBRARY_ROOT)}")
+    names = [ln.split("//")[0].strip() for ln in path.read_text().splitlines()]
+    names = [n for n in names if n]
+    if not names or names[0] != "time":
+        raise SimulationError(f"{path}: the first signal must be time")
+    return names[1:]
 
 
 def simulate_example(cls: ModelicaClass) -> tuple[np.ndarray, dict[str, np.ndarray], str | None]:
@@ -254,11 +285,12 @@ def _sample(t: np.ndarray, cols: dict, step: float) -> tuple[np.ndarray, dict]:
 
 
 def write_reference(cls: ModelicaClass) -> Path:
-    """Simulate an example and store its sampled trajectory as <Example>_ref.csv (atomically)."""
+    """Simulate an example and store its sampled trajectory as reference.csv (atomically)."""
     from .fileio import write_csv
     t, cols, _ = simulate_example(cls)
     ts, sampled = _sample(t, cols, REFERENCE_STEP)
     path = reference_path(cls)
+    path.parent.mkdir(parents=True, exist_ok=True)
     write_csv(path, ["time"] + list(sampled), zip(ts, *sampled.values()), fmt="{:.9g}")
     return path
 

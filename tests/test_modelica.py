@@ -100,8 +100,9 @@ def test_every_class_is_documented_and_every_example_has_an_experiment():
 def test_every_variable_has_a_unit():
     for cls in M.examples():
         model = M.load(cls.name)
-        # Boolean and Integer variables (switches, law selectors) have no unit in Modelica
-        booleans = set(re.findall(r"(?:Boolean|Integer)\s+(\w+)", "".join(c.path.read_text() for c in M.library_classes())))
+        # Boolean, Integer and enumeration variables (switches, law selectors) have no unit in Modelica
+        booleans = set(re.findall(r"(?:Boolean|Integer|WheelGround\.Types\.\w+)\s+(\w+)",
+                                  "".join(c.path.read_text() for c in M.library_classes())))
         for view in (model.states, model.algebraics, model.parameters, model.outputs):
             missing = [v.name for v in view if not v.unit and v.name.rsplit(".", 1)[-1] not in booleans]
             assert not missing, (cls.name, missing)
@@ -113,7 +114,10 @@ def test_library_uses_no_other_library():
         code = re.sub(r'"(?:[^"\\]|\\.)*"', '""', cls.path.read_text())
         code = re.sub(r"//[^\n]*", "", code)
         used = set(re.findall(r"\b([A-Z]\w*)\.\w", code))
-        assert used <= {"WheelGround", "SI", "StateSelect"}, (cls.name, used)
+        # besides its own names only the enumerations the language itself defines (MLS 18.6, 8.3.7)
+        builtin = {"StateSelect", "AssertionLevel", "FillPattern", "LinePattern", "BorderPattern", "Arrow",
+                   "Smooth", "TextStyle", "TextAlignment"}
+        assert used <= {"WheelGround", "SI"} | builtin, (cls.name, used)
 
 
 def test_cart_defaults_are_the_wilhelm2007_preset():

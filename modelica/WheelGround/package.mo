@@ -1,7 +1,17 @@
 within;
 package WheelGround "Planar wheel-ground interaction of wheeled mobile robots"
+  extends WheelGround.Icons.Package;
   annotation (
-    version = "0.1.0",
+    version = "0.2.0",
+    versionDate = "2026-12-15",
+    dateModified = "2026-12-15 00:00:00Z",
+    revisions = "<html><p>See <a href=\"modelica://WheelGround.UsersGuide.ReleaseNotes\">UsersGuide.ReleaseNotes</a>.</p></html>",
+    preferredView = "info",
+    Icon(coordinateSystem(preserveAspectRatio = false, extent = {{-100, -100}, {100, 100}}), graphics = {
+      Ellipse(extent = {{-60, 40}, {20, -40}}, lineColor = {0, 0, 0}, fillColor = {64, 64, 64}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-36, 16}, {-4, -16}}, lineColor = {0, 0, 0}, fillColor = {192, 192, 192}, fillPattern = FillPattern.Solid),
+      Polygon(points = {{-90, -40}, {10, -40}, {10, -10}, {90, -10}, {90, -80}, {-90, -80}, {-90, -40}}, lineColor = {0, 0, 0},
+        fillColor = {175, 175, 175}, fillPattern = FillPattern.Backward)}),
     Documentation(info = "<html>
 <p>A small acausal library for the planar mechanics of wheeled mobile robots meeting the ground.
 It rebuilds the simulation model of Wilhelm et al. (2007), <i>step climbing with deformable
@@ -12,13 +22,16 @@ spring-damper between the tyre and the lower ground, driven by a torque between 
 <a href=\"modelica://WheelGround.Units.SI\">Units.SI</a> with the names of
 <code>Modelica.Units.SI</code>.</p>
 <ul>
-<li><a href=\"modelica://WheelGround.Interfaces\">Interfaces</a>: the planar frame connector;</li>
-<li><a href=\"modelica://WheelGround.Parts\">Parts</a>: fixed frame, fixed translation, body;</li>
+<li><a href=\"modelica://WheelGround.UsersGuide\">UsersGuide</a>: conventions and signs, how to run the examples, release notes, references;</li>
+<li><a href=\"modelica://WheelGround.Interfaces\">Interfaces</a>: the planar frame connector and the signal connectors;</li>
+<li><a href=\"modelica://WheelGround.Parts\">Parts</a>: fixed frame, fixed translation, body, point mass;</li>
 <li><a href=\"modelica://WheelGround.Joints\">Joints</a>: revolute and prismatic joints;</li>
 <li><a href=\"modelica://WheelGround.Forces\">Forces</a>: line spring-damper;</li>
-<li><a href=\"modelica://WheelGround.Tyres\">Tyres</a>: corner crank and ground contact of an elastic tyre;</li>
+<li><a href=\"modelica://WheelGround.Tyres\">Tyres</a>: corner crank and ground contact of an elastic tyre, a slipping wheel on a floor;</li>
+<li><a href=\"modelica://WheelGround.Vehicles\">Vehicles</a>: the step-climbing cart and the tricycle forklift;</li>
 <li><a href=\"modelica://WheelGround.Sources\">Sources</a>: drive torques between two frames;</li>
-<li><a href=\"modelica://WheelGround.Examples\">Examples</a>: component checks and the step-climbing cart.</li>
+<li><a href=\"modelica://WheelGround.Examples\">Examples</a>: component checks, the step-climbing cart and the forklift;</li>
+<li><a href=\"modelica://WheelGround.Types\">Types</a>, <a href=\"modelica://WheelGround.Constants\">Constants</a>, <a href=\"modelica://WheelGround.Icons\">Icons</a>.</li>
 </ul>
 <p>Sign conventions follow the Modelica PlanarMechanics library: the flow variables of a frame are
 the cut forces and torque acting <i>on</i> the component at that frame, resolved in the world

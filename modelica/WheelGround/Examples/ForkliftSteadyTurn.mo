@@ -5,6 +5,7 @@ model ForkliftSteadyTurn "Forklift turning at constant steering and wheel-rate t
     y(start = 0, fixed = true), vx(start = 0, fixed = true), vy(start = 0, fixed = true), w(start = 0, fixed = true)),
     beta3(start = 0.35), right(phi_dot(start = 0, fixed = true), phi(fixed = true)),
     left(phi_dot(start = 0, fixed = true), phi(fixed = true)), steer(phi(fixed = true)));
+  extends WheelGround.Icons.Example;
   parameter WheelGround.Units.SI.Velocity speed = 2 "target speed of R";
   final parameter WheelGround.Units.SI.AngularVelocity omega_kin = -tan(0.35) * speed / l3 "no-slip yaw rate";
   annotation (

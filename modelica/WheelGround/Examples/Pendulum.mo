@@ -1,14 +1,19 @@
 within WheelGround.Examples;
 model Pendulum "Point mass on a massless rod, released from rest at a large angle"
+  extends WheelGround.Icons.Example;
   import SI = WheelGround.Units.SI;
   parameter SI.Length L = 0.5 "rod length";
   parameter SI.Mass m = 2 "point mass";
   parameter SI.Acceleration g = 9.81 "gravitational acceleration";
   parameter SI.Angle phi0 = -0.5 "start angle of the rod against the x axis (-90 deg hangs down)";
-  WheelGround.Parts.Fixed pivot "pivot";
-  WheelGround.Joints.Revolute joint(stateSelect = StateSelect.prefer, phi(start = phi0, fixed = true), w(start = 0, fixed = true)) "pin";
-  WheelGround.Parts.FixedTranslation rod(r = {L, 0}) "massless rod";
-  WheelGround.Parts.Body bob(m = m, I = 0, g = g) "point mass";
+  WheelGround.Parts.Fixed pivot "pivot"
+    annotation (Placement(transformation(extent = {{-70, -10}, {-50, 10}})));
+  WheelGround.Joints.Revolute joint(final stateSelect = StateSelect.prefer, phi(start = phi0, fixed = true), w(start = 0, fixed = true)) "pin"
+    annotation (Placement(transformation(extent = {{-30, -10}, {-10, 10}})));
+  WheelGround.Parts.FixedTranslation rod(r = {L, 0}) "massless rod"
+    annotation (Placement(transformation(extent = {{10, -10}, {30, 10}})));
+  WheelGround.Parts.PointMass bob(m = m, g = g) "point mass"
+    annotation (Placement(transformation(extent = {{50, -10}, {70, 10}})));
   SI.Energy E "total energy (constant)";
 equation
   connect(pivot.frame, joint.frame_a);

@@ -1,8 +1,10 @@
 within WheelGround;
 package Examples "Examples that double as regression cases"
+  extends WheelGround.Icons.ExamplesPackage;
   annotation (Documentation(info = "<html>
 <p>Every example has an <code>experiment</code> annotation and a reference trajectory
-<code>&lt;Example&gt;_ref.csv</code> beside it, written by <code>python -m pysim modelica
+<code>Resources/Reference/WheelGround/Examples/&lt;Example&gt;/reference.csv</code>, with
+the compared signals listed in <code>comparisonSignals.txt</code> beside it, written by <code>python -m pysim modelica
 references</code> from a rumoca simulation and compared in the test suite.</p>
 <ul>
 <li><a href=\"modelica://WheelGround.Examples.Pendulum\">Pendulum</a> and
@@ -10,7 +12,8 @@ references</code> from a rumoca simulation and compared in the test suite.</p>
 against closed-form answers (period of a large-amplitude pendulum; slider-crank kinematics and
 energy conservation);</li>
 <li>the StepClimbing examples are the cart of Wilhelm et al. (2007) at the published step
-heights.</li>
+heights;</li>
+<li><a href=\"modelica://WheelGround.Examples.ForkliftSteadyTurn\">ForkliftSteadyTurn</a> is the slipping forklift of Gracia and Tornero (2007).</li>
 </ul>
 </html>"));
 end Examples;

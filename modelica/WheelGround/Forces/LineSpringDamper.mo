@@ -24,5 +24,16 @@ equation
   frame_b.t = 0;
   E_spring = 0.5 * k * (s - s_0) ^ 2;
   P_damper = d * v ^ 2;
-  annotation (Documentation(info = "<html><p>Tension <code>f = k (s - s_0) + d der(s)</code> along the line between the frame origins (negative when compressed). The frames must not coincide. Used for the radial tyre compliance of <a href=\"modelica://WheelGround.Tyres.CornerCrank\">Tyres.CornerCrank</a>.</p></html>"));
+  annotation (
+    defaultComponentName = "springDamper",
+    Icon(coordinateSystem(preserveAspectRatio = true, extent = {{-100, -100}, {100, 100}}), graphics = {
+      Line(points = {{-80, 0}, {-60, 0}, {-60, 40}, {-40, 40}, {-30, 60}, {-10, 20}, {10, 60}, {30, 20}, {40, 40}, {60, 40}, {60, 0}, {80, 0}},
+        color = {0, 0, 0}),
+      Line(points = {{-60, 0}, {-60, -40}, {-10, -40}}, color = {0, 0, 0}),
+      Rectangle(extent = {{-20, -20}, {40, -60}}, lineColor = {0, 0, 0}, fillColor = {192, 192, 192},
+        fillPattern = FillPattern.Solid),
+      Line(points = {{-10, -25}, {-10, -55}}, color = {0, 0, 0}, thickness = 0.5),
+      Line(points = {{40, -40}, {60, -40}, {60, 0}}, color = {0, 0, 0}),
+      Text(extent = {{-150, -65}, {150, -95}}, textString = "k=%k", textColor = {0, 0, 0})}),
+    Documentation(info = "<html><p>Tension <code>f = k (s - s_0) + d der(s)</code> along the line between the frame origins (negative when compressed). The frames must not coincide. Used for the radial tyre compliance of <a href=\"modelica://WheelGround.Tyres.CornerCrank\">Tyres.CornerCrank</a>.</p></html>"));
 end LineSpringDamper;

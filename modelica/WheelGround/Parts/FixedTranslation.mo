@@ -12,5 +12,11 @@ equation
   frame_a.fx + frame_b.fx = 0;
   frame_a.fy + frame_b.fy = 0;
   frame_a.t + frame_b.t + r0[1] * frame_b.fy - r0[2] * frame_b.fx = 0;
-  annotation (Documentation(info = "<html><p>Places frame_b at the body-fixed offset <code>r</code> from frame_a, with the same angle. Massless, so the cut forces balance and the torque balance includes the moment of the force at frame_b about frame_a.</p></html>"));
+  annotation (
+    defaultComponentName = "fixedTranslation",
+    Icon(coordinateSystem(preserveAspectRatio = true, extent = {{-100, -100}, {100, 100}}), graphics = {
+      Rectangle(extent = {{-100, 10}, {100, -10}}, lineColor = {0, 0, 0}, fillColor = {235, 235, 235},
+        fillPattern = FillPattern.Solid),
+      Text(extent = {{-150, -30}, {150, -60}}, textString = "r=%r", textColor = {0, 0, 0})}),
+    Documentation(info = "<html><p>Places frame_b at the body-fixed offset <code>r</code> from frame_a, with the same angle. Massless, so the cut forces balance and the torque balance includes the moment of the force at frame_b about frame_a.</p></html>"));
 end FixedTranslation;

@@ -1,4 +1,5 @@
 within WheelGround;
-package Parts "Rigid parts: fixed frame, fixed translation, body"
+package Parts "Rigid parts: fixed frame, fixed translation, body, point mass"
+  extends WheelGround.Icons.Package;
   annotation (Documentation(info = "<html><p>Rigid elements of planar multibody models.</p></html>"));
 end Parts;

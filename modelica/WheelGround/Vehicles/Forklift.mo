@@ -15,7 +15,8 @@ model Forklift "Tricycle forklift on a horizontal floor, slipping tyres, load tr
   parameter SI.MomentOfInertia J_drive = 4 "drive wheel and motor inertia";
   parameter SI.Time load_lag = 0.05 "lag of the load transfer behind the acceleration";
   parameter SI.Acceleration g = 9.81 "gravitational acceleration";
-  parameter Integer law = 1 "traction law of all tyres: 1 linear, 2 magic formula";
+  parameter WheelGround.Types.TractionLaw law = WheelGround.Types.TractionLaw.linear "traction law of all tyres"
+    annotation (Evaluate = true);
   parameter Real c_x(unit = "s/m") = 4 "linear law, lateral";
   parameter Real c_y(unit = "s/m") = 5 "linear law, longitudinal";
   parameter SI.Time steer_tau = 0.1 "steering servo time constant";
@@ -23,18 +24,32 @@ model Forklift "Tricycle forklift on a horizontal floor, slipping tyres, load tr
   parameter Real kp(unit = "N.m.s/rad") = 150 "drive speed controllers: proportional gain";
   parameter Real ki(unit = "N.m/rad") = 600 "drive speed controllers: integral gain";
   parameter SI.Torque tau_max = 1200 "drive torque limit";
-  input SI.Angle beta_cmd "steering command";
-  input SI.AngularVelocity phi1_ref "right drive wheel rate target (negative drives forward)";
-  input SI.AngularVelocity phi2_ref "left drive wheel rate target";
+  WheelGround.Interfaces.RealInput beta_cmd(final quantity = "Angle", final unit = "rad") "steering command"
+    annotation (Placement(transformation(extent = {{-140, 50}, {-100, 90}})));
+  WheelGround.Interfaces.RealInput phi1_ref(final quantity = "AngularVelocity", final unit = "rad/s") "right drive wheel rate target (negative drives forward)"
+    annotation (Placement(transformation(extent = {{-140, -20}, {-100, 20}})));
+  WheelGround.Interfaces.RealInput phi2_ref(final quantity = "AngularVelocity", final unit = "rad/s") "left drive wheel rate target"
+    annotation (Placement(transformation(extent = {{-140, -90}, {-100, -50}})));
 
-  WheelGround.Parts.Body body(m = M, I = I_T, g = 0, stateSelect = StateSelect.prefer) "the truck, frame at its centre of mass";
-  WheelGround.Parts.FixedTranslation toAxle(r = {0, l_MC}) "centre of mass to the middle of the drive axle (frame R)";
-  WheelGround.Parts.FixedTranslation toRight(r = {l12, 0}) "R to the right drive wheel";
-  WheelGround.Parts.FixedTranslation toLeft(r = {-l12, 0}) "R to the left drive wheel";
-  WheelGround.Parts.FixedTranslation toSteer(r = {0, -l3}) "R to the steer wheel";
-  WheelGround.Tyres.SlipWheel right(r0 = r * (1 + mismatch), k_radial = k_radial, J = J_drive, law = law, c_x = c_x, c_y = c_y) "wheel 1";
-  WheelGround.Tyres.SlipWheel left(r0 = r * (1 - mismatch), k_radial = k_radial, J = J_drive, law = law, c_x = c_x, c_y = c_y) "wheel 2";
-  WheelGround.Tyres.SlipWheel steer(r0 = r3, freeRolling = true, law = law, c_x = c_x, c_y = c_y) "wheel 3";
+  WheelGround.Parts.Body body(m = M, I = I_T, g = 0, final stateSelect = StateSelect.prefer) "the truck, frame at its centre of mass"
+    annotation (Placement(transformation(extent = {{-50, -10}, {-70, 10}})));
+  WheelGround.Parts.FixedTranslation toAxle(r = {0, l_MC}) "centre of mass to the middle of the drive axle (frame R)"
+    annotation (Placement(transformation(extent = {{-40, -10}, {-20, 10}})));
+  WheelGround.Parts.FixedTranslation toRight(r = {l12, 0}) "R to the right drive wheel"
+    annotation (Placement(transformation(extent = {{10, 50}, {30, 70}})));
+  WheelGround.Parts.FixedTranslation toLeft(r = {-l12, 0}) "R to the left drive wheel"
+    annotation (Placement(transformation(extent = {{10, -10}, {30, 10}})));
+  WheelGround.Parts.FixedTranslation toSteer(r = {0, -l3}) "R to the steer wheel"
+    annotation (Placement(transformation(extent = {{10, -70}, {30, -50}})));
+  WheelGround.Tyres.SlipWheel right(r0 = r * (1 + mismatch), k_radial = k_radial, J = J_drive, law = law, c_x = c_x, c_y = c_y,
+    beta = 0, F_N = F_N[1], tau = tau[1]) "wheel 1"
+    annotation (Placement(transformation(extent = {{60, 50}, {80, 70}})));
+  WheelGround.Tyres.SlipWheel left(r0 = r * (1 - mismatch), k_radial = k_radial, J = J_drive, law = law, c_x = c_x, c_y = c_y,
+    beta = 0, F_N = F_N[2], tau = tau[2]) "wheel 2"
+    annotation (Placement(transformation(extent = {{60, -10}, {80, 10}})));
+  WheelGround.Tyres.SlipWheel steer(r0 = r3, freeRolling = true, law = law, c_x = c_x, c_y = c_y,
+    beta = beta3, F_N = F_N[3], tau = 0) "wheel 3"
+    annotation (Placement(transformation(extent = {{60, -70}, {80, -50}})));
   SI.Angle beta3(start = 0, fixed = true) "steering angle";
   SI.Acceleration a_f[2](each start = 0, each fixed = true) "lagged acceleration of the centre of mass in the body frame";
   SI.Acceleration a[2] "acceleration of the centre of mass in the body frame";
@@ -51,9 +66,6 @@ equation
   connect(toRight.frame_b, right.frame_a);
   connect(toLeft.frame_b, left.frame_a);
   connect(toSteer.frame_b, steer.frame_a);
-  right.beta = 0;
-  left.beta = 0;
-  steer.beta = beta3;
   der(beta3) = min(max((beta_cmd - beta3) / steer_tau, -steer_rate), steer_rate);
   // load transfer of the whole vehicle (moments about the ground-level axes), lagged
   a = {cos(body.phi) * body.ax + sin(body.phi) * body.ay, -sin(body.phi) * body.ax + cos(body.phi) * body.ay};
@@ -61,20 +73,24 @@ equation
   F_N[3] = (l_MC * M * g + h_MC * M * a_f[2]) / l3;
   F_N[1] = ((M * g - F_N[3]) - h_MC * M * a_f[1] / l12) / 2;
   F_N[2] = ((M * g - F_N[3]) + h_MC * M * a_f[1] / l12) / 2;
-  right.F_N = F_N[1];
-  left.F_N = F_N[2];
-  steer.F_N = F_N[3];
   // speed controllers (continuous PI with a torque limit)
   der(e_int) = {phi1_ref - right.phi_dot, phi2_ref - left.phi_dot};
   tau = {min(max(kp * (phi1_ref - right.phi_dot) + ki * e_int[1], -tau_max), tau_max),
          min(max(kp * (phi2_ref - left.phi_dot) + ki * e_int[2], -tau_max), tau_max)};
-  right.tau = tau[1];
-  left.tau = tau[2];
-  steer.tau = 0;
   omega = body.w;
   v_R = {cos(body.phi) * der(toAxle.frame_b.x) + sin(body.phi) * der(toAxle.frame_b.y),
          -sin(body.phi) * der(toAxle.frame_b.x) + cos(body.phi) * der(toAxle.frame_b.y)};
-  annotation (Documentation(info = "<html>
+  annotation (
+    Icon(coordinateSystem(preserveAspectRatio = true, extent = {{-100, -100}, {100, 100}}), graphics = {
+      Polygon(points = {{-50, 70}, {50, 70}, {40, -80}, {-40, -80}, {-50, 70}}, lineColor = {0, 0, 0},
+        fillColor = {255, 200, 0}, fillPattern = FillPattern.Solid),
+      Rectangle(extent = {{-70, 60}, {-50, 20}}, lineColor = {0, 0, 0}, fillColor = {64, 64, 64}, fillPattern = FillPattern.Solid),
+      Rectangle(extent = {{50, 60}, {70, 20}}, lineColor = {0, 0, 0}, fillColor = {64, 64, 64}, fillPattern = FillPattern.Solid),
+      Rectangle(extent = {{-8, -50}, {8, -86}}, lineColor = {0, 0, 0}, fillColor = {64, 64, 64}, fillPattern = FillPattern.Solid),
+      Line(points = {{-30, 70}, {-30, 100}}, color = {0, 0, 0}, thickness = 1),
+      Line(points = {{30, 70}, {30, 100}}, color = {0, 0, 0}, thickness = 1),
+      Text(extent = {{-150, -90}, {150, -120}}, textString = "%name", textColor = {0, 0, 255})}),
+    Documentation(info = "<html>
 <p>The tricycle forklift of Gracia &amp; Tornero (2007), Fig. 4, as the slip plant of
 <code>pysim.wmr.forklift</code>: a rigid body in the floor plane on two driven
 <a href=\"modelica://WheelGround.Tyres.SlipWheel\">SlipWheels</a> at (+-l12, 0) and a free-rolling
@@ -82,6 +98,7 @@ steered one at (0, -l3) (frame R mid drive axle, y forward), normal loads from t
 moment balance with the centre of mass at height h_MC (the drive torques are internal and do not
 enter it), lagged by load_lag; load-dependent rolling radii and a left/right radius mismatch; a
 steering servo and PI speed control of the drive wheels. The inputs are the steering command and
-the two wheel-rate targets.</p>
+the two wheel-rate targets (<code>RealInput</code> connectors); the wheels' signal inputs are
+bound in their declarations.</p>
 </html>"));
 end Forklift;

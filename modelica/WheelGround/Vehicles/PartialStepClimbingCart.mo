@@ -17,23 +17,39 @@ partial model PartialStepClimbingCart "Cart whose elastic front wheel climbs a s
   parameter SI.Length h = 0.016 "step height (Sec. IV.A: 8.42 mm and 16 mm)";
   parameter SI.Torque T0 = 0.73 "preload torque pressing the wheel against the corner before t_on";
   parameter SI.Time t_on = 3 "time at which the torque leaves the preload (Figs. 5 and 6)";
-  parameter Boolean steadyStart = false "true: start in the static equilibrium under T0 (initial equations der(th_dot) = der(c_dot) = 0, for tools that solve them); false: start at rest at (th_start, c_start)";
-  parameter SI.Angle th_start = 2.27046436562 "start wheel angle (default: static equilibrium under T0 at h = 16 mm)";
-  parameter SI.Length c_start = 1.90110155729e-4 "start tyre compression (default: static equilibrium under T0 at h = 16 mm)";
+  parameter WheelGround.Types.GroundLaw groundLaw = WheelGround.Types.GroundLaw.penetration "law of the tyre on the lower ground: penetration (the paper's, default) or clipped (never pulls)"
+    annotation (Evaluate = true);
+  parameter Boolean steadyStart = true "true: start in the static equilibrium under T0 (initial equations der(th_dot) = der(c_dot) = 0, with th_start, c_start as guesses); false: start at rest exactly at (th_start, c_start)"
+    annotation (Evaluate = true, Dialog(tab = "Initialization"));
+  parameter SI.Angle th_start = 2.27046436562 "start wheel angle (default: static equilibrium under T0 at h = 16 mm)"
+    annotation (Dialog(tab = "Initialization"));
+  parameter SI.Length c_start = 1.90110155729e-4 "start tyre compression (default: static equilibrium under T0 at h = 16 mm)"
+    annotation (Dialog(tab = "Initialization"));
   final parameter SI.Length e = r - h "height of the rear wheel centre above the step corner";
-  final parameter SI.Angle th_rigid = pi - acos(sqrt(h * (2 * r - h)) / r) "contact angle of the rigid wheel, eq. (2)";
-  constant Real pi = 3.14159265358979323846 "as Modelica.Constants.pi";
+  final parameter SI.Angle th_rigid = WheelGround.Constants.pi - acos(sqrt(h * (2 * r - h)) / r) "contact angle of the rigid wheel, eq. (2)";
+  final parameter SI.Angle al_start = asin(((r - c_start) * sin(th_start) - e) / b) "cart pitch at (th_start, c_start): the branch with the rear wheel behind the front wheel";
+  final parameter SI.Position x_rear_start = (r - c_start) * cos(th_start) - b * cos(al_start) "rear axle x at (th_start, c_start)";
 
-  WheelGround.Parts.Fixed corner(r = {0, 0}) "the step corner, origin of the world frame";
-  WheelGround.Tyres.CornerCrank tyre(r = r, k = k_c, d = k_d, th_start = th_start) "front tyre on the corner";
-  WheelGround.Tyres.GroundContact ground(r = r, y_ground = -h, k = k_v, d = k_dv) "front tyre on the lower ground";
-  WheelGround.Joints.Revolute axle "front axle: wheel against cart";
-  WheelGround.Parts.FixedTranslation toCM(r = {-c_x, c_y}) "front axle to the centre of mass";
-  WheelGround.Parts.Body body(m = m, I = I, g = g) "the cart";
-  WheelGround.Parts.FixedTranslation toRear(r = {-b, 0}) "front axle to rear axle";
-  WheelGround.Joints.Revolute rearAxle "rear axle: cart against the rear wheel carriage";
-  WheelGround.Joints.Prismatic rail(e = {1, 0}, s(start = -b)) "rigid rear wheel rolling on the lower ground";
-  WheelGround.Parts.Fixed railOrigin(r = {0, e}) "line of the rear wheel centre";
+  WheelGround.Parts.Fixed corner(r = {0, 0}) "the step corner, origin of the world frame"
+    annotation (Placement(transformation(extent = {{-190, 30}, {-170, 50}})));
+  WheelGround.Tyres.CornerCrank tyre(r = r, k = k_c, d = k_d, th_start = th_start, c_start = c_start) "front tyre on the corner"
+    annotation (Placement(transformation(extent = {{-150, 30}, {-130, 50}})));
+  WheelGround.Tyres.GroundContact ground(r = r, y_ground = -h, k = k_v, d = k_dv, law = groundLaw) "front tyre on the lower ground"
+    annotation (Placement(transformation(extent = {{-100, -30}, {-80, -10}})));
+  WheelGround.Joints.Revolute axle(phi(start = al_start - th_start)) "front axle: wheel against cart"
+    annotation (Placement(transformation(extent = {{-90, 30}, {-70, 50}})));
+  WheelGround.Parts.FixedTranslation toCM(r = {-c_x, c_y}) "front axle to the centre of mass"
+    annotation (Placement(transformation(extent = {{-30, 30}, {-10, 50}})));
+  WheelGround.Parts.Body body(m = m, I = I, g = g) "the cart"
+    annotation (Placement(transformation(extent = {{20, 30}, {40, 50}})));
+  WheelGround.Parts.FixedTranslation toRear(r = {-b, 0}) "front axle to rear axle"
+    annotation (Placement(transformation(extent = {{-30, -30}, {-10, -10}})));
+  WheelGround.Joints.Revolute rearAxle(phi(start = -al_start)) "rear axle: cart against the rear wheel carriage"
+    annotation (Placement(transformation(extent = {{20, -30}, {40, -10}})));
+  WheelGround.Joints.Prismatic rail(n = {1, 0}, s(start = x_rear_start)) "rigid rear wheel rolling on the lower ground"
+    annotation (Placement(transformation(extent = {{100, -30}, {80, -10}})));
+  WheelGround.Parts.Fixed railOrigin(r = {0, e}) "line of the rear wheel centre"
+    annotation (Placement(transformation(extent = {{150, -30}, {130, -10}})));
 
   SI.Torque T "drive torque on the wheel (positive climbs; the cart receives +T, the wheel -T)";
   SI.Angle th "wheel angle: corner -> wheel centre against the x axis (starts above 90 deg, climbed at 90 deg)";
@@ -64,7 +80,7 @@ equation
   der(W_torque) = T * (body.w - th_dot);
   der(E_dissipated) = tyre.spring.P_damper + ground.P_damper;
   H = body.E_kin + body.E_pot + tyre.E_spring + ground.E_spring - T * (al - th);
-  when th < 0.5 * pi then
+  when th < 0.5 * WheelGround.Constants.pi then
     terminate("climbed: the wheel centre is above the step corner");
   end when;
 initial equation
@@ -78,7 +94,21 @@ initial equation
     th = th_start;
     c = c_start;
   end if;
-  annotation (Documentation(info = "<html>
+  annotation (
+    Icon(coordinateSystem(preserveAspectRatio = true, extent = {{-100, -100}, {100, 100}}), graphics = {
+      Polygon(points = {{-100, -60}, {40, -60}, {40, -40}, {100, -40}, {100, -90}, {-100, -90}, {-100, -60}},
+        lineColor = {0, 0, 0}, fillColor = {175, 175, 175}, fillPattern = FillPattern.Backward),
+      Polygon(points = {{-80, -20}, {24, -12}, {30, 40}, {-76, 30}, {-80, -20}}, lineColor = {0, 0, 0},
+        fillColor = {255, 170, 85}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-90, -20}, {-50, -60}}, lineColor = {0, 0, 0}, fillColor = {64, 64, 64},
+        fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{4, -2}, {48, -46}}, lineColor = {0, 0, 0}, fillColor = {128, 128, 128},
+        fillPattern = FillPattern.Solid),
+      Text(extent = {{-150, 60}, {150, 100}}, textString = "%name", textColor = {0, 0, 255})}),
+    Diagram(coordinateSystem(preserveAspectRatio = true, extent = {{-200, -100}, {200, 100}}), graphics = {
+      Text(extent = {{-196, 98}, {-100, 90}}, textString = "step corner = world origin", textColor = {64, 64, 64}),
+      Text(extent = {{60, -50}, {196, -58}}, textString = "rear axle slides on y = r - h", textColor = {64, 64, 64})}),
+    Documentation(info = "<html>
 <p>The simulation model of Wilhelm et al. (2007), Fig. 3, built from standard components. The
 step corner is the world origin, the lower ground the line <code>y = -h</code>; the cart comes
 from the left and climbs to the right.</p>
@@ -96,18 +126,26 @@ compression <code>c</code>).</li>
 <li>The drive torque acts between the massless wheel and the cart. Extending classes supply it:
 <a href=\"modelica://WheelGround.Vehicles.StepClimbingCartStep\">StepClimbingCartStep</a>,
 <a href=\"modelica://WheelGround.Vehicles.StepClimbingCartRamp\">StepClimbingCartRamp</a>.</li>
-<li>The cart starts at rest. With <code>steadyStart = true</code> the initial equations put it in
-the static equilibrium under the preload <code>T0</code> (a nonlinear initial problem); with the
-default <code>false</code> it starts at <code>(th_start, c_start)</code>, whose defaults are that
-equilibrium for the 16 mm step (rumoca 0.10 cannot solve the steady-state initial problem of this
-closed loop; <code>pysim</code> computes the equilibrium and sets them, and checks that the cart
-stays at rest during the preload). The simulation terminates when <code>th</code> reaches 90 deg:
+<li>The cart starts at rest. With the default <code>steadyStart = true</code> the initial
+equations put it in the static equilibrium under the preload <code>T0</code> (a nonlinear initial
+problem); <code>th_start</code>, <code>c_start</code> are then its guesses, and the start values of
+the loop's other joints (<code>axle.phi</code>, <code>rearAxle.phi</code>, <code>rail.s</code>) are
+computed from them, so that a Newton solver starts on the branch with the rear wheel behind the
+front wheel and not on the mirrored cart. With <code>steadyStart = false</code> it starts exactly at
+<code>(th_start, c_start)</code>, whose defaults are that equilibrium for the 16 mm step. The
+rumoca checks of the project use <code>steadyStart = false</code> explicitly, because rumoca 0.10
+does not solve the steady-state initial problem of this closed loop; <code>pysim</code> computes
+the equilibrium, sets <code>th_start</code>, <code>c_start</code> and checks that the cart stays
+at rest during the preload. The simulation terminates when <code>th</code> reaches 90 deg:
 the climb succeeded.</li>
 </ul>
 <p>Parameters are those of Table I with these readings: the garbled inertia line is taken as
 <code>I_yy = 1.24 kg m2</code>; damping is in N s/m; <code>k_c</code> follows from the experiment's
 <code>K = 146</code>; <code>k_v</code> was not published and is calibrated on the simulated 16 mm
-step threshold (3.91 N m). The same values are the preset <code>wilhelm2007</code> of the Python
+step threshold (3.91 N m). <code>groundLaw</code> selects the law of the tyre on the lower
+ground: the paper's penetration law (default, used for the reproduction of Table II) or the
+clipped law that never pulls (<a href=\"modelica://WheelGround.Types.GroundLaw\">Types.GroundLaw</a>).
+The same values are the preset <code>wilhelm2007</code> of the Python
 package <code>pysim</code>, which checks that both agree.</p>
 </html>"));
 end PartialStepClimbingCart;
