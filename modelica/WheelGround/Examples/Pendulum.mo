@@ -16,9 +16,12 @@ model Pendulum "Point mass on a massless rod, released from rest at a large angl
     annotation (Placement(transformation(extent = {{50, -10}, {70, 10}})));
   SI.Energy E "total energy (constant)";
 equation
-  connect(pivot.frame, joint.frame_a);
-  connect(joint.frame_b, rod.frame_a);
-  connect(rod.frame_b, bob.frame_a);
+  connect(pivot.frame, joint.frame_a)
+    annotation (Line(points = {{-50, 0}, {-30, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(joint.frame_b, rod.frame_a)
+    annotation (Line(points = {{-10, 0}, {10, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(rod.frame_b, bob.frame_a)
+    annotation (Line(points = {{30, 0}, {50, 0}}, color = {95, 95, 95}, thickness = 0.5));
   E = bob.E_kin + bob.E_pot;
   annotation (
     experiment(StartTime = 0, StopTime = 3, Interval = 0.001, Tolerance = 1e-8),

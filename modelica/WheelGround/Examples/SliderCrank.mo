@@ -35,16 +35,26 @@ model SliderCrank "Crank, connecting rod and slider: a closed kinematic loop"
   SI.Position x_exact "slider position from the closed-form kinematics";
   SI.Energy E "total energy (constant)";
 equation
-  connect(pivot.frame, crank.frame_a);
-  connect(crank.frame_b, crankWheel.frame_a);
-  connect(crank.frame_b, crankArm.frame_a);
-  connect(crankArm.frame_b, crankPin.frame_a);
-  connect(crankArm.frame_b, pin.frame_a);
-  connect(pin.frame_b, rod.frame_a);
-  connect(rod.frame_b, wristPin.frame_a);
-  connect(wristPin.frame_b, slider.frame_a);
-  connect(guideOrigin.frame, guide.frame_a);
-  connect(guide.frame_b, wristPin.frame_b);
+  connect(pivot.frame, crank.frame_a)
+    annotation (Line(points = {{-70, 40}, {-50, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(crank.frame_b, crankWheel.frame_a)
+    annotation (Line(points = {{-30, 40}, {-20, 40}, {-20, 80}, {-10, 80}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(crank.frame_b, crankArm.frame_a)
+    annotation (Line(points = {{-30, 40}, {-10, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(crankArm.frame_b, crankPin.frame_a)
+    annotation (Line(points = {{10, 40}, {20, 40}, {20, 80}, {30, 80}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(crankArm.frame_b, pin.frame_a)
+    annotation (Line(points = {{10, 40}, {30, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(pin.frame_b, rod.frame_a)
+    annotation (Line(points = {{50, 40}, {70, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(rod.frame_b, wristPin.frame_a)
+    annotation (Line(points = {{90, 40}, {100, 40}, {100, -20}, {90, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(wristPin.frame_b, slider.frame_a)
+    annotation (Line(points = {{70, -20}, {50, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(guideOrigin.frame, guide.frame_a)
+    annotation (Line(points = {{10, -70}, {30, -70}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(guide.frame_b, wristPin.frame_b)
+    annotation (Line(points = {{50, -70}, {60, -70}, {60, -20}, {70, -20}}, color = {95, 95, 95}, thickness = 0.5));
   x_exact = R * cos(crank.phi) + sqrt(L ^ 2 - (R * sin(crank.phi)) ^ 2);
   E = crankWheel.E_kin + crankWheel.E_pot + crankPin.E_kin + crankPin.E_pot + slider.E_kin + slider.E_pot;
   annotation (

@@ -19,11 +19,16 @@ model CornerCrank "Radial spring-damper tyre pinned at the step corner, carrying
   WheelGround.Units.SI.Force F_N "normal force of the corner on the tyre, along corner -> centre";
   WheelGround.Units.SI.Energy E_spring "elastic energy of the radial tyre spring";
 equation
-  connect(frame_a, pin.frame_a);
-  connect(pin.frame_b, slide.frame_a);
-  connect(slide.frame_b, frame_b);
-  connect(frame_a, spring.frame_a);
-  connect(frame_b, spring.frame_b);
+  connect(frame_a, pin.frame_a)
+    annotation (Line(points = {{-100, 0}, {-90, 0}, {-90, 30}, {-70, 30}, {-60, 30}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(pin.frame_b, slide.frame_a)
+    annotation (Line(points = {{-40, 30}, {10, 30}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(slide.frame_b, frame_b)
+    annotation (Line(points = {{30, 30}, {40, 30}, {40, 0}, {90, 0}, {100, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(frame_a, spring.frame_a)
+    annotation (Line(points = {{-100, 0}, {-90, 0}, {-90, -40}, {-30, -40}, {-20, -40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(frame_b, spring.frame_b)
+    annotation (Line(points = {{100, 0}, {90, 0}, {90, -40}, {10, -40}, {0, -40}}, color = {95, 95, 95}, thickness = 0.5));
   th = frame_b.phi;
   c = r - slide.s;
   F_N = -spring.f;

@@ -59,13 +59,20 @@ model Forklift "Tricycle forklift on a horizontal floor, slipping tyres, load tr
   SI.Velocity v_R[2] "velocity of frame R (mid drive axle) in the body frame";
   SI.AngularVelocity omega "yaw rate";
 equation
-  connect(body.frame_a, toAxle.frame_a);
-  connect(toAxle.frame_b, toRight.frame_a);
-  connect(toAxle.frame_b, toLeft.frame_a);
-  connect(toAxle.frame_b, toSteer.frame_a);
-  connect(toRight.frame_b, right.frame_a);
-  connect(toLeft.frame_b, left.frame_a);
-  connect(toSteer.frame_b, steer.frame_a);
+  connect(body.frame_a, toAxle.frame_a)
+    annotation (Line(points = {{-50, 0}, {-40, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toAxle.frame_b, toRight.frame_a)
+    annotation (Line(points = {{-20, 0}, {-10, 0}, {-10, 60}, {0, 60}, {10, 60}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toAxle.frame_b, toLeft.frame_a)
+    annotation (Line(points = {{-20, 0}, {10, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toAxle.frame_b, toSteer.frame_a)
+    annotation (Line(points = {{-20, 0}, {-10, 0}, {-10, -60}, {0, -60}, {10, -60}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toRight.frame_b, right.frame_a)
+    annotation (Line(points = {{30, 60}, {60, 60}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toLeft.frame_b, left.frame_a)
+    annotation (Line(points = {{30, 0}, {60, 0}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toSteer.frame_b, steer.frame_a)
+    annotation (Line(points = {{30, -60}, {60, -60}}, color = {95, 95, 95}, thickness = 0.5));
   der(beta3) = min(max((beta_cmd - beta3) / steer_tau, -steer_rate), steer_rate);
   // load transfer of the whole vehicle (moments about the ground-level axes), lagged
   a = {cos(body.phi) * body.ax + sin(body.phi) * body.ay, -sin(body.phi) * body.ax + cos(body.phi) * body.ay};

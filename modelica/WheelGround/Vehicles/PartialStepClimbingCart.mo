@@ -62,15 +62,24 @@ partial model PartialStepClimbingCart "Cart whose elastic front wheel climbs a s
   SI.Energy W_torque(start = 0, fixed = true) "work done by the drive torque since the start";
   SI.Energy E_dissipated(start = 0, fixed = true) "energy dissipated by the tyre dampers since the start";
 equation
-  connect(corner.frame, tyre.frame_a);
-  connect(tyre.frame_b, ground.frame_a);
-  connect(tyre.frame_b, axle.frame_a);
-  connect(axle.frame_b, toCM.frame_a);
-  connect(toCM.frame_b, body.frame_a);
-  connect(axle.frame_b, toRear.frame_a);
-  connect(toRear.frame_b, rearAxle.frame_a);
-  connect(rearAxle.frame_b, rail.frame_b);
-  connect(railOrigin.frame, rail.frame_a);
+  connect(corner.frame, tyre.frame_a)
+    annotation (Line(points = {{-170, 40}, {-150, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(tyre.frame_b, ground.frame_a)
+    annotation (Line(points = {{-130, 40}, {-120, 40}, {-120, -20}, {-110, -20}, {-100, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(tyre.frame_b, axle.frame_a)
+    annotation (Line(points = {{-130, 40}, {-90, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(axle.frame_b, toCM.frame_a)
+    annotation (Line(points = {{-70, 40}, {-30, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toCM.frame_b, body.frame_a)
+    annotation (Line(points = {{-10, 40}, {20, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(axle.frame_b, toRear.frame_a)
+    annotation (Line(points = {{-70, 40}, {-60, 40}, {-60, -20}, {-40, -20}, {-30, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toRear.frame_b, rearAxle.frame_a)
+    annotation (Line(points = {{-10, -20}, {20, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(rearAxle.frame_b, rail.frame_b)
+    annotation (Line(points = {{40, -20}, {80, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(railOrigin.frame, rail.frame_a)
+    annotation (Line(points = {{130, -20}, {100, -20}}, color = {95, 95, 95}, thickness = 0.5));
   th = tyre.th;
   c = tyre.c;
   th_dot = der(th);
@@ -105,7 +114,7 @@ initial equation
       Ellipse(extent = {{4, -2}, {48, -46}}, lineColor = {0, 0, 0}, fillColor = {128, 128, 128},
         fillPattern = FillPattern.Solid),
       Text(extent = {{-150, 60}, {150, 100}}, textString = "%name", textColor = {0, 0, 255})}),
-    Diagram(coordinateSystem(preserveAspectRatio = true, extent = {{-200, -100}, {200, 100}}), graphics = {
+    Diagram(coordinateSystem(preserveAspectRatio = true, extent = {{-200, -60}, {200, 100}}), graphics = {
       Text(extent = {{-196, 98}, {-100, 90}}, textString = "step corner = world origin", textColor = {64, 64, 64}),
       Text(extent = {{60, -50}, {196, -58}}, textString = "rear axle slides on y = r - h", textColor = {64, 64, 64})}),
     Documentation(info = "<html>

@@ -5,8 +5,10 @@ model StepClimbingCartStep "Step-climbing cart driven by a torque step"
   WheelGround.Sources.TorqueStep motor(T0 = T0, T1 = T1, t_on = t_on) "motor between wheel and cart"
     annotation (Placement(transformation(extent = {{-90, 70}, {-70, 90}})));
 equation
-  connect(tyre.frame_b, motor.frame_a);
-  connect(axle.frame_b, motor.frame_b);
+  connect(tyre.frame_b, motor.frame_a)
+    annotation (Line(points = {{-130, 40}, {-120, 40}, {-120, 80}, {-100, 80}, {-90, 80}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(axle.frame_b, motor.frame_b)
+    annotation (Line(points = {{-70, 40}, {-60, 40}, {-60, 80}, {-70, 80}}, color = {95, 95, 95}, thickness = 0.5));
   T = motor.tau;
   annotation (
     Icon(coordinateSystem(preserveAspectRatio = true, extent = {{-100, -100}, {100, 100}}), graphics = {
