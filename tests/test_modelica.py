@@ -113,7 +113,7 @@ def test_library_uses_no_other_library():
     for cls in M.library_classes():
         code = re.sub(r'"(?:[^"\\]|\\.)*"', '""', cls.path.read_text())
         code = re.sub(r"//[^\n]*", "", code)
-        used = set(re.findall(r"\b([A-Z]\w*)\.\w", code))
+        used = set(re.findall(r"(?<![\w.])([A-Z]\w*)\.\w", code))      # first name of each dotted reference
         # besides its own names only the enumerations the language itself defines (MLS 18.6, 8.3.7)
         builtin = {"StateSelect", "AssertionLevel", "FillPattern", "LinePattern", "BorderPattern", "Arrow",
                    "Smooth", "TextStyle", "TextAlignment"}

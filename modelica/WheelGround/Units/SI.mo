@@ -1,5 +1,6 @@
 within WheelGround.Units;
 package SI "Subset of Modelica.Units.SI, same names and units"
+  extends WheelGround.Icons.Package;
   type Length = Real (final quantity = "Length", final unit = "m");
   type Position = Length;
   type Distance = Length (min = 0);

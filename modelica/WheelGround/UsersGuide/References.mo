@@ -2,7 +2,7 @@ within WheelGround.UsersGuide;
 class References "References"
   extends WheelGround.Icons.References;
   annotation (Documentation(info = "<html>
-<table border=\"1\" cellspacing=\"0\" cellpadding=\"2\">
+<table summary=\"references\" border=\"1\" cellspacing=\"0\" cellpadding=\"2\">
 <tr><td>[Wilhelm2007]</td><td>A. Wilhelm, W. Melek, J. Huissoon, C. Clark, G. Hirzinger,
 N. Sporer, M. Fuchs: <i>Dynamics of step-climbing with deformable wheels and applications for
 mobile robotics</i>, 2007. The step-climbing cart (<code>Vehicles.PartialStepClimbingCart</code>,

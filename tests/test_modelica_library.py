@@ -1,0 +1,352 @@
+"""The Modelica library as a library: diagrams and icons, two independent parsers, the HTML of its
+documentation, the regression-data layout, and the spec and portability fixes (start values on
+the right branch of the closed loop, steadyStart, the normalised prismatic axis, a ground
+contact that never pulls, no zero masses or inertias).
+
+The rumoca checks (every class compiles, every example balances and reproduces its reference)
+are in test_modelica.py; this file adds what a Modelica tool user would look at.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+from pysim import modelica_diagram as D
+
+LIB = D.library()
+ROOT = D.LIBRARY_ROOT / D.PACKAGE
+MO_FILES = sorted(ROOT.rglob("*.mo"))
+
+
+# --- diagrams and icons -----------------------------------------------------------------------
+def test_the_composed_models_are_found():
+    names = set(D.composed_models(LIB))
+    assert {"WheelGround.Vehicles.PartialStepClimbingCart", "WheelGround.Vehicles.StepClimbingCartStep",
+            "WheelGround.Vehicles.StepClimbingCartRamp", "WheelGround.Vehicles.Forklift",
+            "WheelGround.Tyres.CornerCrank", "WheelGround.Examples.Pendulum",
+            "WheelGround.Examples.SliderCrank"} <= names
+    # and nothing that only declares variables or connectors counts as composed
+    assert "WheelGround.Parts.Body" not in names and "WheelGround.Tyres.SlipWheel" not in names
+
+
+@pytest.mark.parametrize("name", D.composed_models(LIB))
+def test_every_composed_model_has_placements_and_a_line_for_every_connect(name):
+    cls = LIB[name]
+    assert cls.components
+    assert D.check(name, LIB) == []
+    # every connect of the class has a line, every component a placement (what check() verified)
+    assert all(D.connect_line(c) is not None for c in cls.connects)
+
+
+def test_check_finds_a_missing_placement_and_a_line_off_its_connector(tmp_path):
+    """The check above can fail: a copy of the library with one placement removed and one line
+    moved is reported."""
+    shutil.copytree(D.LIBRARY_ROOT / D.PACKAGE, tmp_path / D.PACKAGE)
+    cart = tmp_path / D.PACKAGE / "Vehicles" / "PartialStepClimbingCart.mo"
+    text = cart.read_text()
+    text = text.replace('"the cart"\n    annotation (Placement(transformation(extent = {{20, 30}, {40, 50}})));', '"the cart";')
+    text = text.replace("Line(points = {{-170, 40}, {-150, 40}}", "Line(points = {{-170, 40}, {-150, 45}}")
+    cart.write_text(text)
+    D.library.cache_clear()
+    try:
+        lib = D.library(tmp_path)
+    finally:
+        D.library.cache_clear()
+    problems = D.check("WheelGround.Vehicles.PartialStepClimbingCart", lib)
+    assert any("component body has no Placement" in p for p in problems), problems
+    assert any("connect(corner.frame, tyre.frame_a): the line ends at" in p for p in problems), problems
+    assert any("connect(toCM.frame_b, body.frame_a): no placement for body.frame_a" in p for p in problems)
+
+
+def test_every_class_has_an_icon():
+    """Every class but the enumeration and unit types draws something (its own or inherited Icon)."""
+    missing = [n for n, c in LIB.items() if c.kind != "type" and not D._layer(c, LIB, "Icon")[1]]
+    assert not missing
+
+
+def test_connectors_are_drawn_filled_and_open_as_their_names_say():
+    def fill(name):
+        (g,) = [g for g in D._layer(LIB[name], LIB, "Icon")[1] if g.name in ("Rectangle", "Polygon")]
+        return tuple(g.args["fillColor"])
+    assert fill("WheelGround.Interfaces.Frame_a") != (255, 255, 255)
+    assert fill("WheelGround.Interfaces.Frame_b") == (255, 255, 255)
+    assert fill("WheelGround.Interfaces.RealInput") == (0, 0, 127)
+    assert fill("WheelGround.Interfaces.RealOutput") == (255, 255, 255)
+
+
+def test_examples_extend_the_example_icon_and_packages_a_package_icon():
+    for name, cls in LIB.items():
+        bases = {c.name for c in D.inherited(cls, LIB)}
+        if name.startswith("WheelGround.Examples.") and cls.kind == "model":
+            assert "WheelGround.Icons.Example" in bases, name
+        if cls.kind == "package" and not name.startswith("WheelGround.Icons."):
+            assert bases & {"WheelGround.Icons.Package", "WheelGround.Icons.ExamplesPackage",
+                            "WheelGround.Icons.InterfacesPackage", "WheelGround.Icons.TypesPackage",
+                            "WheelGround.Icons.IconsPackage", "WheelGround.Icons.Information"}, name
+
+
+def test_the_renderer_draws_every_component_and_every_connection(tmp_path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    name = "WheelGround.Examples.StepClimbing16mm"
+    fig, ax = plt.subplots()
+    D.render(name, ax=ax, lib=LIB)
+    texts = {t.get_text() for t in ax.texts}
+    comps = [c for c, t, _ in D.components(LIB[name], LIB) if not D.is_connector(t, LIB)]
+    assert len(comps) == 11                                  # ten of the cart and the motor
+    assert {c.name for c in comps} <= texts                  # every icon's %name was drawn
+    drawn = [np.column_stack(l.get_data()) for l in ax.lines]
+    connects = [c for k in D.inherited(LIB[name], LIB) for c in k.connects]
+    assert len(connects) == 11
+    for con in connects:
+        pts = np.asarray(D.connect_line(con).args["points"], dtype=float)
+        assert any(d.shape == pts.shape and np.allclose(d, pts) for d in drawn), (con.a, con.b)
+    plt.close(fig)
+    out = tmp_path / "cart.svg"
+    D.render(name, out, lib=LIB)
+    svg = out.read_text()
+    assert svg.startswith("<?xml") and "<svg" in svg and svg.count("<path") > 50
+
+
+# --- two independent parsers from PyPI ------------------------------------------------------
+def test_modparc_parses_every_file():
+    modparc = pytest.importorskip("modparc", reason="modparc is not installed (pinned in requirements.txt)")
+    with pytest.raises(Exception):
+        modparc.parse("within A;\nmodel X\n  Real x\nequation\n  x = ;\nend X;\n")
+    failed = {}
+    for path in MO_FILES:
+        try:
+            modparc.parse(path.read_text())
+        except Exception as exc:             # noqa: BLE001 - every parse error is reported
+            failed[str(path.relative_to(ROOT))] = str(exc)[:200]
+    assert not failed
+
+
+def _modelica_builder_errors(text: str) -> list[str]:
+    antlr4 = pytest.importorskip("antlr4", reason="antlr4 (a dependency of modelica-builder) is not installed")
+    mp = pytest.importorskip("modelica_builder.modelica_parser",
+                             reason="modelica-builder is not installed (pinned in requirements.txt)")
+    from antlr4.error.ErrorListener import ErrorListener
+
+    class Errors(ErrorListener):
+        def __init__(self):
+            self.found = []
+
+        def syntaxError(self, recognizer, symbol, line, column, msg, e):   # noqa: N802 - antlr's API
+            self.found.append(f"{line}:{column}: {msg}")
+
+    errors = Errors()
+    lexer = mp.modelicaLexer(antlr4.InputStream(text))
+    lexer.removeErrorListeners()
+    lexer.addErrorListener(errors)
+    stream = antlr4.CommonTokenStream(lexer)
+    parser = mp.modelicaParser(stream)
+    parser.removeErrorListeners()
+    parser.addErrorListener(errors)
+    parser.stored_definition()
+    if stream.LT(1).type != antlr4.Token.EOF:
+        errors.found.append(f"the parse stopped at line {stream.LT(1).line}")
+    return errors.found
+
+
+def test_modelica_builder_parses_every_file():
+    assert _modelica_builder_errors("within A;\nmodel X\n  Real x\nequation\n  x = ;\nend X;\n")
+    failed = {str(p.relative_to(ROOT)): e for p in MO_FILES if (e := _modelica_builder_errors(p.read_text()))}
+    assert not failed
+
+
+def _tidy_reason() -> str | None:
+    try:
+        import tidylib
+        tidylib.tidy_document("<p>x</p>")
+    except ImportError:
+        return "pytidylib is not installed (pinned in requirements.txt)"
+    except OSError:
+        return ("BuildingsPy's HTML validator needs the C library libtidy, which no PyPI package ships: "
+                "install the Debian package libtidy5deb1 (apt-get install libtidy5deb1)")
+    return None
+
+
+def test_buildingspy_html_validator_finds_no_errors():
+    pytest.importorskip("buildingspy", reason="buildingspy is not installed (pinned in requirements.txt)")
+    reason = _tidy_reason()
+    if reason:
+        print(reason)
+        pytest.skip(reason)
+    from buildingspy.development import validator
+    errors = validator.Validator().validateHTMLInPackage(str(ROOT))
+    assert errors == []
+
+
+def test_the_html_validator_would_report_an_error(tmp_path):
+    """The validator is not vacuous: unbalanced HTML in a copy of one class is reported."""
+    pytest.importorskip("buildingspy", reason="buildingspy is not installed (pinned in requirements.txt)")
+    reason = _tidy_reason()
+    if reason:
+        print(reason)
+        pytest.skip(reason)
+    from buildingspy.development import validator
+    shutil.copytree(ROOT, tmp_path / D.PACKAGE)
+    body = tmp_path / D.PACKAGE / "Parts" / "Body.mo"
+    body.write_text(body.read_text().replace("<p>Newton-Euler", "<p><b>Newton-Euler"))
+    errors = validator.Validator().validateHTMLInPackage(str(tmp_path / D.PACKAGE))
+    assert any("Body.mo" in e for e in errors), errors
+
+
+# --- regression data: Resources/Reference/WheelGround/<path>/<Model>/ ---------------------------
+def test_reference_data_are_laid_out_as_a_modelica_library():
+    from pysim import modelica as M
+    examples = M.examples()
+    assert len(examples) >= 7
+    assert not list((ROOT / "Examples").glob("*.csv"))          # nothing left among the classes
+    folders = {p.parent for p in M.REFERENCE_ROOT.rglob("comparisonSignals.txt")}
+    assert folders == {M.reference_dir(c) for c in examples}    # one folder per example, no orphans
+    for cls in examples:
+        d = M.reference_dir(cls)
+        assert d == ROOT / "Resources" / "Reference" / "WheelGround" / "Examples" / cls.name.rsplit(".", 1)[-1]
+        signals = (d / "comparisonSignals.txt").read_text().split()
+        header = (d / "reference.csv").read_text().splitlines()[0].split(",")
+        assert signals[0] == "time" and header == signals, cls.name
+        assert M.reference_variables(cls) == signals[1:]
+
+
+def test_comparison_signals_are_read_from_the_file(tmp_path, monkeypatch):
+    from pysim import modelica as M
+    from pysim.errors import SimulationError
+    cls = next(c for c in M.examples() if c.name.endswith(".Pendulum"))
+    monkeypatch.setattr(M, "REFERENCE_ROOT", tmp_path)
+    d = M.reference_dir(cls)
+    d.mkdir(parents=True)
+    (d / "comparisonSignals.txt").write_text("time\n// the rod angle only\njoint.phi\n\n")
+    assert M.reference_variables(cls) == ["joint.phi"]
+    (d / "comparisonSignals.txt").write_text("joint.phi\n")
+    with pytest.raises(SimulationError, match="first signal must be time"):
+        M.reference_variables(cls)
+
+
+# --- spec and portability fixes -------------------------------------------------------------
+def _source(name: str) -> str:
+    return LIB[name].path.read_text()
+
+
+def test_no_local_pi_and_no_integer_law_codes():
+    for path in MO_FILES:
+        text = path.read_text()
+        if path.name != "Constants.mo":
+            assert not re.search(r"constant\s+Real\s+pi\b", text), path
+        assert not re.search(r"Integer\s+law\b", text), path
+    for name in ("WheelGround.Tyres.SlipWheel", "WheelGround.Vehicles.Forklift", "WheelGround.Tyres.GroundContact",
+                 "WheelGround.Vehicles.PartialStepClimbingCart"):
+        decl = re.search(r"parameter\s+WheelGround\.Types\.\w+\s+\w+[^;]*;", _source(name), re.S).group()
+        assert "Evaluate = true" in decl, name
+
+
+def test_stateselect_modifiers_are_final():
+    for path in MO_FILES:
+        for m in re.finditer(r"(\w+\s*=\s*)?\b(final\s+)?stateSelect\s*=\s*StateSelect\.\w+", path.read_text()):
+            if "parameter" in path.read_text()[max(0, m.start() - 40):m.start()]:
+                continue                                   # the declaration of the parameter itself
+            assert m.group(2), (path.name, m.group())
+
+
+def test_signals_of_the_slip_wheel_are_connectors_bound_by_binding_equations():
+    wheel = {c.name: c for c in LIB["WheelGround.Tyres.SlipWheel"].components}
+    for sig in ("beta", "F_N", "tau"):
+        assert wheel[sig].type_name == "WheelGround.Interfaces.RealInput"
+        assert D.placement(wheel[sig].annotation) is not None
+    fk = LIB["WheelGround.Vehicles.Forklift"]
+    eqs = _source(fk.name).split("\nequation", 1)[1]
+    for wheel_name in ("right", "left", "steer"):
+        assert not re.search(rf"\b{wheel_name}\.(beta|F_N|tau)\s*=", eqs), wheel_name
+        mods = next(c for c in fk.components if c.name == wheel_name).modifiers
+        assert {"beta", "F_N", "tau"} <= set(mods), wheel_name
+
+
+def test_no_zero_masses_or_inertias():
+    for name, cls in LIB.items():
+        for comp in cls.components:
+            if comp.type_name in ("WheelGround.Parts.Body", "WheelGround.Parts.PointMass"):
+                for key in ("m", "I"):
+                    assert comp.modifiers.get(key) not in (0, 0.0), (name, comp.name, key)
+
+
+rumoca = pytest.importorskip("rumoca", reason="rumoca is not installed (it is in requirements.txt)")
+from pysim import modelica as M        # noqa: E402
+
+
+def test_prismatic_axis_is_normalised():
+    """A guide axis n = {3, 0} moves the slider-crank exactly as the unit axis does."""
+    base = M.run("WheelGround.Examples.SliderCrank", 0.5, dt=1e-2)
+    src = ("model ScaledAxis\n  extends WheelGround.Examples.SliderCrank(guide(n = {3, 0}));\nend ScaledAxis;\n")
+    model = M._session().loads(src, model="ScaledAxis", filename="ScaledAxis.mo")
+    scaled = model.simulate(t=(0.0, 0.5), dt=1e-2, config=rumoca.SimConfig(rtol=1e-8, atol=1e-10))
+    assert np.max(np.abs(np.asarray(scaled["guide.s"]) - np.asarray(base["guide.s"]))) < 1e-9
+    assert np.ptp(np.asarray(base["guide.s"])) > 0.1          # the slider does move
+
+
+def test_steady_start_is_the_library_default_and_the_rumoca_path_sets_it_false():
+    assert re.search(r"parameter Boolean steadyStart = true", _source("WheelGround.Vehicles.PartialStepClimbingCart"))
+    assert ("steadyStart", "false") in M.RUMOCA_MODIFIERS
+    assert M.load("WheelGround.Examples.StepClimbing16mm").parameters["steadyStart"].value == 0.0
+
+
+@pytest.mark.parametrize("example", ["StepClimbing16mm", "StepClimbing8mm"])
+def test_loop_start_values_are_the_solution_on_the_right_branch(example):
+    """The start values of the loop's joints, computed from (th_start, c_start), are what rumoca's
+    initialisation finds: a Newton solver of another tool starts on the solution, not the mirror."""
+    name = f"WheelGround.Examples.{example}"
+    model = M.load(name)
+    p = {k: float(model.parameters[k].value) for k in ("al_start", "x_rear_start", "th_start", "b")}
+    res = M.run(name, 0.1, dt=1e-2)
+    assert float(res["axle.phi"][0]) == pytest.approx(p["al_start"] - p["th_start"], abs=1e-9)
+    assert float(res["rearAxle.phi"][0]) == pytest.approx(-p["al_start"], abs=1e-9)
+    assert float(res["rail.s"][0]) == pytest.approx(p["x_rear_start"], abs=1e-9)
+    assert float(res["body.phi"][0]) == pytest.approx(p["al_start"], abs=1e-9)
+    assert abs(p["al_start"]) < 0.1 and p["x_rear_start"] < -0.9 * p["b"]   # rear wheel behind, cart level
+    cart = LIB["WheelGround.Vehicles.PartialStepClimbingCart"]
+    mods = {c.name: c.modifiers for c in cart.components}
+    assert mods["axle"]["phi"]["start"] == "al_start - th_start"
+    assert mods["rearAxle"]["phi"]["start"] == "-al_start"
+    assert mods["rail"]["s"]["start"] == "x_rear_start"
+
+
+# --- the ground contact never pulls with the clipped law -------------------------------------
+@pytest.fixture(scope="module")
+def climbs():
+    from pysim import inputs
+    from pysim.params import WILHELM2007 as P
+    tin = inputs.step(3.95, P.T0, P.t_step)
+    return {law: M.simulate(P, 0.016, tin, ground_law=law) for law in M.GROUND_LAWS}
+
+
+def test_clipped_ground_law_never_pulls_and_the_paper_law_does(climbs):
+    pen, clip = climbs["penetration"], climbs["clipped"]
+    assert pen.verdict == clip.verdict == "climbed"
+    F_pen, F_clip = pen.series["F_ground"], clip.series["F_ground"]
+    assert np.min(F_pen) < -1.0                  # the paper's law pulls before lift-off
+    assert np.min(F_clip) >= 0.0
+    # up to the step of the torque both laws are the same (no motion, no damping)
+    pre = clip.t < 3.0
+    assert np.max(np.abs(F_clip[pre] - np.interp(clip.t[pre], pen.t, F_pen))) < 1e-6
+
+
+def test_clipped_ground_law_keeps_the_energy_balance(climbs):
+    s = climbs["clipped"].series
+    E = s["E_kin"] + s["E_gravity"] + s["E_corner"] + s["E_ground"]
+    W, Dis = s["W_torque"], s["E_dissipated"]
+    assert np.max(W) > 0.1 and np.max(Dis) > 1e-4
+    assert np.max(np.abs(E - E[0] - (W - Dis))) < 1e-6 * np.max(W)
+
+
+def test_unknown_ground_law_is_refused():
+    from pysim import inputs
+    from pysim.errors import InputError
+    from pysim.params import WILHELM2007 as P
+    with pytest.raises(InputError, match="unknown ground law"):
+        M.simulate(P, 0.016, inputs.step(3.95, P.T0, P.t_step), ground_law="elastogap")
