@@ -215,6 +215,7 @@ class Component:
     name: str
     modifiers: dict
     annotation: dict
+    binding: str | None = None       # the text of a declaration equation "= expr", if any
 
 
 @dataclass
@@ -341,7 +342,13 @@ def parse_class_file(path: Path) -> ClassDef:
                 mods = p.modlist()
             except ValueError:
                 mods = {}
-        cls.components.append(Component(type_name, comp, mods, ann))
+        binding = None
+        if p.peek() == "=":
+            rest_toks = p.toks[p.i + 1:]
+            if rest_toks and rest_toks[-1].kind == "str":          # the description string
+                rest_toks = rest_toks[:-1]
+            binding = " ".join(t.text for t in rest_toks)
+        cls.components.append(Component(type_name, comp, mods, ann, binding))
     return cls
 
 

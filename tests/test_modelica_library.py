@@ -70,8 +70,8 @@ def test_every_class_has_an_icon():
 
 
 def test_connectors_are_drawn_filled_and_open_as_their_names_say():
-    def fill(name):
-        (g,) = [g for g in D._layer(LIB[name], LIB, "Icon")[1] if g.name in ("Rectangle", "Polygon")]
+    def fill(name):             # the shape drawn last, on top of the inherited ones
+        g = [g for g in D._layer(LIB[name], LIB, "Icon")[1] if g.name in ("Rectangle", "Polygon")][-1]
         return tuple(g.args["fillColor"])
     assert fill("WheelGround.Interfaces.Frame_a") != (255, 255, 255)
     assert fill("WheelGround.Interfaces.Frame_b") == (255, 255, 255)
@@ -98,7 +98,8 @@ def test_the_renderer_draws_every_component_and_every_connection(tmp_path):
     fig, ax = plt.subplots()
     D.render(name, ax=ax, lib=LIB)
     texts = {t.get_text() for t in ax.texts}
-    comps = [c for c, t, _ in D.components(LIB[name], LIB) if not D.is_connector(t, LIB)]
+    comps = [c for c, t, _ in D.components(LIB[name], LIB)
+             if t is not None and t.kind == "model" and not D.is_connector(t, LIB)]
     assert len(comps) == 11                                  # ten of the cart and the motor
     assert {c.name for c in comps} <= texts                  # every icon's %name was drawn
     drawn = [np.column_stack(l.get_data()) for l in ax.lines]
@@ -298,22 +299,39 @@ def test_steady_start_is_the_library_default_and_the_rumoca_path_sets_it_false()
 
 @pytest.mark.parametrize("example", ["StepClimbing16mm", "StepClimbing8mm"])
 def test_loop_start_values_are_the_solution_on_the_right_branch(example):
-    """The start values of the loop's joints, computed from (th_start, c_start), are what rumoca's
-    initialisation finds: a Newton solver of another tool starts on the solution, not the mirror."""
+    """The start values of the loop's joints, computed in the Modelica source from (th_start,
+    c_start), are the loop's solution there: what the CasADi model's geometry gives and what
+    rumoca's initialisation finds, so a Newton solver of another tool starts on the solution and
+    not on the mirrored cart."""
+    import casadi as ca
+    from pysim.model import PARAM_NAMES, geometry
     name = f"WheelGround.Examples.{example}"
     model = M.load(name)
-    p = {k: float(model.parameters[k].value) for k in ("al_start", "x_rear_start", "th_start", "b")}
-    res = M.run(name, 0.1, dt=1e-2)
-    assert float(res["axle.phi"][0]) == pytest.approx(p["al_start"] - p["th_start"], abs=1e-9)
-    assert float(res["rearAxle.phi"][0]) == pytest.approx(-p["al_start"], abs=1e-9)
-    assert float(res["rail.s"][0]) == pytest.approx(p["x_rear_start"], abs=1e-9)
-    assert float(res["body.phi"][0]) == pytest.approx(p["al_start"], abs=1e-9)
-    assert abs(p["al_start"]) < 0.1 and p["x_rear_start"] < -0.9 * p["b"]   # rear wheel behind, cart level
-    cart = LIB["WheelGround.Vehicles.PartialStepClimbingCart"]
-    mods = {c.name: c.modifiers for c in cart.components}
+    val = {k: float(model.parameters[k].value) for k in ("r", "h", "b", "th_start", "c_start")}
+    cart = {c.name: c for c in LIB["WheelGround.Vehicles.PartialStepClimbingCart"].components}
+    env = {"asin": math.asin, "sin": math.sin, "cos": math.cos, **val}
+    for k in ("e", "al_start", "x_rear_start"):           # the source's own expressions
+        env[k] = eval(cart[k].binding.replace("^", "**"), {"__builtins__": {}}, env)   # noqa: S307
+    mods = {c.name: c.modifiers for c in cart.values()}
     assert mods["axle"]["phi"]["start"] == "al_start - th_start"
     assert mods["rearAxle"]["phi"]["start"] == "-al_start"
     assert mods["rail"]["s"]["start"] == "x_rear_start"
+    assert mods["tyre"]["c_start"] == "c_start" and mods["tyre"]["th_start"] == "th_start"
+    # the CasADi model's geometry at the same state
+    from pysim.params import WILHELM2007
+    assert (WILHELM2007.r, WILHELM2007.b) == (val["r"], val["b"])
+    pvec = [val["h"] if n == "h" else float(getattr(WILHELM2007, n)) for n in PARAM_NAMES]
+    geo = geometry(val["th_start"], val["c_start"], ca.DM(pvec))
+    al, xR = float(geo["al"]), float(geo["xR"])
+    assert env["al_start"] == pytest.approx(al, abs=1e-12)
+    assert env["x_rear_start"] == pytest.approx(xR, abs=1e-12)
+    assert xR < -0.9 * val["b"]                                  # rear wheel behind the front one
+    # rumoca's initial solution
+    res = M.run(name, 0.1, dt=1e-2)
+    assert float(res["axle.phi"][0]) == pytest.approx(al - val["th_start"], abs=1e-9)
+    assert float(res["rearAxle.phi"][0]) == pytest.approx(-al, abs=1e-9)
+    assert float(res["rail.s"][0]) == pytest.approx(xR, abs=1e-9)
+    assert float(res["tyre.slide.s"][0]) == pytest.approx(val["r"] - val["c_start"], abs=1e-12)
 
 
 # --- the ground contact never pulls with the clipped law -------------------------------------
@@ -328,7 +346,7 @@ def climbs():
 def test_clipped_ground_law_never_pulls_and_the_paper_law_does(climbs):
     pen, clip = climbs["penetration"], climbs["clipped"]
     assert pen.verdict == clip.verdict == "climbed"
-    F_pen, F_clip = pen.series["F_ground"], clip.series["F_ground"]
+    F_pen, F_clip = pen.series()["F_ground"], clip.series()["F_ground"]
     assert np.min(F_pen) < -1.0                  # the paper's law pulls before lift-off
     assert np.min(F_clip) >= 0.0
     # up to the step of the torque both laws are the same (no motion, no damping)
@@ -337,7 +355,7 @@ def test_clipped_ground_law_never_pulls_and_the_paper_law_does(climbs):
 
 
 def test_clipped_ground_law_keeps_the_energy_balance(climbs):
-    s = climbs["clipped"].series
+    s = climbs["clipped"].series()
     E = s["E_kin"] + s["E_gravity"] + s["E_corner"] + s["E_ground"]
     W, Dis = s["W_torque"], s["E_dissipated"]
     assert np.max(W) > 0.1 and np.max(Dis) > 1e-4
