@@ -137,6 +137,8 @@ def write(outdir: Path, results: dict) -> Path:
                             "The 16 mm climb at 3.92 N m and the step threshold with CasADi/IDAS, the FMI 3.0 FMU "
                             "(model exchange with fmpy's CVODE; co-simulation with the FMU's own solver at 1 ms steps) "
                             "and the Modelica library compiled and simulated by rumoca."))
+        from . import modelica_diagram                  # the Modelica cart beside its results
+        parts.append(_figure(*modelica_diagram.report_figure(outdir)))
     mob = results.get("mobility")
     if mob:
         parts.append("<h2>3. Kinematics of wheeled mobile robots (Gracia &amp; Tornero 2007)</h2>")

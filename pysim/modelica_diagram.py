@@ -770,6 +770,20 @@ def add_missing_lines(path: Path, lib: dict | None = None) -> int:
     return n
 
 
+REPORT_MODEL = f"{PACKAGE}.Vehicles.StepClimbingCartStep"
+
+
+def report_figure(outdir: Path, name: str = REPORT_MODEL) -> tuple[str, str]:
+    """Draw the cart's diagram into outdir for the report; returns (file name, caption)."""
+    fname = f"diagram_{name.rsplit('.', 1)[-1]}.svg"
+    render(name, Path(outdir) / fname, title=False)
+    caption = (f"The Modelica model {name} as a Modelica tool shows it, drawn by pysim.modelica_diagram from "
+               "the library's own Icon, Placement and Line annotations: the step corner (world origin), the "
+               "tyre's corner crank and ground contact, the front axle, the cart body, the rear axle sliding on "
+               "its rail, and the motor between wheel and cart.")
+    return fname, caption
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) != 2:

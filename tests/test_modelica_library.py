@@ -368,3 +368,22 @@ def test_unknown_ground_law_is_refused():
     from pysim.params import WILHELM2007 as P
     with pytest.raises(InputError, match="unknown ground law"):
         M.simulate(P, 0.016, inputs.step(3.95, P.T0, P.t_step), ground_law="elastogap")
+
+
+# --- the report shows the cart's diagram next to the equivalence table ----------------------
+def test_report_has_the_cart_diagram_next_to_the_equivalence_table(tmp_path):
+    from pysim import htmlreport
+    row = {"step_height": 0.016, "static": 4.655, "published": {}, "step": 3.91, "ramp": 4.45,
+           "quasi_static_elastic": 4.5}
+    eq = {"casadi": {"verdict": "climbed", "t_liftoff": 3.083, "t_top": 3.666, "max_dtheta_deg": 0.0,
+                     "threshold": 3.9101, "wall_climb_s": 0.1, "wall_threshold_s": 1.0}}
+    results = {"table2": [row], "equivalence": eq,
+               "climb_16mm_3.92": {"t_liftoff": 3.083, "t_top": 3.666, "c_max": 2.08e-3, "mu_max": 7.4}}
+    text = htmlreport.write(tmp_path, results).read_text()
+    images = htmlreport.referenced_images(tmp_path / "report.html")
+    assert images == ["diagram_StepClimbingCartStep.svg"]
+    svg = (tmp_path / images[0]).read_text()
+    assert "<svg" in svg and svg.count("<path") > 50
+    table_end = text.index("</table>", text.index("Three toolchains"))
+    assert text.index("diagram_StepClimbingCartStep.svg") > table_end
+    assert "<h2>" not in text[table_end:text.index("diagram_StepClimbingCartStep.svg")]

@@ -19,6 +19,7 @@ def test_make_run_writes_the_report(tmp_path):
     assert out["report"] == str(report) and report.exists()
     images = htmlreport.referenced_images(report)
     assert len(images) >= 10
+    assert "diagram_StepClimbingCartStep.svg" in images       # the Modelica cart's diagram
     for name in images:
         assert (tmp_path / name).stat().st_size > 1000, name
     text = report.read_text()
