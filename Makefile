@@ -24,7 +24,7 @@ test: $(STAMP) fmu
 ## make modelica: the Modelica library with rumoca: compile, balance, examples vs references and vs CasADi
 modelica: $(STAMP)
 	$(PY) -m pysim modelica check
-	$(PY) -m pytest -q tests/test_modelica.py
+	$(PY) -m pytest -q tests/test_modelica.py tests/test_modelica_library.py
 
 ## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator
 fmu: $(STAMP)
