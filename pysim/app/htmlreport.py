@@ -103,28 +103,58 @@ def mobility_table(root: Path) -> list[dict]:
     return rows
 
 
+def fig7_points(results: dict) -> list:
+    """The (K, h/r) points of the report's Fig. 7."""
+    f7 = results["fig7"]
+    return [(K, x) for K in f7["dynamic"] for x in f7["h_over_r"]]
+
+
 def write(outdir: Path, results: dict) -> Path:
     """Write ``outdir/report.html`` from the results of ``make run``; returns its path."""
     t2 = results["table2"]
+    static_rows = [[f"{r['step_height'] * 1e3:.2f}", r["static"],
+                    f"{r['published']['static'][0]} &plusmn; {r['published']['static'][1]}", r["quasi_static_elastic"]]
+                   for r in t2]
     rows = []
-    for r in t2:
-        pub = r["published"]
-        ps = f"{pub['static'][0]} &plusmn; {pub['static'][1]}" if "static" in pub else "withheld"
-        pst = (f"{pub['step_simulation']} (sim.) / {pub['step_experiment'][0]} &plusmn; {pub['step_experiment'][1]} (exp.)"
-               if "step_simulation" in pub else "withheld: prediction only")
-        rows.append([f"{r['step_height'] * 1e3:.2f}", r["static"], ps, r["step"], pst, r["ramp"], r["quasi_static_elastic"]])
+    for c in results["table2_cells"]:
+        note = ("calibration target: k_v is fitted to it" if c["calibrated"] else
+                f"&#9733; predicted blind ({c['blind_prediction']:.3f} N m recorded before the paper's value was "
+                "available to the project)" if c["blind_prediction"] is not None else "")
+        rows.append([f"{c['step_height'] * 1e3:.2f}", c["input"],
+                     f"{c['experiment'][0]} &plusmn; {c['experiment'][1]}", c["paper_simulation"], c["project"],
+                     f"{c['project_vs_experiment_percent']:+.1f} %", f"{c['project_vs_paper_simulation_percent']:+.1f} %",
+                     f"{c['paper_simulation_vs_experiment_percent']:+.1f} %", note])
+    miss = next(c for c in results["table2_cells"] if c["input"] == "ramp" and abs(c["step_height"] - 0.016) < 1e-9)
     c = results["climb_16mm_3.92"]
     parts = [f"<h1>pysim {__version__}: wheel&ndash;ground interaction report</h1>",
              f"<p>Generated {time.strftime('%Y-%m-%d %H:%M:%S')} on {html.escape(platform.node())} "
              f"({html.escape(platform.machine())}, Python {platform.python_version()}). All quantities SI.</p>",
              "<h2>1. Step climbing with an elastic wheel (Wilhelm et al. 2007)</h2>",
-             _table(["step height [mm]", "rigid static [N m]", "published static [N m]", "step threshold [N m]",
-                     "published step [N m]", "ramp 0.5 N m/s threshold [N m]", "quasi-static elastic [N m]"], rows,
-                    "Table II reproduced: this project's values for every cell, the paper's where its copy gives them. "
-                    "k_v was calibrated on the 16 mm step threshold (3.91 N m); everything else is predicted."),
+             _table(["step height [mm]", "rigid static [N m]", "published static [N m]", "quasi-static elastic [N m]"],
+                    static_rows, "Table II, static column: the rigid-wheel torque at the base of the step (virtual "
+                    "work with the real c_x), the paper's value, and this project's quasi-static elastic threshold."),
+             _table(["step height [mm]", "input", "experiment [N m]", "paper's simulation [N m]", "this project [N m]",
+                     "project vs experiment", "project vs paper's simulation", "paper's simulation vs experiment",
+                     "note"], rows,
+                    "Table II, dynamic thresholds (step input; ramp 0.5 N m/s): the published experiment and "
+                    "simulation beside this project's values. k_v was calibrated on the 16 mm step threshold; the "
+                    "three cells marked &#9733; were predicted blind."),
+             f"<p>The paper's own model misses the 16 mm ramp experiment by "
+             f"{miss['paper_simulation_vs_experiment_percent']:.0f} % ({miss['paper_simulation']} against "
+             f"{miss['experiment'][0]} &plusmn; {miss['experiment'][1]} N m); this project's model, with the same "
+             f"assumptions, misses it by {miss['project_vs_experiment_percent']:.0f} %, while it agrees with the "
+             f"paper's simulation to {abs(miss['project_vs_paper_simulation_percent']):.1f} %. A model that leaves out "
+             "what the slower ramp brings in (for instance friction losses and slip at the corner, which a slow "
+             "climb accumulates) cannot close that gap by calibration.</p>",
              f"<p>16 mm climb, torque step 0.73 &rarr; 3.92 N m at 3 s: lift-off at {c['t_liftoff']:.3f} s "
              f"(paper 3.07 s), top at {c['t_top']:.3f} s (paper 3.66 s), peak compression {c['c_max'] * 1e3:.3f} mm, "
              f"largest required corner friction {c['mu_max']:.3g}.</p>"]
+    if results["fig7"]["failed"]:
+        parts.append(f"<p>Fig. 7: {len(results['fig7']['failed'])} of {len(fig7_points(results))} points have no "
+                     "threshold because the runs leave the model's domain (the wheel is thrown off the corner, or "
+                     "the tyre is compressed by the whole step); they are gaps in the figure, not guesses: "
+                     + "; ".join(f"K = {f['K']:g}, h/r = {f['h_over_r']:g}" for f in results["fig7"]["failed"])
+                     + ".</p>")
     for name in ("fig2_static_map.png", "fig4_energy.png", "fig5_compression.png", "fig6_vertical_forces.png",
                  "fig_friction.png", "fig7_nondimensional.png"):
         if (outdir / name).exists():

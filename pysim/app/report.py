@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from ..core.version import __version__
-from ..core.fileio import write_json
+from ..core.errors import InputError, SimulationError
+from ..core.fileio import write_csv, write_json
 from ..core.resources import robots_dir
 from ..climb.params import STEP_HEIGHTS_PAPER, CartParams
 from ..climb.simulate import simulate
@@ -33,12 +34,40 @@ FIG7_K = (50.0, 146.0, 500.0, 2000.0)
 FIG7_H_OVER_R = tuple(np.round(np.linspace(0.05, 0.5, 10), 4))
 STIFF = 1e6                # N/m, the "rigid" comparison wheel of Figs. 4 and 6
 
-# Published numbers that the paper copy gives (Table II, Figs. 5-6); withheld cells are absent.
+# Published numbers (Wilhelm et al. 2007, Table II and Figs. 5-6): experiment (mean, +-), the
+# paper's own simulation, the static torque (mean, +-).
 PUBLISHED = {
-    "0.00842": {"static": (3.53, 0.29)},
+    "0.00842": {"static": (3.53, 0.29), "step_experiment": (2.67, 0.05), "step_simulation": 2.67,
+                "ramp_experiment": (3.23, 0.13), "ramp_simulation": 3.19},
     "0.016": {"static": (4.63, 0.43), "step_experiment": (3.89, 0.06), "step_simulation": 3.91,
+              "ramp_experiment": (5.07, 0.17), "ramp_simulation": 4.44,
               "t_liftoff": 3.07, "t_top_elastic": 3.66, "t_top_rigid": 3.86},
 }
+# Thresholds this project predicted before the paper's values for these cells were available to
+# it (recorded 2026-12-15, in the closing note of the step-climbing core): a historical record, shown
+# beside today's values.  The 16 mm step threshold is no prediction: k_v is calibrated on it.
+BLIND_PREDICTIONS = {("0.00842", "step"): 2.622, ("0.00842", "ramp"): 3.206, ("0.016", "ramp"): 4.453}
+CALIBRATED = ("0.016", "step")
+
+
+def table2_cells(rows: list[dict]) -> list[dict]:
+    """Table II cell by cell: published experiment and simulation, this project's threshold (N m),
+    the differences in percent, and whether the cell was predicted blind or calibrated."""
+    cells = []
+    for r in rows:
+        key = f"{r['step_height']:g}"
+        pub = PUBLISHED.get(key, {})
+        for kind in ("step", "ramp"):
+            exp, sim, ours = pub.get(f"{kind}_experiment"), pub.get(f"{kind}_simulation"), r[kind]
+            cells.append({
+                "step_height": r["step_height"], "input": kind, "experiment": exp, "paper_simulation": sim,
+                "project": ours, "blind_prediction": BLIND_PREDICTIONS.get((key, kind)),
+                "calibrated": (key, kind) == CALIBRATED,
+                "project_vs_experiment_percent": 100 * (ours / exp[0] - 1) if exp else None,
+                "project_vs_paper_simulation_percent": 100 * (ours / sim - 1) if sim else None,
+                "paper_simulation_vs_experiment_percent": 100 * (sim / exp[0] - 1) if exp and sim else None,
+            })
+    return cells
 
 
 def _plt():
@@ -102,7 +131,7 @@ def fig7(P: CartParams) -> dict:
         cart = P.replace(K=K)
         try:
             T = min_torque(cart, x * P.r, "step", tol=1e-3)["torque"] / mgb
-        except Exception as exc:  # noqa: BLE001 - a point that cannot be decided is shown as missing
+        except (SimulationError, InputError) as exc:        # no threshold there: shown as a gap, with the reason
             out["failed"].append({"K": K, "h_over_r": x, "reason": str(exc)})
             T = math.nan
         out["dynamic"][str(K)].append(T)
@@ -239,24 +268,22 @@ def run_all(P: CartParams, out: str) -> dict:
     f7 = fig7(P)
     plot_all(P, outdir, climb, rigid, f7)
 
-    with open(outdir / "table2.csv", "w") as fh:
-        fh.write("step_height_m,static_Nm,quasi_static_elastic_Nm,step_threshold_Nm,ramp_threshold_Nm,ramp_rate_Nm_per_s,"
-                 "published_static_Nm,published_step_experiment_Nm,published_step_simulation_Nm\n")
-        for r in rows:
-            pub = r["published"]
-            fh.write(",".join(str(v) for v in (
-                r["step_height"], f"{r['static']:.4f}", f"{r['quasi_static_elastic']:.4f}", f"{r['step']:.4f}",
-                f"{r['ramp']:.4f}", r["ramp_rate"], pub.get("static", ("",))[0],
-                pub.get("step_experiment", ("",))[0], pub.get("step_simulation", ""))) + "\n")
-    md = ["| step height (mm) | static (N m) | published static | step threshold (N m) | published step (sim / exp) "
-          "| ramp 0.5 N m/s threshold (N m) | quasi-static elastic (N m) |", "|---|---|---|---|---|---|---|"]
-    for r in rows:
-        pub = r["published"]
-        ps = f"{pub['static'][0]} ± {pub['static'][1]}" if "static" in pub else "withheld"
-        pst = (f"{pub['step_simulation']} / {pub['step_experiment'][0]} ± {pub['step_experiment'][1]}"
-               if "step_simulation" in pub else "withheld (prediction)")
-        md.append(f"| {r['step_height'] * 1e3:.2f} | {r['static']:.3f} | {ps} | {r['step']:.3f} | {pst} | "
-                  f"{r['ramp']:.3f} | {r['quasi_static_elastic']:.3f} |")
+    cells = table2_cells(rows)
+    write_csv(outdir / "table2.csv",
+              ["step_height_m", "input", "experiment_Nm", "experiment_pm_Nm", "paper_simulation_Nm", "project_Nm",
+               "blind_prediction_Nm", "calibrated", "project_vs_experiment_percent", "project_vs_paper_simulation_percent"],
+              [[c["step_height"], c["input"], c["experiment"][0], c["experiment"][1], c["paper_simulation"],
+                round(c["project"], 4), c["blind_prediction"] if c["blind_prediction"] is not None else "",
+                int(c["calibrated"]), round(c["project_vs_experiment_percent"], 2),
+                round(c["project_vs_paper_simulation_percent"], 2)] for c in cells], fmt="{}")
+    md = ["| step height (mm) | input | experiment (N m) | paper's simulation (N m) | this project (N m) "
+          "| vs experiment | vs paper's simulation | note |", "|---|---|---|---|---|---|---|---|"]
+    for c in cells:
+        note = ("calibration target (k_v)" if c["calibrated"] else
+                f"predicted blind: {c['blind_prediction']:.3f}" if c["blind_prediction"] is not None else "")
+        md.append(f"| {c['step_height'] * 1e3:.2f} | {c['input']} | {c['experiment'][0]} ± {c['experiment'][1]} | "
+                  f"{c['paper_simulation']} | {c['project']:.3f} | {c['project_vs_experiment_percent']:+.1f} % | "
+                  f"{c['project_vs_paper_simulation_percent']:+.1f} % | {note} |")
     (outdir / "table2.md").write_text("\n".join(md) + "\n")
 
     results = {
@@ -264,6 +291,7 @@ def run_all(P: CartParams, out: str) -> dict:
         "params": P.to_dict(),
         "param_sources": P.sources,
         "table2": rows,
+        "table2_cells": cells,
         "climb_16mm_3.92": climb_392.summary(),
         "climb_16mm_figure": {"torque": T_fig, **climb.summary()},
         "stiff_wheel_16mm_figure": {"torque": T_rigid, "k_c": STIFF, "k_v": STIFF, **rigid.summary()},

@@ -28,9 +28,10 @@ import numpy as np
 
 from . import model
 from ..core.errors import InputError, SimulationError
+from ..core.jit import in_jit_folder
 from .inputs import TorqueInput
 from .params import CartParams
-from .domain import HALF_PI, check_case, check_start, check_step_height, first_violation, theta_init_rigid
+from .domain import HALF_PI, DomainError, check_case, check_start, check_step_height, first_violation, theta_init_rigid
 from .result import ClimbResult, param_vector
 
 __all__ = ["HALF_PI", "DEFAULT_RTOL", "DEFAULT_ATOL", "DEFAULT_DT_OUT", "DEFAULT_WINDOW", "N_OUT",
@@ -58,8 +59,9 @@ class _Integrator:
     def fallback(self) -> ca.Function:
         """The same DAE without IDACalcIC: z0 is consistent already and IDAS corrects x' itself."""
         if self._fallback is None:
-            self._fallback = ca.integrator(self.F.name() + "_noic", "idas", self.dae, 0.0, list(self.tau),
-                                           {**self.opts, "calc_ic": False})
+            with in_jit_folder():
+                self._fallback = ca.integrator(self.F.name() + "_noic", "idas", self.dae, 0.0, list(self.tau),
+                                               {**self.opts, "calc_ic": False})
         return self._fallback
 
 
@@ -82,7 +84,9 @@ def _build(torque_of_t, name: str, rtol: float, atol: float, n_out: int = N_OUT)
     grid = np.linspace(0, 1, n_out + 1)[1:]
     opts = {"reltol": rtol, "abstol": atol, "suppress_algebraic": True, "max_num_steps": 100000,
             "disable_internal_warnings": True, **model.jit_options()}
-    return _Integrator(F=ca.integrator(name, "idas", dae, 0.0, list(grid), opts), tau=grid, dae=dae, opts=opts)
+    with in_jit_folder():
+        F = ca.integrator(name, "idas", dae, 0.0, list(grid), opts)
+    return _Integrator(F=F, tau=grid, dae=dae, opts=opts)
 
 
 @lru_cache(maxsize=8)
@@ -145,8 +149,9 @@ def equilibrium(params: CartParams, h: float, torque: float) -> tuple[np.ndarray
         if (contact == 1 and d > 0) or (contact == 0 and d <= 0):
             q.setflags(write=False)
             return q, contact
-    raise SimulationError(f"no static equilibrium at the base of the step under the preload "
-                          f"{torque} N m (h = {h} m)")
+    raise DomainError(f"no static equilibrium at the base of the {h * 1e3:g} mm step under the torque {torque:g} N m: "
+                      "the elastic cart cannot rest against the step there (the torque is at or above what it can "
+                      "hold quasi-statically, or the tyre is too soft)")
 
 
 @dataclass

@@ -47,8 +47,8 @@ def check_output_file(path: str | Path, what: str = "output file", not_same_as: 
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise InputError(f"{what} {path}: folder {parent} does not exist")
-    if not os.access(parent, os.W_OK | os.X_OK) or (path.exists() and not os.access(path, os.W_OK)):
-        raise InputError(f"{what} {path}: not writable")
+    if not _can_create_in(parent) or (path.exists() and not os.access(path, os.W_OK)):
+        raise InputError(f"{what} {path}: folder {parent} is not writable")
     if not_same_as is not None and path.exists() and Path(not_same_as).exists() and \
             os.path.samefile(path, not_same_as):
         raise InputError(f"{what} {path} is the input file {not_same_as}: it would be overwritten")
@@ -67,9 +67,19 @@ def check_output_dir(path: str | Path, what: str = "output folder") -> Path:
     probe = path
     while not probe.exists():
         probe = probe.parent
-    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+    if not probe.is_dir() or not _can_create_in(probe):
         raise InputError(f"{what} {path}: {probe} is not writable")
     return path
+
+
+def _can_create_in(folder: Path) -> bool:
+    """Whether a file can be created in ``folder`` (tried, not inferred from permission bits,
+    which do not bind root and do not show read-only file systems)."""
+    try:
+        with tempfile.TemporaryFile(dir=folder):
+            return True
+    except OSError:
+        return False
 
 
 def write_csv(path: str | Path, header: list[str], rows, fmt: str = "{:.10g}") -> Path:

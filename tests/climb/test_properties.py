@@ -1,0 +1,198 @@
+"""Property-based tests (hypothesis): random valid carts and steps, invariants that physics
+guarantees.  Deterministic (derandomized) so that CI runs the same cases every time.  The number
+of cases of each property is its ``max_examples``; ``N_CASES`` adds them up."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from pysim import backends
+from pysim.app.cli import main
+from pysim.climb import model
+from pysim.climb.domain import DomainError, check_start, theta_init_rigid
+from pysim.climb.params import WILHELM2007, with_overrides
+from pysim.climb.result import param_vector
+from pysim.climb.simulate import equilibrium, simulate
+from pysim.climb.statics import quasi_static_threshold, rigid_static
+from pysim.climb.thresholds import make_input, min_torque
+from pysim.core.errors import InputError, SimulationError
+
+EXAMPLES = {"static": 420, "equilibrium": 250, "cli": 200, "order": 40, "monotone": 30, "energy": 30,
+            "thresholds": 15, "fmu": 25}
+N_CASES = sum(EXAMPLES.values())
+
+
+def _settings(key):
+    return settings(max_examples=EXAMPLES[key], deadline=None, derandomize=True, database=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+
+
+@st.composite
+def carts(draw):
+    """A cart around the paper's: every parameter varied within a factor of about two."""
+    b = draw(st.floats(0.3, 0.7))
+    changes = {
+        "m": draw(st.floats(10.0, 40.0)), "I": draw(st.floats(0.5, 3.0)), "b": b,
+        "r": draw(st.floats(0.05, 0.1)), "c_x": draw(st.floats(0.25, 0.75)) * b, "c_y": draw(st.floats(0.0, 0.3)),
+        "k_d": draw(st.floats(100.0, 400.0)), "k_dv": draw(st.floats(100.0, 400.0)),
+    }
+    cart = WILHELM2007.replace(**changes)
+    return with_overrides(cart, {"K": draw(st.floats(80.0, 400.0)), "K_v": draw(st.floats(0.5, 2.0)) * WILHELM2007.K_v},
+                          "hypothesis")
+
+
+heights = st.floats(0.08, 0.35)          # h / r
+
+
+def test_the_case_count():
+    assert N_CASES >= 1000
+
+
+@_settings("static")
+@given(carts(), heights)
+def test_rigid_static_torque_by_virtual_work_equals_the_closed_form(cart, x):
+    """Two formulations: virtual work by automatic differentiation of the geometry, and the closed
+    form T = -m g r cos th (b - c_x) / (b - r cos th) at the base of the step (c_y drops out)."""
+    h = x * cart.r
+    th = theta_init_rigid(cart.r, h)
+    closed = -cart.m * cart.g * cart.r * math.cos(th) * (cart.b - cart.c_x) / (cart.b - cart.r * math.cos(th))
+    res = rigid_static(cart, h)
+    assert res["torque"] == pytest.approx(closed, rel=1e-9)
+    assert res["torque_peak"] >= res["torque"] > 0
+
+
+@_settings("equilibrium")
+@given(carts(), heights)
+def test_the_preload_equilibrium_balances_and_rests_on_the_ground(cart, x):
+    h = x * cart.r
+    try:
+        q, contact = equilibrium(cart, h, cart.T0)
+        check_start(cart, h, q)
+    except DomainError:         # more than this cart can hold, or a tyre too soft: refused, not a verdict
+        assume(False)
+    res = np.array(model.functions()["static"](q, param_vector(cart, h), contact, cart.T0)).ravel()
+    assert np.max(np.abs(res)) < 1e-9 * cart.m * cart.g * cart.r
+    assert contact == 1 and 0 < q[1] < h and math.pi / 2 < q[0] < math.pi
+
+
+@_settings("cli")
+@given(st.sampled_from(["static", "climb"]), st.sampled_from(["m", "c_x", "k_c", "T0", "r", "I", "g", "K"]),
+       st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=6)),
+       st.one_of(st.floats(-1.0, 1.0), st.text(max_size=4)))
+def test_the_command_line_never_crashes_and_never_writes_nan(cmd, name, value, height):
+    """Random (mostly bad) parameters and step heights: exit 0 with finite JSON, or one line and
+    exit 2 or 3, never a traceback."""
+    args = [cmd, "--step-height", str(height), "--param", f"{name}={value}", "--json"]
+    if cmd == "climb":
+        args += ["--torque", "3.92", "--t-max", "3.2"]
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            status = main(args)
+        except SystemExit as exc:
+            status = exc.code
+    if status == 0:
+        json.loads(out.getvalue(), parse_constant=lambda c: pytest.fail(f"{c} in JSON"))
+    else:
+        assert status in (2, 3) and err.getvalue().count("\n") == 1 and "Traceback" not in err.getvalue()
+
+
+def _near_threshold(cart, h, f):
+    return make_input(cart, "step", f * rigid_static(cart, h)["torque_peak"])
+
+
+@_settings("order")
+@given(carts(), heights, st.floats(0.6, 1.05))
+def test_a_verdict_is_the_same_with_and_without_stopping_at_the_failure_proof(cart, x, f):
+    """Stopping at a failure proof may never hide a climb: the run that goes on must not reach the
+    top, and a climb must happen at the same time both ways."""
+    h = x * cart.r
+    tin = _near_threshold(cart, h, f)
+    try:
+        stop = simulate(cart, h, tin)
+        full = simulate(cart, h, tin, stop_at_failure=False, t_max=stop.t_end + 2.0)
+    except DomainError:
+        assume(False)
+    if stop.verdict == "failed":
+        assert full.t_top is None and full.verdict in ("failed", "invalid")
+    elif stop.verdict == "climbed":
+        assert full.verdict == "climbed" and full.t_top == pytest.approx(stop.t_top, abs=1e-9)
+    times = [e["t"] for e in stop.events]
+    assert times == sorted(times)
+
+
+@_settings("monotone")
+@given(carts(), heights, st.floats(0.5, 1.0), st.floats(0.01, 0.3))
+def test_climbing_is_monotone_in_the_torque(cart, x, f, df):
+    h = x * cart.r
+    T = f * rigid_static(cart, h)["torque_peak"]
+    try:
+        lo = simulate(cart, h, make_input(cart, "step", T))
+        hi = simulate(cart, h, make_input(cart, "step", T * (1 + df)))
+    except DomainError:
+        assume(False)
+    assume(lo.valid and hi.valid)
+    if lo.verdict == "climbed":
+        assert hi.verdict == "climbed"
+    if hi.verdict == "failed":
+        assert lo.verdict == "failed"
+
+
+@_settings("energy")
+@given(carts(), heights, st.floats(0.6, 1.0))
+def test_energy_balance_holds_on_every_run(cart, x, f):
+    """Kinetic + potential energy + dissipated energy - work of the torque is constant."""
+    h = x * cart.r
+    try:
+        r = simulate(cart, h, _near_threshold(cart, h, f))
+    except DomainError:
+        assume(False)
+    s = r.series()
+    E = s["E_kin"] + s["E_corner"] + s["E_ground"] + s["E_gravity"] + s["E_dissipated"] - s["W_torque"]
+    scale = max(np.max(np.abs(s["W_torque"])), cart.m * cart.g * h)
+    assert np.max(np.abs(E - E[0])) / scale < 1e-5
+
+
+@_settings("thresholds")
+@given(carts(), st.floats(0.1, 0.3))
+def test_step_threshold_below_quasi_static_below_rigid_static(cart, x):
+    """A torque step stores energy in the tyre: it needs no more than holding the cart in
+    equilibrium all the way up (quasi-static), which needs no more than a rigid wheel."""
+    h = x * cart.r
+    try:
+        step = min_torque(cart, h, "step")
+    except DomainError:
+        assume(False)
+    qs = quasi_static_threshold(cart, h)["torque"]
+    rigid = rigid_static(cart, h)["torque_peak"]
+    assert step["torque"] <= qs + step["tol"] and qs <= rigid * (1 + 1e-9)
+
+
+@_settings("fmu")
+@given(carts(), heights, st.floats(0.6, 1.05))
+def test_the_fmu_gives_the_idas_verdict(cart, x, f):
+    """The co-simulation FMU (its own Dormand-Prince solver, events inside each step) and IDAS."""
+    pytest.importorskip("fmpy")
+    h = x * cart.r
+    tin = _near_threshold(cart, h, f)
+    try:
+        a = simulate(cart, h, tin)
+        b = backends.get("fmu-cs").simulate(cart, h, tin)
+    except DomainError:
+        assume(False)
+    assume(a.valid and b.valid)
+    if a.verdict != b.verdict:                  # only a case on the knife's edge may differ: check it is one
+        T = tin.T1
+        near = [simulate(cart, h, make_input(cart, "step", T * (1 + s))).verdict for s in (-2e-4, 2e-4)]
+        assert near[0] != near[1], (a.verdict, b.verdict)
+    else:
+        if a.t_top is not None:
+            assert b.t_top == pytest.approx(a.t_top, abs=2e-3)
