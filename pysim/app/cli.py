@@ -42,9 +42,6 @@ class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kw):
         kw.setdefault("formatter_class", _Help)
         kw.setdefault("epilog", EXIT_STATUSES)
-        if "help" in kw and "description" not in kw:        # a subcommand: its one-line description
-            kw["description"] = kw["help"][0].upper() + kw["help"][1:] + "."
-        kw.pop("help", None)
         super().__init__(*args, **kw)
 
     def error(self, message):          # one line, exit 2 (argparse prints usage + message)
@@ -252,6 +249,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="timings of a climb and a threshold search against a scipy baseline")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--repeat", type=int, default=5, help="repetitions per figure (median is reported)")
+    for action in sub._choices_actions:                      # each subcommand's one-line description
+        sub.choices[action.dest].description = action.help[0].upper() + action.help[1:] + "."
     return ap
 
 

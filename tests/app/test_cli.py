@@ -70,3 +70,18 @@ def test_no_half_written_csv_on_bad_input(tmp_path):
     r = run("climb", "--step-height", "0.2", "--torque", "4", "--csv", str(csv))
     assert r.returncode == 2 and not csv.exists()
     assert not list(tmp_path.iterdir())
+
+
+def test_every_subcommand_has_a_description_defaults_and_exit_statuses():
+    from pysim.app.cli import COMMANDS, build_parser
+    parser = build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    assert set(sub.choices) == set(COMMANDS)
+    for name, p in sub.choices.items():
+        text = p.format_help()
+        assert p.description and p.description.endswith("."), name
+        assert "exit status: 0 success" in text and "2 bad input" in text, name
+    climb = sub.choices["climb"].format_help()
+    assert "(default: step)" in climb or "default step" in climb
+    r = run("--version")
+    assert r.returncode == 0 and r.stdout.startswith("pysim ")
