@@ -113,10 +113,10 @@ def write(outdir: Path, results: dict) -> Path:
     """Write ``outdir/report.html`` from the results of ``make run``; returns its path."""
     t2 = results["table2"]
     static_rows = [[f"{r['step_height'] * 1e3:.2f}", r["static"],
-                    f"{r['published']['static'][0]} &plusmn; {r['published']['static'][1]}", r["quasi_static_elastic"]]
-                   for r in t2]
+                    "{} &plusmn; {}".format(*r["published"]["static"]) if "static" in r["published"] else "",
+                    r["quasi_static_elastic"]] for r in t2]
     rows = []
-    for c in results["table2_cells"]:
+    for c in results.get("table2_cells", []):
         note = ("calibration target: k_v is fitted to it" if c["calibrated"] else
                 f"&#9733; predicted blind ({c['blind_prediction']:.3f} N m recorded before the paper's value was "
                 "available to the project)" if c["blind_prediction"] is not None else "")
@@ -124,7 +124,8 @@ def write(outdir: Path, results: dict) -> Path:
                      f"{c['experiment'][0]} &plusmn; {c['experiment'][1]}", c["paper_simulation"], c["project"],
                      f"{c['project_vs_experiment_percent']:+.1f} %", f"{c['project_vs_paper_simulation_percent']:+.1f} %",
                      f"{c['paper_simulation_vs_experiment_percent']:+.1f} %", note])
-    miss = next(c for c in results["table2_cells"] if c["input"] == "ramp" and abs(c["step_height"] - 0.016) < 1e-9)
+    miss = next((c for c in results.get("table2_cells", [])
+                 if c["input"] == "ramp" and abs(c["step_height"] - 0.016) < 1e-9), None)
     c = results["climb_16mm_3.92"]
     parts = [f"<h1>pysim {__version__}: wheel&ndash;ground interaction report</h1>",
              f"<p>Generated {time.strftime('%Y-%m-%d %H:%M:%S')} on {html.escape(platform.node())} "
@@ -139,6 +140,7 @@ def write(outdir: Path, results: dict) -> Path:
                     "Table II, dynamic thresholds (step input; ramp 0.5 N m/s): the published experiment and "
                     "simulation beside this project's values. k_v was calibrated on the 16 mm step threshold; the "
                     "three cells marked &#9733; were predicted blind."),
+             "" if miss is None else
              f"<p>The paper's own model misses the 16 mm ramp experiment by "
              f"{miss['paper_simulation_vs_experiment_percent']:.0f} % ({miss['paper_simulation']} against "
              f"{miss['experiment'][0]} &plusmn; {miss['experiment'][1]} N m); this project's model, with the same "
@@ -149,7 +151,7 @@ def write(outdir: Path, results: dict) -> Path:
              f"<p>16 mm climb, torque step 0.73 &rarr; 3.92 N m at 3 s: lift-off at {c['t_liftoff']:.3f} s "
              f"(paper 3.07 s), top at {c['t_top']:.3f} s (paper 3.66 s), peak compression {c['c_max'] * 1e3:.3f} mm, "
              f"largest required corner friction {c['mu_max']:.3g}.</p>"]
-    if results["fig7"]["failed"]:
+    if results.get("fig7", {}).get("failed"):
         parts.append(f"<p>Fig. 7: {len(results['fig7']['failed'])} of {len(fig7_points(results))} points have no "
                      "threshold because the runs leave the model's domain (the wheel is thrown off the corner, or "
                      "the tyre is compressed by the whole step); they are gaps in the figure, not guesses: "
