@@ -38,8 +38,16 @@ __all__ = ["WILHELM2007", "CartParams", "ClimbResult", "StaticTorque", "Threshol
 ESTIMATORS = ("wls", "ls", "kf1", "kf2", "dm")
 
 
+class _Record:
+    """A typed result that also reads as a plain dict (``to_dict``), e.g. for JSON."""
+
+    def to_dict(self) -> dict:
+        """The fields as a plain dict."""
+        return asdict(self)
+
+
 @dataclass(frozen=True)
-class StaticTorque:
+class StaticTorque(_Record):
     """Rigid-wheel static torque at a step (virtual work on the rigid geometry).
 
     torque: N m, at the base of the step (where it is largest for the paper's cart);
@@ -56,13 +64,9 @@ class StaticTorque:
     h_over_r: float
     b_over_r: float
 
-    def to_dict(self) -> dict:
-        """The fields as a plain dict."""
-        return asdict(self)
-
 
 @dataclass(frozen=True)
-class Threshold:
+class Threshold(_Record):
     """The smallest drive torque that climbs, found by bisection between simulated runs.
 
     torque: N m, the smallest torque seen to climb; bracket: [fails, climbs] in N m, narrower than
@@ -77,13 +81,9 @@ class Threshold:
     tol: float
     backend: str
 
-    def to_dict(self) -> dict:
-        """The fields as a plain dict."""
-        return asdict(self)
-
 
 @dataclass(frozen=True)
-class Mobility:
+class Mobility(_Record):
     """Kinematic structure of a wheeled robot (Gracia & Tornero 2007, Sec. 2).
 
     k: number of velocities (body vx, vy, omega and the wheel rates); rank: rank of the compound
@@ -99,10 +99,6 @@ class Mobility:
     singular: bool
     singular_sets: list
     wheels: list
-
-    def to_dict(self) -> dict:
-        """The fields as a plain dict."""
-        return asdict(self)
 
 
 def load_cart(path: str | Path) -> CartParams:
