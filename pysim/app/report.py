@@ -8,11 +8,8 @@ fig_slip_paths_{rectangle,eight,turns3}.png and fig_slip_sensors.png.
 
 from __future__ import annotations
 
-import json
 import math
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np

@@ -16,6 +16,8 @@ th = 90 deg; failure proven by the energy barrier applied to the FMU's own outpu
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import math
 import time
 

@@ -4,6 +4,8 @@ code, and a Co-Simulation driver that steps like the plant's own step function.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import casadi as ca
 import numpy as np
 

@@ -23,7 +23,6 @@ from pysim.climb.result import param_vector
 from pysim.climb.simulate import equilibrium, simulate
 from pysim.climb.statics import quasi_static_threshold, rigid_static
 from pysim.climb.thresholds import make_input, min_torque
-from pysim.core.errors import InputError, SimulationError
 
 EXAMPLES = {"static": 420, "equilibrium": 250, "cli": 200, "order": 40, "monotone": 30, "energy": 30,
             "thresholds": 15, "fmu": 25}

@@ -19,7 +19,7 @@ fmpy = pytest.importorskip("fmpy")
 from pysim import backends                                           # noqa: E402
 from pysim.app import cosim                                          # noqa: E402
 from pysim.climb import inputs, simulate as S                        # noqa: E402
-from pysim.fmi import build as fmubuild, cart as fmucart, forklift as fmuforklift, models as fmumodels  # noqa: E402
+from pysim.fmi import build as fmubuild, cart as fmucart, models as fmumodels  # noqa: E402
 from pysim.climb.result import ClimbResult                           # noqa: E402
 from pysim.climb.thresholds import min_torque                        # noqa: E402
 from pysim.core.resources import fmu_build_dir                       # noqa: E402
