@@ -1,7 +1,6 @@
 /* FMI 2.0 interface (Co-Simulation and Model Exchange): translation onto instance.c.
- * Functions for features the FMU does not declare (Integer/String variables, FMU state,
- * directional derivatives, input derivatives, asynchronous steps) return fmi2Error with a log
- * message. */
+ * Functions for features the FMU does not declare (Integer/String variables, input derivatives,
+ * asynchronous steps) return fmi2Error with a log message. */
 #include <stdio.h>
 #include <string.h>
 
@@ -162,15 +161,6 @@ NO_VARIABLES(fmi2SetString, (fmi2Component c, const fmi2ValueReference vr[], siz
         instance_error(INST, #FN, "not supported by this FMU");     \
         return fmi2Error;                                            \
     }
-UNSUPPORTED(fmi2GetFMUstate, (fmi2Component c, fmi2FMUstate *s))
-UNSUPPORTED(fmi2SetFMUstate, (fmi2Component c, fmi2FMUstate s))
-UNSUPPORTED(fmi2FreeFMUstate, (fmi2Component c, fmi2FMUstate *s))
-UNSUPPORTED(fmi2SerializedFMUstateSize, (fmi2Component c, fmi2FMUstate s, size_t *size))
-UNSUPPORTED(fmi2SerializeFMUstate, (fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t size))
-UNSUPPORTED(fmi2DeSerializeFMUstate, (fmi2Component c, const fmi2Byte b[], size_t size, fmi2FMUstate *s))
-UNSUPPORTED(fmi2GetDirectionalDerivative, (fmi2Component c, const fmi2ValueReference u[], size_t nu,
-                                           const fmi2ValueReference k[], size_t nk, const fmi2Real dv[],
-                                           fmi2Real dz[]))
 UNSUPPORTED(fmi2SetRealInputDerivatives, (fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                           const fmi2Integer order[], const fmi2Real value[]))
 UNSUPPORTED(fmi2GetRealOutputDerivatives, (fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
@@ -180,6 +170,53 @@ UNSUPPORTED(fmi2GetStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Status 
 UNSUPPORTED(fmi2GetIntegerStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Integer *value))
 UNSUPPORTED(fmi2GetBooleanStatus, (fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value))
 UNSUPPORTED(fmi2GetStringStatus, (fmi2Component c, const fmi2StatusKind s, fmi2String *value))
+
+fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    CHECK_INSTANCE();
+    return (fmi2Status)instance_get_state(INST, "fmi2GetFMUstate", (void **)FMUstate);
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
+    CHECK_INSTANCE();
+    return (fmi2Status)instance_set_state(INST, "fmi2SetFMUstate", FMUstate);
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
+    CHECK_INSTANCE();
+    if (FMUstate) {
+        instance_free_state(*FMUstate);
+        *FMUstate = NULL;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate, size_t *size) {
+    CHECK_INSTANCE();
+    if (!size) return (fmi2Status)instance_error(INST, "fmi2SerializedFMUstateSize", "NULL size");
+    *size = instance_serialized_size();
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate, fmi2Byte serializedState[], size_t size) {
+    CHECK_INSTANCE();
+    return (fmi2Status)instance_serialize(INST, "fmi2SerializeFMUstate", FMUstate, (unsigned char *)serializedState,
+                                          size);
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[], size_t size,
+                                   fmi2FMUstate *FMUstate) {
+    CHECK_INSTANCE();
+    return (fmi2Status)instance_deserialize(INST, "fmi2DeSerializeFMUstate", (const unsigned char *)serializedState,
+                                            size, (void **)FMUstate);
+}
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[], size_t nUnknown,
+                                        const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
+    CHECK_INSTANCE();
+    return (fmi2Status)instance_derivatives(INST, "fmi2GetDirectionalDerivative", vUnknown_ref, nUnknown, vKnown_ref,
+                                            nKnown, dvKnown, nKnown, dvUnknown, nUnknown, 0);
+}
 
 fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
     CHECK_INSTANCE();
@@ -260,7 +297,7 @@ fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real nominals[
         instance_error(INST, "fmi2GetNominalsOfContinuousStates", "expected %d states, got %zu", MODEL_NX, nx);
         return fmi2Error;
     }
-    for (i = 0; i < nx; i++) nominals[i] = 1.0;
+    for (i = 0; i < nx; i++) nominals[i] = MODEL_X_NOMINAL[i];
     return fmi2OK;
 }
 

@@ -1,6 +1,6 @@
 /* FMI 3.0 interface (Model Exchange and Co-Simulation): translation onto instance.c.
- * Functions for features the FMU does not declare (other variable types, FMU state, directional
- * derivatives, clocks, Scheduled Execution) return fmi3Error with a log message. */
+ * Functions for features the FMU does not declare (other variable types, clocks, Scheduled
+ * Execution, output derivatives) return fmi3Error with a log message. */
 #include <stdio.h>
 #include <string.h>
 
@@ -227,18 +227,6 @@ UNSUPPORTED(GetNumberOfVariableDependencies, (fmi3Instance instance, fmi3ValueRe
 UNSUPPORTED(GetVariableDependencies, (fmi3Instance instance, fmi3ValueReference dependent, size_t e1[],
                                       fmi3ValueReference independents[], size_t e2[], fmi3DependencyKind kinds[],
                                       size_t n))
-UNSUPPORTED(GetFMUState, (fmi3Instance instance, fmi3FMUState *s))
-UNSUPPORTED(SetFMUState, (fmi3Instance instance, fmi3FMUState s))
-UNSUPPORTED(FreeFMUState, (fmi3Instance instance, fmi3FMUState *s))
-UNSUPPORTED(SerializedFMUStateSize, (fmi3Instance instance, fmi3FMUState s, size_t *size))
-UNSUPPORTED(SerializeFMUState, (fmi3Instance instance, fmi3FMUState s, fmi3Byte b[], size_t size))
-UNSUPPORTED(DeserializeFMUState, (fmi3Instance instance, const fmi3Byte b[], size_t size, fmi3FMUState *s))
-UNSUPPORTED(GetDirectionalDerivative, (fmi3Instance instance, const fmi3ValueReference u[], size_t nu,
-                                       const fmi3ValueReference k[], size_t nk, const fmi3Float64 seed[],
-                                       size_t ns, fmi3Float64 sens[], size_t nsens))
-UNSUPPORTED(GetAdjointDerivative, (fmi3Instance instance, const fmi3ValueReference u[], size_t nu,
-                                   const fmi3ValueReference k[], size_t nk, const fmi3Float64 seed[], size_t ns,
-                                   fmi3Float64 sens[], size_t nsens))
 UNSUPPORTED(EnterConfigurationMode, (fmi3Instance instance))
 UNSUPPORTED(ExitConfigurationMode, (fmi3Instance instance))
 UNSUPPORTED(GetIntervalDecimal, (fmi3Instance instance, const fmi3ValueReference vr[], size_t nvr,
@@ -261,6 +249,62 @@ UNSUPPORTED(GetOutputDerivatives, (fmi3Instance instance, const fmi3ValueReferen
                                    const fmi3Int32 orders[], fmi3Float64 values[], size_t nValues))
 UNSUPPORTED(ActivateModelPartition, (fmi3Instance instance, fmi3ValueReference clockReference,
                                      fmi3Float64 activationTime))
+
+/* --- FMU state --------------------------------------------------------------------------- */
+fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
+    CHECK_INSTANCE();
+    return done(INST, instance_get_state(INST, "GetFMUState", (void **)FMUState));
+}
+
+fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
+    CHECK_INSTANCE();
+    return done(INST, instance_set_state(INST, "SetFMUState", FMUState));
+}
+
+fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
+    CHECK_INSTANCE();
+    if (FMUState) {
+        instance_free_state(*FMUState);
+        *FMUState = NULL;
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size) {
+    CHECK_INSTANCE();
+    if (!size) return done(INST, instance_error(INST, "SerializedFMUStateSize", "NULL size"));
+    *size = instance_serialized_size();
+    return fmi3OK;
+}
+
+fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[],
+                                 size_t size) {
+    CHECK_INSTANCE();
+    return done(INST, instance_serialize(INST, "SerializeFMUState", FMUState, serializedState, size));
+}
+
+fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size,
+                                   fmi3FMUState *FMUState) {
+    CHECK_INSTANCE();
+    return done(INST, instance_deserialize(INST, "DeserializeFMUState", serializedState, size, (void **)FMUState));
+}
+
+/* --- derivatives -------------------------------------------------------------------------- */
+fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns,
+                                        const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[],
+                                        size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity) {
+    CHECK_INSTANCE();
+    return done(INST, instance_derivatives(INST, "GetDirectionalDerivative", unknowns, nUnknowns, knowns, nKnowns,
+                                           seed, nSeed, sensitivity, nSensitivity, 0));
+}
+
+fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns,
+                                    const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[],
+                                    size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity) {
+    CHECK_INSTANCE();
+    return done(INST, instance_derivatives(INST, "GetAdjointDerivative", unknowns, nUnknowns, knowns, nKnowns, seed,
+                                           nSeed, sensitivity, nSensitivity, 1));
+}
 
 /* --- Model Exchange ---------------------------------------------------------------------- */
 fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
@@ -333,7 +377,7 @@ fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, fmi3Float64 
         instance_error(INST, "GetNominalsOfContinuousStates", "expected %d states, got %zu", MODEL_NX, nx);
         return fmi3Error;
     }
-    for (i = 0; i < nx; i++) nominals[i] = 1.0;
+    for (i = 0; i < nx; i++) nominals[i] = MODEL_X_NOMINAL[i];
     return fmi3OK;
 }
 

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "instance.h"
+#include "model_jac.h"
 
 static const char *MODE_NAMES[] = {"Instantiated", "Initialization Mode", "Event Mode", "Continuous-Time Mode",
                                    "Step Mode", "Terminated", "Error"};
@@ -90,7 +91,7 @@ int instance_get_real(Instance *inst, const char *function, unsigned vr, double 
     const VarInfo *v = lookup(inst, function, vr);
     if (!v) return ST_ERROR;
     if (instance_require(inst, function, ALL_ACTIVE) != ST_OK) return ST_ERROR;
-    if (v->kind == V_FLAG || v->kind == V_MODE)
+    if (v->kind == V_FLAG || v->kind == V_MODE || v->kind == V_PFLAG)
         return instance_error(inst, function, "%s is a Boolean", v->name);
     if (inst->mode == M_INIT && (v->kind == V_STATE || v->kind == V_DERIV || v->kind == V_OUTPUT))
         if (initial_state(inst, function) != ST_OK) return ST_ERROR;
@@ -151,6 +152,7 @@ int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *va
     if (!v) return ST_ERROR;
     if (instance_require(inst, function, ALL_ACTIVE) != ST_OK) return ST_ERROR;
     if (v->kind == V_FLAG) { *value = inst->model.flags[v->index]; return ST_OK; }
+    if (v->kind == V_PFLAG) { *value = inst->model.p[v->index] != 0.0; return ST_OK; }
     if (v->kind == V_MODE) {
         if (inst->mode == M_INIT && initial_state(inst, function) != ST_OK) return ST_ERROR;
         *value = inst->model.mode;
@@ -162,9 +164,11 @@ int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *va
 int instance_set_bool(Instance *inst, const char *function, unsigned vr, int value) {
     const VarInfo *v = lookup(inst, function, vr);
     if (!v) return ST_ERROR;
-    if (v->kind != V_FLAG) return instance_error(inst, function, "%s is not a Boolean parameter", v->name);
+    if (v->kind != V_FLAG && v->kind != V_PFLAG)
+        return instance_error(inst, function, "%s is not a Boolean parameter", v->name);
     if (instance_require(inst, function, MASK(M_INSTANTIATED) | MASK(M_INIT)) != ST_OK) return ST_ERROR;
-    inst->model.flags[v->index] = value != 0;
+    if (v->kind == V_PFLAG) inst->model.p[v->index] = value != 0 ? 1.0 : 0.0;
+    else inst->model.flags[v->index] = value != 0;
     return ST_OK;
 }
 
@@ -299,5 +303,190 @@ int instance_do_step(Instance *inst, double t, double h) {
             instance_debug(inst, "t = %.12g s: mode switch(es) in this step, mode = %d", t + h, inst->model.mode);
     }
     inst->time = t + h;
+    return ST_OK;
+}
+
+/* --- FMU state ---------------------------------------------------------------------------- */
+#define STATE_MAGIC "PYSIMFS1"
+
+typedef struct {
+    char magic[8];
+    char token[40];             /* the FMI 3 instantiation token of the FMU that wrote it */
+    int co_simulation;
+    Mode mode;
+    Model model;
+    double time, tolerance;
+    Solver solver;
+} InstanceState;
+
+static void state_fill(const Instance *inst, InstanceState *s) {
+    memset(s, 0, sizeof *s);
+    memcpy(s->magic, STATE_MAGIC, 8);
+    strncpy(s->token, MODEL_TOKEN3, sizeof s->token - 1);
+    s->co_simulation = inst->co_simulation;
+    s->mode = inst->mode;
+    s->model = inst->model;
+    s->time = inst->time;
+    s->tolerance = inst->tolerance;
+    s->solver = inst->solver;
+}
+
+static unsigned STATE_MODES = MASK(M_INSTANTIATED) | MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_STEP) |
+                              MASK(M_TERMINATED);
+
+int instance_get_state(Instance *inst, const char *fn, void **state) {
+    InstanceState *s;
+    if (instance_require(inst, fn, STATE_MODES) != ST_OK) return ST_ERROR;
+    if (!state) return instance_error(inst, fn, "NULL state pointer");
+    s = (InstanceState *)*state;            /* an earlier state is overwritten in place */
+    if (!s) {
+        s = malloc(sizeof *s);
+        if (!s) return instance_error(inst, fn, "out of memory");
+    } else if (memcmp(s->magic, STATE_MAGIC, 8) != 0) {
+        return instance_error(inst, fn, "the state to overwrite was not made by this FMU");
+    }
+    state_fill(inst, s);
+    *state = s;
+    return ST_OK;
+}
+
+static int state_valid(Instance *inst, const char *fn, const InstanceState *s) {
+    if (memcmp(s->magic, STATE_MAGIC, 8) != 0 || strncmp(s->token, MODEL_TOKEN3, sizeof s->token) != 0)
+        return instance_error(inst, fn, "the FMU state was not made by this FMU (%s)", MODEL_ID);
+    if (s->co_simulation != inst->co_simulation)
+        return instance_error(inst, fn, "the FMU state is of a %s instance, this one is %s",
+                              s->co_simulation ? "Co-Simulation" : "Model Exchange",
+                              inst->co_simulation ? "Co-Simulation" : "Model Exchange");
+    if (s->mode < M_INSTANTIATED || s->mode > M_TERMINATED)
+        return instance_error(inst, fn, "the FMU state is corrupt (mode %d)", (int)s->mode);
+    return ST_OK;
+}
+
+int instance_set_state(Instance *inst, const char *fn, const void *state) {
+    const InstanceState *s = (const InstanceState *)state;
+    if (instance_require(inst, fn, STATE_MODES) != ST_OK) return ST_ERROR;
+    if (!s) return instance_error(inst, fn, "NULL state");
+    if (state_valid(inst, fn, s) != ST_OK) return ST_ERROR;
+    inst->mode = s->mode;
+    inst->model = s->model;
+    inst->time = s->time;
+    inst->tolerance = s->tolerance;
+    inst->solver = s->solver;
+    return ST_OK;
+}
+
+void instance_free_state(void *state) { free(state); }
+
+size_t instance_serialized_size(void) { return sizeof(InstanceState); }
+
+int instance_serialize(Instance *inst, const char *fn, const void *state, unsigned char *bytes, size_t size) {
+    if (!state || !bytes) return instance_error(inst, fn, "NULL state or buffer");
+    if (size != sizeof(InstanceState))
+        return instance_error(inst, fn, "the buffer has %zu bytes, the state needs %zu", size, sizeof(InstanceState));
+    if (state_valid(inst, fn, (const InstanceState *)state) != ST_OK) return ST_ERROR;
+    memcpy(bytes, state, sizeof(InstanceState));
+    return ST_OK;
+}
+
+int instance_deserialize(Instance *inst, const char *fn, const unsigned char *bytes, size_t size, void **state) {
+    InstanceState tmp, *s;
+    if (!bytes || !state) return instance_error(inst, fn, "NULL buffer or state pointer");
+    if (size != sizeof(InstanceState))
+        return instance_error(inst, fn, "%zu bytes are not a serialized state of this FMU (%zu bytes)", size,
+                              sizeof(InstanceState));
+    memcpy(&tmp, bytes, sizeof tmp);
+    if (state_valid(inst, fn, &tmp) != ST_OK) return ST_ERROR;
+    s = (InstanceState *)*state;
+    if (!s) {
+        s = malloc(sizeof *s);
+        if (!s) return instance_error(inst, fn, "out of memory");
+    }
+    *s = tmp;
+    *state = s;
+    return ST_OK;
+}
+
+/* --- directional and adjoint derivatives -------------------------------------------------- */
+#define JAC_ROWS (MODEL_NX + MODEL_NY_REAL)
+#define JAC_COLS (MODEL_NX + MODEL_NU_REAL)
+
+static int jacobian(Instance *inst, const char *fn, double *J) {
+    double mode = inst->model.mode;
+    const double *arg[4] = {inst->model.x, inst->model.u, inst->model.p, &mode};
+    double *res[1] = {J};
+    casadi_int sz_arg = 0, sz_res = 0, sz_iw = 0, sz_w = 0;
+    int rc;
+    double *w = NULL;
+    casadi_int *iw = NULL;
+    if (model_jac_work(&sz_arg, &sz_res, &sz_iw, &sz_w) != 0 || sz_arg > 4 || sz_res > 1)
+        return instance_error(inst, fn, "the Jacobian code has an unexpected signature");
+    if (sz_w > 0 && !(w = malloc((size_t)sz_w * sizeof *w))) return instance_error(inst, fn, "out of memory");
+    if (sz_iw > 0 && !(iw = malloc((size_t)sz_iw * sizeof *iw))) { free(w); return instance_error(inst, fn, "out of memory"); }
+    rc = model_jac(arg, res, iw, w, 0);
+    free(w);
+    free(iw);
+    return rc == 0 ? ST_OK : instance_error(inst, fn, "the Jacobian could not be evaluated at t = %g s", inst->time);
+}
+
+/* row of an unknown in J (-1 - k for the output state x_k, whose row is the unit vector e_k) */
+static int jac_row(Instance *inst, const char *fn, unsigned vr, int *row) {
+    const VarInfo *v = lookup(inst, fn, vr);
+    if (!v) return ST_ERROR;
+    switch (v->kind) {
+    case V_DERIV: *row = v->index; return ST_OK;
+    case V_OUTPUT: *row = MODEL_NX + v->index; return ST_OK;
+    case V_STATE: *row = -1 - v->index; return ST_OK;
+    default: return instance_error(inst, fn, "%s is not a state derivative, output or state", v->name);
+    }
+}
+
+static int jac_col(Instance *inst, const char *fn, unsigned vr, int *col) {
+    const VarInfo *v = lookup(inst, fn, vr);
+    if (!v) return ST_ERROR;
+    switch (v->kind) {
+    case V_STATE: *col = v->index; return ST_OK;
+    case V_INPUT: *col = MODEL_NX + v->index; return ST_OK;
+    default: return instance_error(inst, fn, "%s is not a continuous state or an input", v->name);
+    }
+}
+
+static double jac_entry(const double *J, int row, int col) {
+    if (row < 0) return col == -1 - row ? 1.0 : 0.0;
+    return J[row + JAC_ROWS * col];
+}
+
+int instance_derivatives(Instance *inst, const char *fn, const unsigned *unknowns, size_t nu, const unsigned *knowns,
+                         size_t nk, const double *seed, size_t nseed, double *sens, size_t nsens, int adjoint) {
+    double J[JAC_ROWS * JAC_COLS > 0 ? JAC_ROWS * JAC_COLS : 1];
+    int rows[JAC_ROWS + MODEL_NX], cols[JAC_COLS];
+    size_t i, j;
+    if (instance_require(inst, fn, MASK(M_INIT) | MASK(M_EVENT) | MASK(M_CONT) | MASK(M_STEP) | MASK(M_TERMINATED)) != ST_OK)
+        return ST_ERROR;
+    if ((nu && !unknowns) || (nk && !knowns) || (nseed && !seed) || (nsens && !sens))
+        return instance_error(inst, fn, "NULL array");
+    if (nseed != (adjoint ? nu : nk) || nsens != (adjoint ? nk : nu))
+        return instance_error(inst, fn, "%zu seeds and %zu sensitivities for %zu unknowns and %zu knowns", nseed, nsens,
+                              nu, nk);
+    if (nu > sizeof rows / sizeof rows[0] || nk > sizeof cols / sizeof cols[0])
+        return instance_error(inst, fn, "more unknowns or knowns than the FMU has (%zu, %zu)", nu, nk);
+    for (i = 0; i < nu; i++)
+        if (jac_row(inst, fn, unknowns[i], &rows[i]) != ST_OK) return ST_ERROR;
+    for (j = 0; j < nk; j++)
+        if (jac_col(inst, fn, knowns[j], &cols[j]) != ST_OK) return ST_ERROR;
+    if (inst->mode == M_INIT && initial_state(inst, fn) != ST_OK) return ST_ERROR;
+    if (jacobian(inst, fn, J) != ST_OK) return ST_ERROR;
+    if (!adjoint) {
+        for (i = 0; i < nu; i++) {
+            double acc = 0.0;
+            for (j = 0; j < nk; j++) acc += jac_entry(J, rows[i], cols[j]) * seed[j];
+            sens[i] = acc;
+        }
+    } else {
+        for (j = 0; j < nk; j++) {
+            double acc = 0.0;
+            for (i = 0; i < nu; i++) acc += seed[i] * jac_entry(J, rows[i], cols[j]);
+            sens[j] = acc;
+        }
+    }
     return ST_OK;
 }

@@ -63,4 +63,22 @@ int instance_completed_step(Instance *inst);
 /* Co-Simulation */
 int instance_do_step(Instance *inst, double t, double h);
 
+/* FMU state: a copy of everything that evolves (model, time, state machine, solver step size), so
+ * a restored instance continues bit for bit.  The serialized form is a fixed-size record tagged
+ * with the FMU's instantiation token: it is valid for the same FMU binary on the same platform. */
+int instance_get_state(Instance *inst, const char *function, void **state);
+int instance_set_state(Instance *inst, const char *function, const void *state);
+void instance_free_state(void *state);
+size_t instance_serialized_size(void);
+int instance_serialize(Instance *inst, const char *function, const void *state, unsigned char *bytes, size_t size);
+int instance_deserialize(Instance *inst, const char *function, const unsigned char *bytes, size_t size, void **state);
+
+/* Directional (adjoint = 0) or adjoint (adjoint = 1) derivatives of state derivatives, outputs and
+ * output states with respect to states and inputs, from the CasADi-generated Jacobian:
+ * forward: sens[i] = sum_j J[unknown_i, known_j] seed[j] (nseed = nk, nsens = nu);
+ * adjoint: sens[j] = sum_i seed[i] J[unknown_i, known_j] (nseed = nu, nsens = nk). */
+int instance_derivatives(Instance *inst, const char *function, const unsigned *unknowns, size_t nu,
+                         const unsigned *knowns, size_t nk, const double *seed, size_t nseed, double *sens,
+                         size_t nsens, int adjoint);
+
 #endif

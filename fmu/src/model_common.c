@@ -10,6 +10,7 @@ void model_apply_starts(Model *m) {
         case V_INPUT: m->u[v->index] = v->start; break;
         case V_AUX: m->aux[v->index] = v->start; break;
         case V_FLAG: m->flags[v->index] = v->start != 0.0; break;
+        case V_PFLAG: m->p[v->index] = v->start != 0.0 ? 1.0 : 0.0; break;
         default: break;
         }
     }

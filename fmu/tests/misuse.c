@@ -75,7 +75,7 @@ static void fmi3_cases(void) {
     ERR3(fmi3GetFloat64(cs, NULL, 1, v, 1));                                        /* NULL array */
     ERR3(fmi3GetFloat64(cs, vr_th_out, 1, v, 2));                                   /* wrong number of values */
     ERR3(fmi3GetInt32(cs, &vr_T, 1, iv, 1));                                        /* no Int32 variables */
-    ERR3(fmi3GetFMUState(cs, &state));                                              /* not supported */
+    ERR3(fmi3GetFMUState(cs, NULL));                                                /* NULL state pointer */
     ERR3(fmi3GetContinuousStates(cs, x, 4));                                        /* ME function in CS */
     ERR3(fmi3ExitInitializationMode(cs));                                           /* not in init mode */
     OK3(fmi3EnterInitializationMode(cs, fmi3True, 1e-8, 0.0, fmi3False, 0.0));
@@ -89,6 +89,22 @@ static void fmi3_cases(void) {
     ERR3(fmi3DoStep(cs, 5.0, 1e-3, fmi3True, NULL, NULL, NULL, NULL));              /* wrong current time */
     OK3(fmi3DoStep(cs, 0.0, 1e-3, fmi3True, NULL, NULL, NULL, NULL));
     OK3(fmi3GetFloat64(cs, vr_th_out, 1, v, 1));
+    {
+        unsigned char junk[16] = {0};
+        fmi3FMUState other = NULL;
+        size_t size = 0;
+        fmi3ValueReference known = vr_m;
+        fmi3Float64 seed = 1.0, sens = 0.0;
+        OK3(fmi3GetFMUState(cs, &state));
+        OK3(fmi3SerializedFMUStateSize(cs, state, &size));
+        ERR3(fmi3SerializeFMUState(cs, state, junk, sizeof junk));                 /* buffer of the wrong size */
+        ERR3(fmi3DeserializeFMUState(cs, junk, sizeof junk, &other));              /* not a serialized state */
+        ERR3(fmi3GetDirectionalDerivative(cs, vr_th_out, 1, &known, 1, &seed, 1, &sens, 1)); /* a parameter */
+        ERR3(fmi3GetDirectionalDerivative(cs, vr_th_out, 1, &vr_T, 1, &seed, 2, &sens, 1));  /* seed size */
+        OK3(fmi3GetDirectionalDerivative(cs, vr_th_out, 1, &vr_T, 1, &seed, 1, &sens, 1));
+        OK3(fmi3SetFMUState(cs, state));
+        OK3(fmi3FreeFMUState(cs, &state));
+    }
     OK3(fmi3Terminate(cs));
     ERR3(fmi3DoStep(cs, 1e-3, 1e-3, fmi3True, NULL, NULL, NULL, NULL));             /* after terminate */
     OK3(fmi3Reset(cs));

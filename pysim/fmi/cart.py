@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import time
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -29,6 +30,7 @@ from ..climb.result import ClimbResult
 from ..climb.sampled import horizons, sampled_result
 from ..climb.simulate import check_step_height, energy_barrier, equilibrium
 from ..core.errors import InputError, SimulationError
+from . import docs as _docs
 from .build import Spec, Var, generate_functions
 from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
 
@@ -49,12 +51,15 @@ OUTPUTS = [
     ("F_ground", "N", "vertical force of the lower ground on the tyre"),
     ("F_N", "N", "normal force of the step corner on the tyre, along corner -> wheel centre"),
     ("F_T", "N", "tangential force of the step corner on the tyre (T / R)"),
-    ("mu_c", "1", "friction coefficient the corner must provide, F_T / F_N (1e300 while F_N <= 0)"),
+    ("mu_c", "1", "friction coefficient the corner must provide, F_T / F_N (NaN while F_N <= 0: no corner load)"),
     ("x_F", "m", "x of the wheel centre (step corner at the origin, climbing towards +x)"),
     ("y_F", "m", "y of the wheel centre (lower ground at y = -h)"),
     ("H", "J", "K + U - T (al - th); cannot rise while T is constant"),
 ]
 TUNABLE = {"k_d", "k_dv"}          # changing damping mid-run keeps the state consistent
+# typical magnitudes of the states: the tyre compression is ~2e-4 m, its rate ~1e-2 m/s, so an
+# importer's solver scales their errors accordingly (nominal 1 would let c drift by ~1e-4 m)
+STATE_NOMINALS = {"th": 1.0, "c": 1e-3, "th_dot": 1.0, "c_dot": 1e-2}
 
 
 def variables() -> list[Var]:
@@ -83,7 +88,7 @@ def variables() -> list[Var]:
               ("th_dot", "rad/s", "der(th)"), ("c_dot", "m/s", "der(c)")]
     for i, (name, unit, doc) in enumerate(states):
         caus = "output" if name in ("th", "c") else "local"
-        out.append(Var(name, "state", i, unit, doc, caus, "continuous", "calculated"))
+        out.append(Var(name, "state", i, unit, doc, caus, "continuous", "calculated", nominal=STATE_NOMINALS[name]))
     dunits = ["rad/s", "m/s", "rad/s2", "m/s2"]
     for i, (name, _, _) in enumerate(states):
         out.append(Var(f"der({name})", "deriv", i, dunits[i], f"time derivative of {name}", "local",
@@ -105,21 +110,36 @@ def _cart_extra() -> list[str]:
             f"#define Y_D {[o[0] for o in OUTPUTS].index('d')}", f"#define Y_D_DOT {len(OUTPUTS)}"]
 
 
-def generate_casadi(dest: Path) -> Path:
-    """Write cart_casadi.c: the ODE right-hand side, the outputs and the static residual."""
+def _expressions() -> dict:
+    """The cart's equations as CasADi expressions: states x = (th, c, th', c'), input T, the whole
+    parameter vector p, the contact mode; state derivatives, the exposed outputs (order of
+    OUTPUTS) and d' (for the contact logic, not exposed)."""
     f = model.functions()
     x = ca.SX.sym("x", 4)
     q, qd = x[:2], x[2:]
     p = ca.SX.sym("p", len(model.PARAM_NAMES))
     contact, T = ca.SX.sym("contact"), ca.SX.sym("T")
     qdd = f["accel"](q, qd, p, contact, T)
-    ode = ca.Function("cart_ode", [x, p, contact, T], [ca.densify(ca.vertcat(qd, qdd))], ["x", "p", "contact", "T"], ["dx"])
     o = f["outputs"](q=q, qd=qd, p=p, contact=contact, T=T)
     H = f["monitor"](q, qd, p, T)[2]
-    mu_c = ca.if_else(o["F_N"] > 0, o["F_T"] / o["F_N"], 1e300)
-    # the exposed outputs in the order of OUTPUTS, then d' (for the contact logic, not exposed)
-    y = ca.vertcat(o["al"], o["d"], o["F_ground"], o["F_N"], o["F_T"], mu_c, o["xF"], o["yF"], H, o["d_d"])
-    outs = ca.Function("cart_out", [x, p, contact, T], [ca.densify(y)], ["x", "p", "contact", "T"], ["y"])
+    mu_c = ca.if_else(o["F_N"] > 0, o["F_T"] / o["F_N"], math.nan)     # undefined without corner load
+    y = ca.vertcat(o["al"], o["d"], o["F_ground"], o["F_N"], o["F_T"], mu_c, o["xF"], o["yF"], H)
+    return {"x": x, "u": T, "p": p, "mode": contact, "dx": ca.vertcat(qd, qdd), "y": y, "d_d": o["d_d"],
+            "q": q, "f": f}
+
+
+def symbolic() -> dict:
+    e = _expressions()
+    return {k: e[k] for k in ("x", "u", "p", "mode", "dx", "y")}
+
+
+def generate_casadi(dest: Path) -> Path:
+    """Write cart_casadi.c: the ODE right-hand side, the outputs and the static residual."""
+    e = _expressions()
+    x, p, contact, T, q, f = e["x"], e["p"], e["mode"], e["u"], e["q"], e["f"]
+    ode = ca.Function("cart_ode", [x, p, contact, T], [ca.densify(e["dx"])], ["x", "p", "contact", "T"], ["dx"])
+    outs = ca.Function("cart_out", [x, p, contact, T], [ca.densify(ca.vertcat(e["y"], e["d_d"]))],
+                       ["x", "p", "contact", "T"], ["y"])
     st = f["static"](q, p, contact, T)
     J = f["static_jac"](q, p, contact, T)[0]
     static = ca.Function("cart_static", [q, p, contact, T], [ca.densify(st), ca.densify(J)],
@@ -132,7 +152,7 @@ SPEC = Spec(key="cart", id=MODEL_ID,
                         "CasADi model equations, pysim FMI layer",
             generated="cart_casadi", variables=variables, generate=generate_casadi,
             p_names=tuple(model.PARAM_NAMES), p_default=_cart_p_default, extra_defines=_cart_extra,
-            nz=1, indicator="d")
+            nz=1, indicator="d", symbolic=symbolic, about=lambda: _docs.cart_about(), draw=lambda p: _docs.draw_cart(p))
 
 # The FMU's parameters and outputs, read from the variable table (the step height h is set apart)
 FMU_PARAMS = tuple(v.name for v in variables() if v.kind == "param" and v.name != "h")

@@ -8,6 +8,7 @@ import casadi as ca
 import numpy as np
 
 from ..wmr import forklift as F
+from . import docs as _docs
 from .build import Spec, Var, generate_functions
 from .run import DEFAULT_RTOL, CoSimFMU
 
@@ -26,7 +27,7 @@ _FORKLIFT_PARAM_UNITS = {
     "c_y": ("s/m", "linear law, longitudinal"), "Bx": ("1", "magic formula lateral B"), "Cx": ("1", "lateral C"),
     "Dx": ("1", "lateral D (peak friction)"), "Ex": ("1", "lateral E"), "By": ("1", "longitudinal B"),
     "Cy": ("1", "longitudinal C"), "Dy": ("1", "longitudinal D (peak friction)"), "Ey": ("1", "longitudinal E"),
-    "magic": ("1", "traction law: 0 linear (eq. 63), 1 magic formula on the slips of eq. (39)"),
+    "magic": (None, "traction law: true = magic formula on the slips of eq. (39), false = linear law (eq. 63)"),
 }
 _FORKLIFT_STATES = [("X", "m", "x of frame R (mid drive axle) in the floor frame"), ("Y", "m", "y of frame R"),
                     ("theta", "rad", "heading: angle of the axis x_R (unwrapped)"),
@@ -36,6 +37,7 @@ _FORKLIFT_STATES = [("X", "m", "x of frame R (mid drive axle) in the floor frame
                     ("phi2", "rad", "left drive wheel angle (encoder)"), ("beta3", "rad", "steering angle"),
                     ("ax_f", "m/s2", "lagged acceleration of the MC along x_R (load transfer)"),
                     ("ay_f", "m/s2", "lagged acceleration of the MC along y_R")]
+BOOLEAN_PARAMS = {"magic"}
 _DER_UNIT = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2", "m/s2": "m/s3"}
 
 
@@ -49,7 +51,10 @@ def forklift_variables() -> list[Var]:
     out = [Var("time", "time", 0, "s", "simulation time", "independent", "continuous")]
     for i, name in enumerate(F.PLANT_PARAMS):
         unit, doc = _FORKLIFT_PARAM_UNITS[name]
-        out.append(Var(name, "param", i, unit, doc, "parameter", "fixed", "exact", float(P[i])))
+        if name in BOOLEAN_PARAMS:        # a switch, not a number: Boolean, stored as 0/1 for the equations
+            out.append(Var(name, "pflag", i, None, doc, "parameter", "fixed", "exact", bool(P[i])))
+        else:
+            out.append(Var(name, "param", i, unit, doc, "parameter", "fixed", "exact", float(P[i])))
     for i, (name, doc) in enumerate((("X0", "start x of R"), ("Y0", "start y of R"), ("theta0", "start heading"))):
         out.append(Var(name, "aux", i, "rad" if name == "theta0" else "m", f"{doc} (at rest)", "parameter",
                        "fixed", "exact", 0.0))
@@ -67,14 +72,21 @@ def forklift_variables() -> list[Var]:
     return out
 
 
-def generate_forklift(dest: Path) -> Path:
+def symbolic() -> dict:
+    """The plant's equations as CasADi expressions (no discrete mode)."""
     f = F.rhs_function("switch")
     x = ca.SX.sym("x", len(F.STATE))
     u = ca.SX.sym("u", 3)
     p = ca.SX.sym("p", len(F.PLANT_PARAMS))
     xdot, extra = f(x, u, p)
-    rhs = ca.Function("fl_rhs", [x, u, p], [ca.densify(xdot)], ["x", "u", "p"], ["xdot"])
-    out = ca.Function("fl_out", [x, u, p], [ca.densify(extra[:3])], ["x", "u", "p"], ["loads"])
+    return {"x": x, "u": u, "p": p, "mode": None, "dx": xdot, "y": extra[:3]}
+
+
+def generate_forklift(dest: Path) -> Path:
+    s = symbolic()
+    x, u, p = s["x"], s["u"], s["p"]
+    rhs = ca.Function("fl_rhs", [x, u, p], [ca.densify(s["dx"])], ["x", "u", "p"], ["xdot"])
+    out = ca.Function("fl_out", [x, u, p], [ca.densify(s["y"])], ["x", "u", "p"], ["loads"])
     return generate_functions(dest, "forklift_casadi", (rhs, out))
 
 
@@ -82,7 +94,8 @@ SPEC = Spec(key="forklift", id="ForkliftSlipPlant",
             description="Tricycle forklift on a horizontal floor with slipping tyres "
                         "(Gracia & Tornero 2007, Fig. 4): the ground-truth plant of pysim.wmr.forklift",
             generated="forklift_casadi", variables=forklift_variables, generate=generate_forklift,
-            p_names=tuple(F.PLANT_PARAMS), p_default=lambda: list(_forklift_defaults()))
+            p_names=tuple(F.PLANT_PARAMS), p_default=lambda: list(_forklift_defaults()), symbolic=symbolic,
+            about=lambda: _docs.forklift_about(), draw=lambda p: _docs.draw_forklift(p))
 
 
 class ForkliftPlantFMU(CoSimFMU):
@@ -91,7 +104,9 @@ class ForkliftPlantFMU(CoSimFMU):
 
     def __init__(self, P, *, version: str = "3", rtol: float = DEFAULT_RTOL):
         self.names = list(F.STATE)
-        super().__init__(SPEC, dict(zip(F.PLANT_PARAMS, (float(v) for v in P))), version=version, rtol=rtol)
+        values = {k: float(v) for k, v in zip(F.PLANT_PARAMS, P) if k not in BOOLEAN_PARAMS}
+        flags = {k: bool(float(v)) for k, v in zip(F.PLANT_PARAMS, P) if k in BOOLEAN_PARAMS}
+        super().__init__(SPEC, values, version=version, rtol=rtol, flags=flags)
 
     def __call__(self, x, u, P, T):
         self.set({"tau1": u[0], "tau2": u[1], "beta_cmd": u[2]})

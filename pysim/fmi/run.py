@@ -41,7 +41,7 @@ class CoSimFMU:
     API: parameters and start inputs set, initialised; then step() and get()."""
 
     def __init__(self, spec: Spec, values: dict[str, float], *, version: str = "3",
-                 rtol: float = DEFAULT_RTOL, t0: float = 0.0):
+                 rtol: float = DEFAULT_RTOL, t0: float = 0.0, flags: dict[str, bool] | None = None):
         from fmpy.fmi2 import FMU2Slave
         from fmpy.fmi3 import FMU3Slave
         path = fmu_file(spec, version)
@@ -59,6 +59,8 @@ class CoSimFMU:
             self.fmu.setupExperiment(tolerance=rtol, startTime=t0)
             self.fmu.enterInitializationMode()
         self.set(values)
+        if flags:
+            self.set_bool(flags)
         self.fmu.exitInitializationMode()
         self.t = t0
 
@@ -71,6 +73,10 @@ class CoSimFMU:
             self.fmu.setFloat64(vrs, vals)
         else:
             self.fmu.setReal(vrs, vals)
+
+    def set_bool(self, values: dict[str, bool]):
+        vrs, vals = [self.vr[k] for k in values], [bool(v) for v in values.values()]
+        self.fmu.setBoolean(vrs, vals)
 
     def get(self, names) -> list[float]:
         get = self.fmu.getFloat64 if self.version == "3" else self.fmu.getReal

@@ -137,7 +137,8 @@ def _misuse_binary(tmp_path, sanitize: bool):
     exe = tmp_path / ("misuse_asan" if sanitize else "misuse")
     flags = ["-fsanitize=address,undefined", "-fno-omit-frame-pointer", "-O1"] if sanitize else ["-O0"]
     srcs = [ROOT / "fmu" / "tests" / "misuse.c"] + [fmubuild.SRC / s for s in fmubuild.C_SOURCES] + \
-           [fmubuild.SRC / fmucart.SPEC.c_source, fmubuild.SRC / "fmi3.c", fmubuild.SRC / "fmi2.c", gen / "cart_casadi.c"]
+           [fmubuild.SRC / fmucart.SPEC.c_source, fmubuild.SRC / "fmi3.c", fmubuild.SRC / "fmi2.c", gen / "cart_casadi.c",
+            gen / f"{fmubuild.JAC_NAME}.c"]
     cmd = ["gcc", "-g", "-std=c99", *flags, f"-I{fmubuild.SRC}", f"-I{gen}", f"-I{fmubuild.fmi_headers()}",
            *map(str, srcs), "-lm", "-o", str(exe)]
     subprocess.run(cmd, check=True, capture_output=True)
