@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 PYSIM  := $(VENV)/bin/pysim
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-fast modelica fmu bench venv clean
+.PHONY: run test test-fast modelica fmu fmu-tools bench venv clean
 
 $(STAMP): requirements.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -35,9 +35,13 @@ modelica: $(STAMP)
 	$(PY) -m pytest -q tests/modelica
 
 ## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator
-fmu: $(STAMP)
+fmu: $(STAMP) fmu-tools
 	$(PYSIM) fmu build
 	$(PYSIM) fmu validate
+
+## make fmu-tools: mingw-w64, wine and TBB for the Windows DLLs and the importer tests (apt-get as root; else the tests skip)
+fmu-tools:
+	@sh fmu/install-tools.sh
 
 ## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
 bench: $(STAMP)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from . import cart, forklift
+from . import cart, controller, forklift
 from .build import Spec, build
 
 __all__ = ["MODELS", "build_all"]
@@ -13,5 +13,8 @@ MODELS: dict[str, Spec] = {"cart": cart.SPEC, "forklift": forklift.SPEC}
 
 
 def build_all(out_dir: Path | None = None, only_if_changed: bool = False) -> dict:
-    """Build (or, with only_if_changed, bring up to date) the FMUs of every model."""
-    return build(list(MODELS.values()), out_dir, only_if_changed=only_if_changed)
+    """Build (or, with only_if_changed, bring up to date) the FMUs of every model, and the
+    hand-written controller FMU that the two-FMU co-simulation wires to the cart."""
+    res = build(list(MODELS.values()), out_dir, only_if_changed=only_if_changed)
+    res["fmus"]["liftoff_controller_fmi2"] = str(controller.build(out_dir, only_if_changed=only_if_changed))
+    return res
