@@ -129,6 +129,9 @@ class Spec:
     # the model's equations as CasADi expressions: dict(x, u, p, mode (or None), dx, y) with y the
     # outputs of kind "output" in table order; source of the Jacobian code and of the dependencies
     symbolic: Callable[[], dict] | None = None
+    # the knowns at initialisation (parameters, inputs) each start state and the mode are computed
+    # from: {state or mode name: [variable names]}; None: from every parameter and input
+    initial_state_deps: Callable[[list[Var]], dict[str, list[str]]] | None = None
     about: Callable[[], str] = lambda: ""            # HTML of documentation/index.html (model, assumptions, paper)
     draw: Callable[[Path], None] | None = None       # writes documentation/model.png
 
@@ -214,6 +217,46 @@ def structure(spec: Spec, vars_: list[Var]) -> dict[str, list[tuple[str, str]]]:
     for v in vars_:                 # the discrete mode changes only at events: no continuous dependency
         if v.kind == "mode":
             out[v.name] = []
+    return out
+
+
+def initial_structure(spec: Spec, vars_: list[Var]) -> dict[str, list[str]]:
+    """For every initial unknown: the knowns at initialisation (parameters, inputs) it depends on.
+    The start states come from the model's own rule (``Spec.initial_state_deps``); derivatives and
+    outputs add, through the sparsity of their CasADi expressions, the parameters and inputs they
+    use directly and the start-state dependencies of the states they use."""
+    knowns = [v for v in vars_ if v.causality in ("parameter", "input")]
+    if spec.initial_state_deps is None:
+        every = [v.name for v in knowns]
+        base = {v.name: every for v in vars_ if v.kind in ("state", "mode")}
+    else:
+        base = spec.initial_state_deps(vars_)
+    s = _sym(spec)
+    x, u, p = s["x"], s["u"], s["p"]
+    by_index = {("state", v.index): v.name for v in vars_ if v.kind == "state"}
+    p_var = {v.index: v.name for v in vars_ if v.kind in ("param", "pflag")}
+    u_var = {v.index: v.name for v in vars_ if v.kind == "input"}
+    mode_deps = [d for v in vars_ if v.kind == "mode" for d in base.get(v.name, [])]
+    out: dict[str, list[str]] = {}
+    for v in vars_:
+        if v.initial != "calculated":
+            continue
+        if v.kind in ("state", "mode"):
+            deps = set(base.get(v.name, []))
+        else:
+            expr = s["dx"][v.index] if v.kind == "deriv" else s["y"][v.index]
+            deps = set(mode_deps) if s["has_mode"] and ca.depends_on(expr, s["mode"]) else set()
+            for j in range(x.numel()):
+                if ca.depends_on(expr, x[j]):
+                    deps |= set(base.get(by_index[("state", j)], []))
+            for j in range(u.numel()):
+                if ca.depends_on(expr, u[j]):
+                    deps.add(u_var[j])
+            for j in range(p.numel()):
+                if j in p_var and ca.depends_on(expr, p[j]):
+                    deps.add(p_var[j])
+        order = {k.name: i for i, k in enumerate(vars_)}
+        out[v.name] = sorted(deps, key=order.__getitem__)
     return out
 
 
@@ -309,7 +352,10 @@ def model_description3(spec: Spec, vars_: list[Var]) -> str:
         return f'    <{tag} valueReference="{vr[v.name]}"{d}/>'
     body += [unknown("Output", v) for v in vars_ if v.causality == "output"]
     body += [unknown("ContinuousStateDerivative", v) for v in vars_ if v.kind == "deriv"]
-    body += [f'    <InitialUnknown valueReference="{vr[v.name]}"/>' for v in vars_ if v.initial == "calculated"]
+    init = initial_structure(spec, vars_) if spec.symbolic else {}
+    body += [f'    <InitialUnknown valueReference="{vr[v.name]}"'
+             + (f' dependencies="{" ".join(str(vr[d]) for d in init[v.name])}"' if v.name in init else "") + "/>"
+             for v in vars_ if v.initial == "calculated"]
     if spec.indicator:
         body.append(unknown("EventIndicator", next(v for v in vars_ if v.name == spec.indicator)))
     body.append("  </ModelStructure>")
@@ -361,7 +407,10 @@ def model_description2(spec: Spec, vars_: list[Var]) -> str:
     body += [unknown(v) for v in vars2 if v.kind == "deriv"]
     body.append("    </Derivatives>")
     body.append("    <InitialUnknowns>")
-    body += [f'      <Unknown index="{idx[v.name]}"/>' for v in vars2 if v.initial == "calculated"]
+    init = initial_structure(spec, vars_) if spec.symbolic else {}
+    body += [f'      <Unknown index="{idx[v.name]}"'
+             + (f' dependencies="{" ".join(str(idx[d]) for d in init[v.name])}"' if v.name in init else "") + "/>"
+             for v in vars2 if v.initial == "calculated"]
     body.append("    </InitialUnknowns>")
     body.append("  </ModelStructure>")
     return head + "\n".join(body) + "\n</fmiModelDescription>\n"

@@ -133,6 +133,18 @@ def symbolic() -> dict:
     return {k: e[k] for k in ("x", "u", "p", "mode", "dx", "y")}
 
 
+def initial_state_deps(vars_: list[Var]) -> dict[str, list[str]]:
+    """The start state and contact mode: the static equilibrium under T (damped Newton on the
+    static residual: the parameters that residual depends on, read off its CasADi expression) or
+    (th_start, c_start), as equilibrium_start says."""
+    e = _expressions()
+    q, p, contact, T = e["q"], e["p"], e["mode"], e["u"]
+    res = e["f"]["static"](q, p, contact, T)
+    used = [v.name for v in vars_ if v.kind == "param" and ca.depends_on(res, p[v.index])]
+    deps = used + ["equilibrium_start", "th_start", "c_start", "T"]
+    return {v.name: deps for v in vars_ if v.kind in ("state", "mode")}
+
+
 def generate_casadi(dest: Path) -> Path:
     """Write cart_casadi.c: the ODE right-hand side, the outputs and the static residual."""
     e = _expressions()
@@ -152,7 +164,7 @@ SPEC = Spec(key="cart", id=MODEL_ID,
                         "CasADi model equations, pysim FMI layer",
             generated="cart_casadi", variables=variables, generate=generate_casadi,
             p_names=tuple(model.PARAM_NAMES), p_default=_cart_p_default, extra_defines=_cart_extra,
-            nz=1, indicator="d", symbolic=symbolic, about=lambda: _docs.cart_about(), draw=lambda p: _docs.draw_cart(p))
+            nz=1, indicator="d", symbolic=symbolic, initial_state_deps=initial_state_deps, about=lambda: _docs.cart_about(), draw=lambda p: _docs.draw_cart(p))
 
 # The FMU's parameters and outputs, read from the variable table (the step height h is set apart)
 FMU_PARAMS = tuple(v.name for v in variables() if v.kind == "param" and v.name != "h")

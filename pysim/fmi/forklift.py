@@ -95,6 +95,7 @@ SPEC = Spec(key="forklift", id="ForkliftSlipPlant",
                         "(Gracia & Tornero 2007, Fig. 4): the ground-truth plant of pysim.wmr.forklift",
             generated="forklift_casadi", variables=forklift_variables, generate=generate_forklift,
             p_names=tuple(F.PLANT_PARAMS), p_default=lambda: list(_forklift_defaults()), symbolic=symbolic,
+            initial_state_deps=lambda vars_: {"X": ["X0"], "Y": ["Y0"], "theta": ["theta0"]},   # else at rest: 0
             about=lambda: _docs.forklift_about(), draw=lambda p: _docs.draw_forklift(p))
 
 

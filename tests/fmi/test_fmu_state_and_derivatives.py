@@ -339,3 +339,26 @@ def test_nominals_make_model_exchange_accurate_at_a_loose_tolerance(cart, fmus):
     print(f"ME at rtol 1e-4: top {1e3 * (res.t_top - ref.t_top):+.2f} ms vs IDAS, largest |dth| {dth:.2e} rad")
     assert res.verdict == "climbed" and abs(res.t_top - ref.t_top) < 1.5e-3
     assert dth < 5e-3
+
+
+def test_initial_unknowns_declare_what_they_are_computed_from(fmus):
+    md = fmpy.read_model_description(fmus["forklift_fmi3"])
+    init = {u.variable.name: {d.name for d in (u.dependencies or [])} for u in md.initialUnknowns}
+    assert init["X"] == {"X0"} and init["theta"] == {"theta0"} and init["vy"] == set()
+    assert "tau1" in init["der(phi1_dot)"] and "M" in init["F_N1"]
+    md = fmpy.read_model_description(fmus["fmi3"])
+    init = {u.variable.name: {d.name for d in (u.dependencies or [])} for u in md.initialUnknowns}
+    assert {"T", "m", "h", "k_c", "equilibrium_start"} <= init["th"]
+    assert not {"k_d", "k_dv"} & init["th"]               # the static equilibrium has no damping in it
+
+
+@pytest.mark.parametrize("key", ["fmi3", "forklift_fmi3"])
+def test_casadi_imports_the_fmi3_fmus(fmus, key, tmp_path):
+    """CasADi's FMI 3.0 import needs dependencies on every unknown (it refused the FMUs before)."""
+    import casadi as ca
+    from fmpy import extract
+    folder = extract(fmus[key], unzipdir=str(tmp_path / "unz"))
+    dae = ca.DaeBuilder("m", str(folder))
+    md = fmpy.read_model_description(fmus[key])
+    assert dae.x() == [d.variable.derivative.name for d in md.derivatives]
+    assert dae.u() == [v.name for v in md.modelVariables if v.causality == "input"]
