@@ -103,7 +103,7 @@ def test_every_file_of_sources_compiles_to_the_same_fmu(fmus, key, tmp_path):
     assert np.max(np.abs(a - b) / (np.abs(a) + 1e-300)) < 1e-12
 
 
-@pytest.mark.parametrize("key", ("fmi3", "fmi2"))
+@pytest.mark.parametrize("key", KEYS)
 def test_fmpys_builder_compiles_the_source_fmu(fmus, key, tmp_path):
     """fmpy's own platform-binary builder (CMake) reads the build description / SourceFiles."""
     if shutil.which("cmake") is None and not (Path(os.sys.executable).parent / "cmake").exists():
@@ -228,7 +228,7 @@ def test_windows_dll_climbs_the_step_under_wine(fmus, tmp_path):
 # ---------------------------------------------------------------------------------------------
 # Linux: glibc symbol versions
 # ---------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("key", KEYS)
+@pytest.mark.parametrize("key", KEYS + ("liftoff_controller_fmi2",))
 def test_linux_binaries_need_no_glibc_newer_than_2_17(fmus, key, tmp_path):
     if shutil.which("objdump") is None:
         pytest.skip("objdump is not installed")
