@@ -536,15 +536,17 @@ def _documentation(spec: Spec, vars_, version: str) -> str:
 
 def _fingerprint(spec: Spec, gen: Path, vars_: list[Var]) -> str:
     """What the FMUs of one model are made of: every hand-written C source, the generated code and
-    the variable table (so any change to the equations, the defaults or the FMI layer shows), and
-    whether the Windows cross compiler was there."""
+    the variable table (so any change to the equations, the defaults or the FMI layer shows), the
+    Python that writes the descriptions and the documentation, and whether the Windows cross
+    compiler was there."""
     h = hashlib.sha256()
     files = sorted(p for p in SRC.rglob("*") if p.is_file()) + sorted(p for p in gen.iterdir() if p.is_file())
     for p in files:
         h.update(p.name.encode())
         h.update(p.read_bytes())
     h.update(repr(vars_).encode())
-    h.update(Path(__file__).read_bytes())
+    for py in sorted(Path(__file__).parent.glob("*.py")):    # descriptions, documentation, drawings
+        h.update(py.read_bytes())
     h.update(b"mingw" if mingw() else b"no-mingw")
     return h.hexdigest()
 

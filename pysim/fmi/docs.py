@@ -82,22 +82,27 @@ def draw_cart(path: Path) -> None:
     h = 0.016
     q0, contact = equilibrium(P, h, P.T0)
     o = model.functions()["outputs"](q=q0, qd=[0, 0], p=param_vector(P, h), contact=contact, T=P.T0)
-    xF, yF, xB, yB = (float(o[k]) for k in ("xF", "yF", "xB", "yB"))
+    xF, yF, xB, yB, xR, al = (float(o[k]) for k in ("xF", "yF", "xB", "yB", "xR", "al"))
+    yR = yF - P.b * math.sin(al)            # rear wheel centre, on the body axis b behind the front one
+    rr = yR + h                             # the rear wheel rests on the lower ground y = -h
     r = P.r
-    fig, ax = plt.subplots(figsize=(6.4, 3.2))
+    fig, ax = plt.subplots(figsize=(6.4, 3.0))
     ax.fill([0, 0.12, 0.12, 0, 0], [0, 0, -h - 0.03, -h - 0.03, 0], color="0.75")       # the step
     ax.plot([-0.65, 0, 0, 0.12], [-h, -h, 0, 0], "k", lw=1.5)
     ax.add_patch(plt.Circle((xF, yF), r, fill=False, lw=2, color="tab:blue"))
-    ax.add_patch(plt.Circle((xB, yB), 0.03, fill=False, lw=1.5, color="0.3"))
-    ax.plot([xF, xB], [yF, yB], color="tab:orange", lw=4, solid_capstyle="round")
+    ax.add_patch(plt.Circle((xR, yR), rr, fill=False, lw=1.5, color="0.3"))
+    ax.fill([xF, xR, xB], [yF, yR, yB], color="tab:orange", alpha=0.5)
+    ax.plot([xF, xR], [yF, yR], color="tab:orange", lw=3)
+    ax.plot([xB], [yB], "k+", ms=8)
+    ax.annotate("centre of mass", (xB, yB), (xB - 0.05, yB + 0.05), fontsize=8)
     ax.plot([0], [0], "ro", ms=4)
     ax.annotate("step corner", (0, 0), (0.02, 0.06), arrowprops={"arrowstyle": "->"}, fontsize=8)
     ax.annotate(f"h = {h * 1e3:.0f} mm", (0.0, -h / 2), (0.03, -0.04), fontsize=8)
     ax.annotate("th", (xF, yF), (xF + 0.03, yF + 0.05), fontsize=9)
     ax.plot([0, xF], [0, yF], "k--", lw=0.8)
     ax.set_aspect("equal")
-    ax.set_xlim(min(xB, xF) - 0.08, 0.13)
-    ax.set_ylim(-h - 0.03, max(yF, yB) + r + 0.04)
+    ax.set_xlim(xR - rr - 0.05, 0.13)
+    ax.set_ylim(-h - 0.03, max(yF + r, yB) + 0.06)
     ax.set_title(f"StepClimbingCart at rest before the step (th = {math.degrees(q0[0]):.1f} deg, "
                  f"c = {q0[1] * 1e3:.3f} mm)", fontsize=9)
     ax.set_xlabel("x [m]")
@@ -119,6 +124,9 @@ def draw_forklift(path: Path) -> None:
     for x in (-l12, l12):
         ax.add_patch(plt.Rectangle((x - 0.06, -r), 0.12, 2 * r, color="tab:blue"))
     ax.add_patch(plt.Rectangle((-0.05, -l3 - r * 0.8), 0.1, 1.6 * r, color="tab:green", angle=0.0))
+    for x, label in ((l12, "1 (right)"), (-l12, "2 (left)")):       # x_R points to the right of y_R
+        ax.annotate(label, (x, r), (x, r + 0.08), fontsize=8, ha="center")
+    ax.annotate("3 (steered)", (0, -l3 - r), (0.12, -l3 - r - 0.1), fontsize=8)
     ax.plot([-l12, l12], [0, 0], "k", lw=1)
     ax.plot([0, 0], [0, -l3], "k", lw=1)
     ax.plot([0], [-lmc], "ko")
