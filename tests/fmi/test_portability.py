@@ -234,9 +234,12 @@ def test_linux_binaries_need_no_glibc_newer_than_2_17(fmus, key, tmp_path):
         pytest.skip("objdump is not installed")
     with zipfile.ZipFile(fmus[key]) as z:
         so = z.extract(f"binaries/{_platform(key)}/{_ident(fmus[key])}.so", tmp_path)
-    dump = subprocess.run(["objdump", "-T", so], capture_output=True, text=True, check=True).stdout
-    versions = sorted({tuple(int(x) for x in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)", dump)})
-    print(f"{key}: requires " + ", ".join("GLIBC_" + ".".join(map(str, v)) for v in versions))
+    dump = subprocess.run(["objdump", "-p", so], capture_output=True, text=True, check=True).stdout
+    refs = dump.split("Version References:", 1)[1] if "Version References:" in dump else ""
+    names = set(re.findall(r"0x[0-9a-f]+ 0x[0-9a-f]+ \d+ (\S+)", refs))
+    print(f"{key}: requires " + ", ".join(sorted(names)))
+    assert all(re.fullmatch(r"GLIBC_[0-9.]+", n) for n in names), names     # e.g. no GLIBC_ABI_DT_RELR
+    versions = sorted(tuple(int(x) for x in n[6:].split(".")) for n in names)
     assert versions and max(versions) <= (2, 17), versions
 
 
