@@ -142,6 +142,14 @@ int instance_set_real(Instance *inst, const char *function, unsigned vr, double 
             return ST_ERROR;
         inst->model.u[v->index] = value;
         return ST_OK;
+    case V_STATE:
+        /* FMI 3.0.2: in Continuous-Time Mode a continuous state may also be set with fmi3SetFloat64 */
+        if (inst->fmi_version == 3 && !inst->co_simulation && inst->mode == M_CONT) {
+            inst->model.x[v->index] = value;
+            return ST_OK;
+        }
+        return instance_error(inst, function, "%s is a continuous state: settable only with SetContinuousStates%s",
+                              v->name, inst->fmi_version == 3 ? " or, in Continuous-Time Mode, SetFloat64" : "");
     default:
         return instance_error(inst, function, "%s is not a parameter or input and cannot be set", v->name);
     }

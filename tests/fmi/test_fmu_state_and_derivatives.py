@@ -354,11 +354,31 @@ def test_initial_unknowns_declare_what_they_are_computed_from(fmus):
 
 @pytest.mark.parametrize("key", ["fmi3", "forklift_fmi3"])
 def test_casadi_imports_the_fmi3_fmus(fmus, key, tmp_path):
-    """CasADi's FMI 3.0 import needs dependencies on every unknown (it refused the FMUs before)."""
+    """CasADi's FMI 3.0 import (DaeBuilder; it needs dependencies on every unknown and refused the
+    FMUs before) evaluates the FMU's right-hand side and, through the directional derivatives,
+    its Jacobian: both equal the CasADi expressions the FMU was generated from."""
     import casadi as ca
     from fmpy import extract
+    from pysim.fmi import cart as fmucart, forklift as fmuforklift
     folder = extract(fmus[key], unzipdir=str(tmp_path / "unz"))
     dae = ca.DaeBuilder("m", str(folder))
     md = fmpy.read_model_description(fmus[key])
     assert dae.x() == [d.variable.derivative.name for d in md.derivatives]
     assert dae.u() == [v.name for v in md.modelVariables if v.causality == "input"]
+    f = dae.create("f", ["x", "u"], ["ode"])
+    spec = fmucart.SPEC if key == "fmi3" else fmuforklift.SPEC
+    sym = spec.symbolic()
+    mode = sym["mode"] if sym["mode"] is not None else ca.SX.sym("unused")
+    ref = ca.Function("ref", [sym["x"], sym["u"], sym["p"], mode],
+                      [sym["dx"], ca.jacobian(sym["dx"], ca.vertcat(sym["x"], sym["u"]))])
+    xs, us = ca.MX.sym("x", dae.nx()), ca.MX.sym("u", dae.nu())
+    jac = ca.Function("fmu_jacobian", [xs, us], [ca.jacobian(f(xs, us), ca.vertcat(xs, us))])
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        if key == "fmi3":   # in contact (the FMU's mode after its equilibrium start)
+            x, u, m = _random_cart_states(rng, 1)[0], [rng.uniform(0.5, 5)], 1.0
+        else:
+            x, u, m = _random_forklift_states(rng, 1)[0], [-50.0, -40.0, 0.2], 0.0
+        dx_ref, J_ref = ref(x, u, spec.p_default(), m)
+        assert np.allclose(np.array(f(x, u)).ravel(), np.array(dx_ref).ravel(), rtol=1e-13, atol=0)
+        assert np.allclose(np.array(jac(x, u)), np.array(J_ref), rtol=1e-12, atol=1e-12)
