@@ -7,7 +7,7 @@ PY     := $(VENV)/bin/python
 PYSIM  := $(VENV)/bin/pysim
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-fast modelica fmu bench venv clean
+.PHONY: run test test-fast modelica fmu system-packages bench venv clean
 
 $(STAMP): requirements.txt pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -35,9 +35,14 @@ modelica: $(STAMP)
 	$(PY) -m pytest -q tests/modelica
 
 ## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator
-fmu: $(STAMP)
+fmu: $(STAMP) system-packages
 	$(PYSIM) fmu build
 	$(PYSIM) fmu validate
+
+## make system-packages: mingw-w64, wine, TBB, libtidy for the Windows DLLs, the importer and validator tests
+## (apt-get as root when missing; else those tests skip with the reason)
+system-packages:
+	@sh tools/system-packages.sh
 
 ## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
 bench: $(STAMP)

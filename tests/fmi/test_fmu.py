@@ -34,7 +34,7 @@ def fmus():
 
 def test_every_fmu_validates_clean(fmus):
     from fmpy.validation import validate_fmu
-    assert set(fmus) == {"fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2"}
+    assert set(fmus) == {"fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2", "liftoff_controller_fmi2"}
     for key, path in fmus.items():
         assert validate_fmu(path) == [], key
 
@@ -137,7 +137,8 @@ def _misuse_binary(tmp_path, sanitize: bool):
     exe = tmp_path / ("misuse_asan" if sanitize else "misuse")
     flags = ["-fsanitize=address,undefined", "-fno-omit-frame-pointer", "-O1"] if sanitize else ["-O0"]
     srcs = [ROOT / "fmu" / "tests" / "misuse.c"] + [fmubuild.SRC / s for s in fmubuild.C_SOURCES] + \
-           [fmubuild.SRC / fmucart.SPEC.c_source, fmubuild.SRC / "fmi3.c", fmubuild.SRC / "fmi2.c", gen / "cart_casadi.c"]
+           [fmubuild.SRC / fmucart.SPEC.c_source, fmubuild.SRC / "fmi3.c", fmubuild.SRC / "fmi2.c", gen / "cart_casadi.c",
+            gen / f"{fmubuild.JAC_NAME}.c"]
     cmd = ["gcc", "-g", "-std=c99", *flags, f"-I{fmubuild.SRC}", f"-I{gen}", f"-I{fmubuild.fmi_headers()}",
            *map(str, srcs), "-lm", "-o", str(exe)]
     subprocess.run(cmd, check=True, capture_output=True)
@@ -185,7 +186,7 @@ def test_cli_fmu_build_and_cs_backend():
                        text=True, timeout=600)
     assert p.returncode == 0, p.stderr
     paths = json.loads(p.stdout)["fmus"]
-    assert set(paths) == {"fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2"}
+    assert set(paths) == {"fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2", "liftoff_controller_fmi2"}
     runs = {}
     for backend in ("fmu-cs", "casadi"):
         q = subprocess.run([sys.executable, "-m", "pysim", "climb", "--backend", backend, "--step-height", "0.016",
