@@ -3,7 +3,11 @@ all take their backends from here (by name on the command line, as ``Backend`` o
 
     >>> from pysim import backends
     >>> backends.names()
-    ['casadi', 'modelica', 'fmu-cs', 'fmu-me']
+    ['casadi', 'native', 'modelica', 'fmu-cs', 'fmu-me']
+
+``DEFAULT`` (casadi, the reference) is the default of a single climb; ``THRESHOLD_DEFAULT``
+(native, one compiled call per simulation) that of everything that needs many simulations:
+threshold searches, the calibration of k_v, sweeps and the design studies.
 """
 
 from __future__ import annotations
@@ -11,7 +15,12 @@ from __future__ import annotations
 from .climb.backend import CASADI, Backend, FunctionBackend
 from .core.errors import InputError
 
-__all__ = ["Backend", "BACKENDS", "get", "names", "DEFAULT"]
+__all__ = ["Backend", "BACKENDS", "get", "names", "DEFAULT", "THRESHOLD_DEFAULT"]
+
+
+def _native():
+    from .native.engine import simulate
+    return simulate
 
 
 def _modelica():
@@ -31,12 +40,15 @@ def _fmu_me():
 
 BACKENDS: dict[str, Backend] = {b.name: b for b in (
     CASADI,
+    FunctionBackend("native", "the whole hybrid simulation in one compiled call (the FMUs' C solver and model "
+                              "code, events and failure proof in C)", _native),
     FunctionBackend("modelica", "the Modelica library WheelGround compiled and simulated by rumoca", _modelica),
     FunctionBackend("fmu-cs", "the FMI 3.0 FMU (built on first use) through fmpy, co-simulation stepped at 1 ms",
                     _fmu_cs),
     FunctionBackend("fmu-me", "the FMI 3.0 FMU through fmpy, model exchange with fmpy's CVODE", _fmu_me),
 )}
-DEFAULT = "casadi"
+DEFAULT = "casadi"               # one climb
+THRESHOLD_DEFAULT = "native"     # threshold searches, calibration, sweeps, design studies
 
 
 def names() -> list[str]:

@@ -9,7 +9,7 @@
 #define MAX_STEPS 2000000L
 #define MAX_EVENTS_PER_CALL 1000
 
-/* the nodes c_i are not needed: the models are autonomous (inputs are held over a step) */
+static const double C2 = 1.0 / 5, C3 = 3.0 / 10, C4 = 4.0 / 5, C5 = 8.0 / 9;
 static const double A21 = 1.0 / 5;
 static const double A31 = 3.0 / 40, A32 = 9.0 / 40;
 static const double A41 = 44.0 / 45, A42 = -56.0 / 15, A43 = 32.0 / 9;
@@ -27,26 +27,33 @@ void solver_init(Solver *s, double rtol) {
     s->h = 1e-4;
 }
 
-/* one Dormand-Prince step of size h from y (k1 = f(y) given); writes y1, k7 = f(y1) and the error
- * norm; returns -1 if the right-hand side failed */
-static int dp_step(Solver *s, const Model *m, const double *y, const double *k1, double h,
+/* the right-hand side at time t (the caller's input hook sets time-varying inputs first) */
+static int rhs(Solver *s, Model *m, double t, const double *x, double *dx) {
+    if (s->input) s->input(s->ctx, t, m);
+    s->n_rhs++;
+    return model_derivatives(m, x, dx);
+}
+
+/* one Dormand-Prince step of size h from (t, y) (k1 = f(t, y) given); writes y1, k7 = f(t + h, y1)
+ * and the error norm; returns -1 if the right-hand side failed */
+static int dp_step(Solver *s, Model *m, double t, const double *y, const double *k1, double h,
                    double *y1, double *k7, double *err) {
     double k2[N], k3[N], k4[N], k5[N], k6[N], yt[N], e = 0;
     int i;
-#define RHS(X, K) do { if (model_derivatives(m, X, K) != 0) return -1; s->n_rhs++; } while (0)
+#define RHS(TT, X, K) do { if (rhs(s, m, TT, X, K) != 0) return -1; } while (0)
     for (i = 0; i < N; i++) yt[i] = y[i] + h * A21 * k1[i];
-    RHS(yt, k2);
+    RHS(t + C2 * h, yt, k2);
     for (i = 0; i < N; i++) yt[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
-    RHS(yt, k3);
+    RHS(t + C3 * h, yt, k3);
     for (i = 0; i < N; i++) yt[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-    RHS(yt, k4);
+    RHS(t + C4 * h, yt, k4);
     for (i = 0; i < N; i++) yt[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-    RHS(yt, k5);
+    RHS(t + C5 * h, yt, k5);
     for (i = 0; i < N; i++)
         yt[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-    RHS(yt, k6);
+    RHS(t + h, yt, k6);
     for (i = 0; i < N; i++) y1[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
-    RHS(y1, k7);
+    RHS(t + h, y1, k7);
 #undef RHS
     for (i = 0; i < N; i++) {
         double sc = s->atol + s->rtol * fmax(fabs(y[i]), fabs(y1[i]));
@@ -57,8 +64,7 @@ static int dp_step(Solver *s, const Model *m, const double *y, const double *k1,
     return isfinite(*err) ? 0 : -1;
 }
 
-/* cubic Hermite interpolation of the state on [0, h] at fraction th */
-static void hermite(const double *y0, const double *y1, const double *f0, const double *f1, double h,
+void solver_hermite(const double *y0, const double *y1, const double *f0, const double *f1, double h,
                     double th, double *y) {
     double h00 = (1 + 2 * th) * (1 - th) * (1 - th), h10 = th * (1 - th) * (1 - th);
     double h01 = th * th * (3 - 2 * th), h11 = th * th * (th - 1);
@@ -66,26 +72,39 @@ static void hermite(const double *y0, const double *y1, const double *f0, const 
     for (i = 0; i < N; i++) y[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i];
 }
 
-int solver_advance(Solver *s, Model *m, double t, double t_end, char *msg, int n) {
-    double k1[N], y1[N], k7[N], err;
+/* what happens at state x (time t): bit 1 a mode switch is due, bit 2 the caller's condition */
+static int happens(const Solver *s, const Model *m, double t, const double *x, int *code) {
+    int what = model_mode(m, x) != m->mode;
+    *code = s->event ? s->event(s->ctx, m, t, x) : 0;
+    return what | (*code != 0 ? 2 : 0);
+}
+
+int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, char *msg, int n) {
+    double k1[N], y1[N], k7[N], err, t = *tp;
     long steps = 0;
-    int events = 0;
+    int code;
+    *event = SOLVER_END;
     if (!(t_end >= t)) {
         snprintf(msg, n, "cannot integrate backwards (from %g s to %g s)", t, t_end);
         return -1;
     }
-    if (model_derivatives(m, m->x, k1) != 0) {
+    if (s->event && (code = s->event(s->ctx, m, t, m->x)) != 0) {
+        *event = code;
+        return 0;
+    }
+    if (rhs(s, m, t, m->x, k1) != 0) {
         snprintf(msg, n, "the right-hand side is not finite at t = %g s", t);
         return -1;
     }
     while (t_end - t > 1e-14 * fmax(1.0, fabs(t_end))) {
         double h = fmin(s->h, t_end - t);
-        int last = h >= t_end - t;
+        int last = h >= t_end - t, what;
         if (++steps > MAX_STEPS) {
-            snprintf(msg, n, "more than %ld steps between %g s and %g s", MAX_STEPS, t, t_end);
+            snprintf(msg, n, "more than %ld steps between %g s and %g s", MAX_STEPS, *tp, t_end);
+            *tp = t;
             return -1;
         }
-        if (dp_step(s, m, m->x, k1, h, y1, k7, &err) != 0 || err > 1.0) {
+        if (dp_step(s, m, t, m->x, k1, h, y1, k7, &err) != 0 || err > 1.0) {
             if (err > 1.0 && isfinite(err)) {
                 s->h = h * fmax(0.2, 0.9 * pow(err, -0.2));
             } else {
@@ -94,44 +113,56 @@ int solver_advance(Solver *s, Model *m, double t, double t_end, char *msg, int n
             s->n_rejected++;
             if (s->h < 1e-14 * fmax(1.0, fabs(t))) {
                 snprintf(msg, n, "step size underflow at t = %.9g s (the model cannot be integrated here)", t);
+                *tp = t;
                 return -1;
             }
             continue;
         }
         s->n_steps++;
-        if (model_mode(m, y1) != m->mode) {
-            /* a contact switch in (t, t + h]: bisect on the interpolant for the first point of the
-             * other mode, then take one step exactly to it */
-            double lo = 0.0, hi = 1.0, yt[N], he;
-            int it;
+        what = happens(s, m, last ? t_end : t + h, y1, &code);
+        if (what) {
+            /* an event in (t, t + h]: bisect on the interpolant for its first point, then take one
+             * step exactly to it */
+            double lo = 0.0, hi = 1.0, yt[N], he, te;
+            int it, what_hi = what, code_hi = code, w, c;
             for (it = 0; it < 60 && (hi - lo) * h > 1e-13; it++) {
                 double mid = 0.5 * (lo + hi);
-                hermite(m->x, y1, k1, k7, h, mid, yt);
-                if (model_mode(m, yt) != m->mode) hi = mid; else lo = mid;
+                solver_hermite(m->x, y1, k1, k7, h, mid, yt);
+                w = happens(s, m, t + mid * h, yt, &c);
+                if (w) { hi = mid; what_hi = w; code_hi = c; } else lo = mid;
             }
             he = hi * h;
-            if (dp_step(s, m, m->x, k1, he, y1, k7, &err) != 0) {
-                snprintf(msg, n, "the right-hand side failed at the contact switch near t = %.9g s", t + he);
+            te = hi == 1.0 && last ? t_end : t + he;
+            if (hi < 1.0 && dp_step(s, m, t, m->x, k1, he, y1, k7, &err) != 0) {
+                snprintf(msg, n, "the right-hand side failed at the event near t = %.9g s", t + he);
+                *tp = t;
                 return -1;
             }
+            if (s->on_step) s->on_step(s->ctx, m, t, m->x, k1, te, y1, k7);
             memcpy(m->x, y1, sizeof y1);
-            t += he;
-            {
+            t = te;
+            *tp = t;
+            if (what_hi & 1) {
                 int next = model_mode(m, m->x);
                 m->mode = next != m->mode ? next : !m->mode;    /* the located point is past the switch */
+                s->n_events++;
+                *event = SOLVER_MODE_SWITCH;
+                return 0;
             }
-            s->n_events++;
-            if (++events > MAX_EVENTS_PER_CALL) {
-                snprintf(msg, n, "more than %d contact switches in one step (chattering) at t = %.9g s",
-                         MAX_EVENTS_PER_CALL, t);
-                return -1;
+            /* the caller's condition: confirmed on the exact state (else the interpolant was off:
+             * go on from this point, which lies before the event) */
+            if (s->event && (c = s->event(s->ctx, m, t, m->x)) != 0) {
+                *event = c;
+                return 0;
             }
-            if (model_derivatives(m, m->x, k1) != 0) {
-                snprintf(msg, n, "the right-hand side is not finite after the contact switch at t = %.9g s", t);
+            (void)code_hi;
+            if (rhs(s, m, t, m->x, k1) != 0) {
+                snprintf(msg, n, "the right-hand side is not finite at t = %.9g s", t);
                 return -1;
             }
             continue;
         }
+        if (s->on_step) s->on_step(s->ctx, m, t, m->x, k1, last ? t_end : t + h, y1, k7);
         memcpy(m->x, y1, sizeof y1);
         memcpy(k1, k7, sizeof k7);
         t = last ? t_end : t + h;
@@ -141,5 +172,23 @@ int solver_advance(Solver *s, Model *m, double t, double t_end, char *msg, int n
             if (!last || h_new < s->h) s->h = h_new;   /* a step shortened to hit t_end keeps the old size */
         }
     }
+    *tp = t_end;
     return 0;
+}
+
+int solver_advance(Solver *s, Model *m, double t, double t_end, char *msg, int n) {
+    int events = 0, event;
+    for (;;) {
+        if (solver_integrate(s, m, &t, t_end, &event, msg, n) != 0) return -1;
+        if (event == SOLVER_END) return 0;
+        if (event != SOLVER_MODE_SWITCH) {
+            snprintf(msg, n, "unexpected event %d at t = %.9g s", event, t);
+            return -1;
+        }
+        if (++events > MAX_EVENTS_PER_CALL) {
+            snprintf(msg, n, "more than %d contact switches in one step (chattering) at t = %.9g s",
+                     MAX_EVENTS_PER_CALL, t);
+            return -1;
+        }
+    }
 }

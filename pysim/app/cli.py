@@ -45,14 +45,18 @@ def _common(p: argparse.ArgumentParser, height: bool = True):
                        help="step height h in metres (0 < h < r)")
 
 
-def _input_args(p: argparse.ArgumentParser):
+def _backend_arg(p: argparse.ArgumentParser, default: str):
+    p.add_argument("--backend", choices=backends.names(), default=default,
+                   help="; ".join(f"{b.name}: {b.summary}" for b in backends.BACKENDS.values())
+                        + f" (default {default})")
+
+
+def _input_args(p: argparse.ArgumentParser, default_backend: str = backends.DEFAULT):
     p.add_argument("--input", choices=["step", "ramp"], default="step",
                    help="torque input: step from T0 at t_step, or capped ramp from T0 at t_step (default step)")
     p.add_argument("--rate", type=_finite_float, default=None, metavar="R",
                    help="ramp rate in N m/s (required for --input ramp)")
-    p.add_argument("--backend", choices=backends.names(), default=backends.DEFAULT,
-                   help="; ".join(f"{b.name}: {b.summary}" for b in backends.BACKENDS.values())
-                        + f" (default {backends.DEFAULT})")
+    _backend_arg(p, default_backend)
 
 
 def _steer_arg(p):
@@ -107,7 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("min-torque", help="minimum torque that climbs (bisection on a verified bracket)")
     _common(p)
-    _input_args(p)
+    _input_args(p, backends.THRESHOLD_DEFAULT)
     p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bracket width in N m (default 1e-3)")
 
     p = sub.add_parser("modelica", help="check the Modelica library with rumoca, or rewrite its reference trajectories")
@@ -205,6 +209,7 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     p.add_argument("--target", type=_finite_float, required=True, metavar="T",
                    help="target step-input threshold in N m (the paper: 3.91 at 0.016 m)")
+    _backend_arg(p, backends.THRESHOLD_DEFAULT)
 
     p = sub.add_parser("run", help="the paper's results: Table II, Figs. 2 and 4-7, out/results.json")
     _common(p, height=False)
@@ -283,7 +288,8 @@ def cmd_min_torque(args):
 def cmd_calibrate(args):
     from ..climb.thresholds import calibrate_kv
     P = _params(args)
-    res = calibrate_kv(P, args.step_height, args.target)
+    res = calibrate_kv(P, args.step_height, args.target, backend=backends.get(args.backend))
+    res["backend"] = args.backend
     emit(args, res, [f"k_v = {res['k_v']:.6g} N/m gives a step threshold of {res['threshold']:.5f} N m "
                      f"at h = {args.step_height} m ({len(res['trials'])} threshold searches)"])
 

@@ -30,6 +30,8 @@ def _verdict(run: Callable, T: float) -> bool:
     """True if the cart climbs with T; a run that is undecided is repeated once with a 4x longer
     horizon (near the quasi-static threshold the cart can hang close to a very low barrier)."""
     res = run(T)
+    if res.verdict == "invalid":
+        raise SimulationError(f"no threshold within the model's domain: at T = {T:.6g} N m the {res.invalid_reason}")
     if res.verdict == "undecided":
         horizon = res.t_end - res.torque_input.t_start
         res = run(T, t_max=res.torque_input.t_start + 4 * horizon)

@@ -105,6 +105,12 @@ def _cart_extra() -> list[str]:
             f"#define Y_D {[o[0] for o in OUTPUTS].index('d')}", f"#define Y_D_DOT {len(OUTPUTS)}"]
 
 
+# common subexpression elimination in the generated code: the expression graphs repeat sin th,
+# cos th, asin ... many times over; merging identical nodes keeps every value bit for bit and
+# halves the cost of a right-hand side (FMUs and the native engine alike)
+CSE = {"cse": True}
+
+
 def generate_casadi(dest: Path) -> Path:
     """Write cart_casadi.c: the ODE right-hand side, the outputs and the static residual."""
     f = model.functions()
@@ -113,17 +119,17 @@ def generate_casadi(dest: Path) -> Path:
     p = ca.SX.sym("p", len(model.PARAM_NAMES))
     contact, T = ca.SX.sym("contact"), ca.SX.sym("T")
     qdd = f["accel"](q, qd, p, contact, T)
-    ode = ca.Function("cart_ode", [x, p, contact, T], [ca.densify(ca.vertcat(qd, qdd))], ["x", "p", "contact", "T"], ["dx"])
+    ode = ca.Function("cart_ode", [x, p, contact, T], [ca.densify(ca.vertcat(qd, qdd))], ["x", "p", "contact", "T"], ["dx"], CSE)
     o = f["outputs"](q=q, qd=qd, p=p, contact=contact, T=T)
     H = f["monitor"](q, qd, p, T)[2]
     mu_c = ca.if_else(o["F_N"] > 0, o["F_T"] / o["F_N"], 1e300)
     # the exposed outputs in the order of OUTPUTS, then d' (for the contact logic, not exposed)
     y = ca.vertcat(o["al"], o["d"], o["F_ground"], o["F_N"], o["F_T"], mu_c, o["xF"], o["yF"], H, o["d_d"])
-    outs = ca.Function("cart_out", [x, p, contact, T], [ca.densify(y)], ["x", "p", "contact", "T"], ["y"])
+    outs = ca.Function("cart_out", [x, p, contact, T], [ca.densify(y)], ["x", "p", "contact", "T"], ["y"], CSE)
     st = f["static"](q, p, contact, T)
     J = f["static_jac"](q, p, contact, T)[0]
     static = ca.Function("cart_static", [q, p, contact, T], [ca.densify(st), ca.densify(J)],
-                         ["q", "p", "contact", "T"], ["res", "J"])
+                         ["q", "p", "contact", "T"], ["res", "J"], CSE)
     return generate_functions(dest, "cart_casadi", (ode, outs, static))
 
 

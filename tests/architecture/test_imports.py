@@ -10,7 +10,8 @@ The rule (a layer may import only the layers listed for it; nothing imports ``ap
     climb     -> core, wmr (robot descriptions feed the cart's parameters)
     modelica  -> core, climb
     fmi       -> core, climb, wmr
-    backends  -> core, climb, modelica, fmi
+    native    -> core, climb, fmi         (the compiled climb engine on the FMUs' C code)
+    backends  -> core, climb, modelica, fmi, native
     studies   -> core, climb, backends
     api       -> core, climb, wmr, backends, studies
     pysim     -> api                     (the package's __init__: the public API)
@@ -33,11 +34,12 @@ RULE = {
     "climb": {"core", "wmr"},
     "modelica": {"core", "climb"},
     "fmi": {"core", "climb", "wmr"},
-    "backends": {"core", "climb", "modelica", "fmi"},
+    "native": {"core", "climb", "fmi"},
+    "backends": {"core", "climb", "modelica", "fmi", "native"},
     "studies": {"core", "climb", "backends"},
     "api": {"core", "climb", "wmr", "backends", "studies"},
     "pysim": {"api"},
-    "app": {"core", "climb", "wmr", "modelica", "fmi", "backends", "studies", "api", "pysim"},
+    "app": {"core", "climb", "wmr", "modelica", "fmi", "native", "backends", "studies", "api", "pysim"},
     "__main__": {"app"},
 }
 

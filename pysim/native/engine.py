@@ -1,0 +1,144 @@
+"""The ``native`` backend: one climb per ctypes call into the native engine (``fmu/src/native.c``).
+
+The whole hybrid simulation runs in C: the preload equilibrium (the FMUs' damped Newton), the step
+or capped-ramp torque, the Dormand-Prince integration with every contact switch, the top
+(th = 90 deg) and the domain limits located to 1e-13 s on the step's interpolant and stepped to
+exactly (the FMUs' event engine, ``solver_integrate``), and the energy-barrier failure proof of
+``pysim.climb.simulate`` (the same grid of wheel angles, computed in C).  The energy compared with
+the barrier is that of the mode being integrated, ground spring included, and every event is taken
+in time order, so a failure is only ever drawn from a state integrated in the right contact mode.
+
+Verdicts: ``climbed``, ``failed`` (proven), ``undecided`` (neither by ``t_max``) and ``invalid``
+(the state left the model's domain: tyre compression c >= h or c >= r, or a tensile corner
+normal force F_N < 0; ``ClimbResult.invalid_reason`` names it and the time).
+"""
+
+from __future__ import annotations
+
+import ctypes as C
+import math
+import time
+
+import numpy as np
+
+from ..climb.inputs import TorqueInput
+from ..climb.params import CartParams
+from ..climb.result import ClimbResult, param_vector
+from ..climb.simulate import check_step_height
+from ..core.errors import InputError, SimulationError
+from . import build
+
+__all__ = ["simulate", "barrier", "DEFAULT_RTOL", "DEFAULT_DT_OUT"]
+
+DEFAULT_RTOL = 1e-8            # relative tolerance (absolute 1e-10, as IDAS): events within 1e-7 s of a tight reference
+DEFAULT_DT_OUT = 1e-3          # s, output grid (as the IDAS backend's)
+NCOL = 8
+VERDICTS = {0: "undecided", 1: "climbed", 2: "failed", 3: "invalid"}
+EVENTS = {1: "lift-off", 2: "touch-down", 3: "top", 4: "failure proven", 5: "invalid"}
+
+
+class Options(C.Structure):
+    _fields_ = [("kind", C.c_int), ("T0", C.c_double), ("T1", C.c_double), ("t_on", C.c_double),
+                ("rate", C.c_double), ("t_max", C.c_double), ("rtol", C.c_double), ("dt_out", C.c_double),
+                ("stop_at_failure", C.c_int), ("max_events", C.c_int), ("barrier", C.c_int), ("domain", C.c_int)]
+
+
+class Result(C.Structure):
+    _fields_ = [("verdict", C.c_int), ("invalid_reason", C.c_int), ("invalid_value", C.c_double),
+                ("t_end", C.c_double), ("th0", C.c_double), ("c0", C.c_double), ("contact0", C.c_int),
+                ("n_events", C.c_int), ("n_out", C.c_int), ("barrier_points", C.c_int),
+                ("barrier_max", C.c_double), ("n_steps", C.c_long), ("n_rejected", C.c_long), ("n_rhs", C.c_long)]
+
+
+_DP = C.POINTER(C.c_double)
+_lib = None
+
+
+def library() -> C.CDLL:
+    """The compiled engine (built on first use)."""
+    global _lib
+    if _lib is None:
+        lib = C.CDLL(str(build.ensure_built()))
+        lib.native_climb.argtypes = [_DP, C.POINTER(Options), _DP, C.POINTER(C.c_int), C.c_int, _DP, C.c_int,
+                                     C.POINTER(Result), C.c_char_p, C.c_int]
+        lib.native_climb.restype = C.c_int
+        lib.native_barrier.argtypes = [_DP, C.c_double, C.c_double, _DP, _DP, _DP, C.c_int, C.c_char_p, C.c_int]
+        lib.native_barrier.restype = C.c_int
+        _lib = lib
+    return _lib
+
+
+def _ptr(a: np.ndarray):
+    return a.ctypes.data_as(_DP)
+
+
+def _invalid_reason(res: Result, params: CartParams, h: float) -> str:
+    t = res.t_end
+    if res.invalid_reason == 1:
+        return f"tyre compression c = {res.invalid_value:.6g} m reached the step height h = {h:.6g} m at t = {t:.6g} s"
+    if res.invalid_reason == 2:
+        return f"tyre compression c = {res.invalid_value:.6g} m reached the wheel radius r = {params.r:.6g} m at t = {t:.6g} s"
+    return (f"corner normal force F_N = {res.invalid_value:.6g} N < 0 (tensile: the wheel would leave the corner) "
+            f"at t = {t:.6g} s")
+
+
+def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
+             rtol: float = DEFAULT_RTOL, dt_out: float = DEFAULT_DT_OUT, max_events: int = 200,
+             stop_at_failure: bool = True, check_domain: bool = True) -> ClimbResult:
+    """One climb from the preload equilibrium in one native call; see the module docstring.
+    ``check_domain=False`` integrates on past the domain limits (to compare with a backend that
+    does not check them)."""
+    h = check_step_height(params, h)
+    wall0 = time.perf_counter()
+    tin = torque_input
+    if tin.kind not in ("step", "ramp"):
+        raise InputError("the native backend takes step and ramp inputs (use --backend casadi for a callable)")
+    if t_max is None:
+        t_max = tin.t_const + 10.0
+    if not t_max > tin.t_start:
+        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    if not (rtol > 0 and dt_out > 0):
+        raise InputError("rtol and dt_out must be > 0")
+    opt = Options(kind=0 if tin.kind == "step" else 1, T0=tin.T0, T1=tin.T1, t_on=tin.t_on, rate=tin.rate,
+                  t_max=float(t_max), rtol=rtol, dt_out=dt_out, stop_at_failure=int(stop_at_failure),
+                  max_events=max_events, barrier=1, domain=int(check_domain))
+    p = np.array(param_vector(params, h), dtype=float)
+    n_out = int((t_max - tin.t_start) / dt_out) + 2 * max_events + 16
+    lib = library()
+    msg = C.create_string_buffer(512)
+    for _ in range(3):
+        ev_t = np.empty(max_events + 8)
+        ev_k = np.empty(max_events + 8, dtype=np.intc)
+        out = np.empty((n_out, NCOL))
+        res = Result()
+        rc = lib.native_climb(_ptr(p), C.byref(opt), _ptr(ev_t), ev_k.ctypes.data_as(C.POINTER(C.c_int)),
+                              ev_t.size, _ptr(out), n_out, C.byref(res), msg, len(msg))
+        if rc != -2:
+            break
+        n_out *= 4                     # output arrays too small (should not happen): retry larger
+    if rc != 0:
+        text = msg.value.decode(errors="replace") or "output arrays too small"
+        raise SimulationError(f"native engine: {text}")
+    rows = out[:res.n_out]
+    events = [{"t": float(ev_t[i]), "kind": EVENTS[int(ev_k[i])]} for i in range(res.n_events)]
+    verdict = VERDICTS[res.verdict]
+    stats = {"steps": int(res.n_steps), "rejected_steps": int(res.n_rejected), "rhs_evaluations": int(res.n_rhs),
+             "barrier_points": int(res.barrier_points), "rtol": rtol, "atol": rtol * 1e-2,
+             "wall_s": time.perf_counter() - wall0}
+    return ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, events=events, backend="native",
+                       t=rows[:, 0].copy(), x=rows[:, 1:5].T.copy(), contact=rows[:, 5].copy(),
+                       work_in=rows[:, 6].copy(), dissipated=rows[:, 7].copy(), stats=stats,
+                       invalid_reason=_invalid_reason(res, params, h) if verdict == "invalid" else "")
+
+
+def barrier(params: CartParams, h: float, torque: float, th0: float) -> dict:
+    """The native energy barrier (for the tests): merged angles, V* and its running maximum."""
+    lib = library()
+    cap = 2048
+    th, V, Vmax = np.empty(cap), np.empty(cap), np.empty(cap)
+    msg = C.create_string_buffer(512)
+    n = lib.native_barrier(_ptr(np.array(param_vector(params, h), dtype=float)), float(torque), float(th0),
+                           _ptr(th), _ptr(V), _ptr(Vmax), cap, msg, len(msg))
+    if n < 0:
+        raise SimulationError(f"native barrier: {msg.value.decode(errors='replace')}")
+    return {"th": th[:n], "V": V[:n], "Vmax": Vmax[:n]}
