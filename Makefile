@@ -34,10 +34,12 @@ modelica: $(STAMP)
 	$(PYSIM) modelica check
 	$(PY) -m pytest -q tests/modelica
 
-## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator
+## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator;
+## and the native climb library (the same C solver and model code) into fmu/build/native/
 fmu: $(STAMP)
 	$(PYSIM) fmu build
 	$(PYSIM) fmu validate
+	$(PY) -c "from pysim.native import build; print(build.build())"
 
 ## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
 bench: $(STAMP)

@@ -26,19 +26,59 @@ def make_input(params: CartParams, kind: str, torque: float, rate: float | None 
     raise InputError(f"unknown input type {kind!r} (step, ramp)")
 
 
-def _verdict(run: Callable, T: float) -> bool:
-    """True if the cart climbs with T; a run that is undecided is repeated once with a 4x longer
-    horizon (near the quasi-static threshold the cart can hang close to a very low barrier)."""
+def _outcome(run: Callable, T: float):
+    """The verdict with T ("climbed", "failed" or "invalid") and the run; a run that is undecided
+    is repeated once with a 4x longer horizon (near the quasi-static threshold the cart can hang
+    close to a very low barrier)."""
     res = run(T)
-    if res.verdict == "invalid":
-        raise SimulationError(f"no threshold within the model's domain: at T = {T:.6g} N m the {res.invalid_reason}")
     if res.verdict == "undecided":
         horizon = res.t_end - res.torque_input.t_start
         res = run(T, t_max=res.torque_input.t_start + 4 * horizon)
     if res.verdict == "undecided":
         raise SimulationError(f"the simulation at T = {T:.6g} N m neither climbed nor proved a failure "
                               f"by t = {res.t_end:.3g} s")
-    return res.verdict == "climbed"
+    return res.verdict, res
+
+
+def _verdict(run: Callable, T: float) -> bool:
+    """True if the cart climbs with T, False if it fails; a run that leaves the model's domain
+    stops the search with an error."""
+    verdict, res = _outcome(run, T)
+    if verdict == "invalid":
+        raise SimulationError(f"no threshold within the model's domain: at T = {T:.6g} N m the {res.invalid_reason}")
+    return verdict == "climbed"
+
+
+def upper_end(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, float]:
+    """A verified bracket [lo fails, hi climbs] from a failing lo and a first guess hi: hi grows by
+    1.5 while it fails; a hi whose run leaves the model's domain (a torque step so large that the
+    wheel would leave the corner) is halved towards lo instead."""
+    grow = 0
+    while True:
+        verdict, res = _outcome(run, hi)
+        if verdict == "climbed":
+            return lo, hi
+        if verdict == "failed":
+            grow += 1
+            if grow > 8:
+                raise SimulationError(f"no climb found up to {hi:.4g} N m")
+            lo, hi = hi, 1.5 * hi
+            continue
+        if hi - lo <= tol:
+            raise SimulationError(f"no climbing torque within the model's domain above {lo:.6g} N m: at "
+                                  f"T = {hi:.6g} N m the {res.invalid_reason}")
+        hi = 0.5 * (lo + hi)
+
+
+def bisect(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, float]:
+    """Bisection of a verified bracket [lo fails, hi climbs] down to a width <= tol."""
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if _verdict(run, mid):
+            hi = mid
+        else:
+            lo = mid
+    return lo, hi
 
 
 def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | None = None,
@@ -46,8 +86,9 @@ def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | N
     """Smallest torque (to ``tol``) with which the cart climbs, for a step or capped-ramp input.
 
     The lower end of the bracket is the preload T0 (the cart rests there), checked to fail; the
-    upper end starts at the rigid static torque and grows until a climb is seen.  Every bisection
-    point is simulated to a verdict; an undecided simulation stops the search with an error.
+    upper end starts at the rigid static torque and grows until a climb is seen (or, where a run
+    leaves the model's domain, is halved towards the lower end).  Every bisection point is
+    simulated to a verdict; an undecided or invalid simulation stops the search with an error.
     Returns a dict: ``torque`` (N m) the smallest torque seen to climb, ``bracket`` [fails, climbs]
     (N m), ``simulations`` (count), the input, rate (N m/s), step height (m) and tolerance (N m).
     """
@@ -63,19 +104,8 @@ def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | N
     lo = params.T0
     if _verdict(run, lo):
         raise SimulationError(f"the cart climbs already under the preload T0 = {lo} N m")
-    hi = 1.05 * rigid_static(params, h)["torque_peak"]
-    for _ in range(8):
-        if _verdict(run, hi):
-            break
-        lo, hi = hi, 1.5 * hi
-    else:
-        raise SimulationError(f"no climb found up to {hi:.4g} N m")
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        if _verdict(run, mid):
-            hi = mid
-        else:
-            lo = mid
+    lo, hi = upper_end(run, lo, 1.05 * rigid_static(params, h)["torque_peak"], tol)
+    lo, hi = bisect(run, lo, hi, tol)
     return {"torque": hi, "bracket": [lo, hi], "simulations": n, "input": kind, "rate": rate,
             "step_height": h, "tol": tol}
 

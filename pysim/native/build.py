@@ -3,7 +3,7 @@ layer and their CasADi-generated equations (``pysim.fmi.cart.generate_casadi``),
 effective potential of the energy barrier generated from ``pysim.climb.model``.
 
 The library goes into ``<fmu build dir>/native/`` with a fingerprint of everything it is made of
-(every C source, the generated code, the compiler flags), so it is rebuilt exactly when something
+(every C source, the Python sources of the generated code, the compiler flags), so it is rebuilt exactly when something
 changed; a fresh checkout builds it on the first native simulation (about 2 s).
 """
 
@@ -51,13 +51,19 @@ def _generate(gen: Path):
     write_variables_header(gen, cart.SPEC, cart.SPEC.variables())
 
 
-def _fingerprint(gen: Path, flags: list[str]) -> str:
+# the Python sources the generated C code is made from (equations, parameter defaults, variable
+# table, code generation): hashed instead of generating the code, so an up-to-date library costs
+# nothing to check (every worker process of a sweep checks it)
+_GENERATORS = ["climb/model.py", "climb/params.py", "fmi/cart.py", "fmi/build.py", "native/build.py"]
+
+
+def _fingerprint(flags: list[str]) -> str:
     src = fmu_sources()
-    h = hashlib.sha256(" ".join(flags).encode())
-    for p in sorted(src.rglob("*.[ch]")) + sorted(gen.iterdir()):
-        if p.is_file():
-            h.update(p.name.encode())
-            h.update(p.read_bytes())
+    pkg = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256(" ".join(flags + [ca.__version__]).encode())
+    for p in sorted(src.rglob("*.[ch]")) + [pkg / g for g in _GENERATORS]:
+        h.update(str(p.relative_to(p.parents[1])).encode())
+        h.update(p.read_bytes())
     return h.hexdigest()
 
 
@@ -72,12 +78,12 @@ def build(force: bool = False) -> dict:
     lib = out_dir / LIB_NAME
     stamp = out_dir / "fingerprint"
     flags = list(CFLAGS)
+    fp = _fingerprint(flags)
+    if not force and lib.exists() and stamp.exists() and stamp.read_text() == fp:
+        return {"library": str(lib), "rebuilt": False}
     with tempfile.TemporaryDirectory(prefix="native_") as tmp:
         gen = Path(tmp)
         _generate(gen)
-        fp = _fingerprint(gen, flags)
-        if not force and lib.exists() and stamp.exists() and stamp.read_text() == fp:
-            return {"library": str(lib), "rebuilt": False}
         if shutil.which("gcc") is None:
             raise SimulationError("gcc is needed to build the native climb library")
         src = fmu_sources()

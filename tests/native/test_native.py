@@ -178,3 +178,40 @@ def test_threshold_native_equals_idas(kind):
     nat = min_torque(P, 0.016, kind, 0.5, backend=NATIVE)
     ida = min_torque(P, 0.016, kind, 0.5)
     assert abs(nat["torque"] - ida["torque"]) <= nat["tol"]
+
+
+FIG7 = [(K, float(hr)) for K in (50, 146, 500, 2000) for hr in np.round(np.linspace(0.05, 0.5, 30), 6)]
+
+
+def test_fig7_grid_native_thresholds_are_verified_brackets_of_idas():
+    """The 120 step thresholds of Fig. 7 (K = 50, 146, 500, 2000; h/r = 0.05..0.5): each native
+    bracket [fails, climbs] of width <= tol is simulated with IDAS, whose verdicts must agree, so
+    IDAS's threshold lies in the same bracket (native = IDAS within the bisection tolerance).  The
+    domain rules are off on the native side here (like for like with an IDAS backend without them).
+    The one accepted disagreement is IDAS's ordering defect (issue 12): IDAS calls a climbing torque
+    failed, and its own trajectory, run on, reaches the top."""
+    defects = []
+    for K, hr in FIG7:
+        c = cart(K)
+        h = hr * c.r
+        thr = min_torque(c, h, "step", backend=NATIVE, check_domain=False)
+        lo, hi = thr["bracket"]
+        assert 0 < hi - lo <= thr["tol"]
+        for T, want in ((lo, "failed"), (hi, "climbed")):
+            tin = make_input(c, "step", T)
+            ida = S.simulate(c, h, tin)
+            if ida.verdict == want:
+                continue
+            if ida.verdict == "invalid":          # an IDAS backend with the domain rules
+                assert NATIVE.simulate(c, h, tin).verdict == "invalid"
+                continue
+            assert (want, ida.verdict) == ("climbed", "failed"), (K, hr, T, ida.verdict)
+            run_on = S.simulate(c, h, tin, stop_at_failure=False)
+            nat = NATIVE.simulate(c, h, tin, check_domain=False)
+            # both climb; the top time itself is ill-conditioned this close to the threshold (the cart
+            # hangs near the barrier's unstable equilibrium for a second: 1e-10 in the state moves it
+            # by 1e-4 s), the lift-off is not
+            assert run_on.t_top is not None and nat.verdict == "climbed", (K, hr, T)
+            assert abs(run_on.t_liftoff - nat.t_liftoff) <= EVENT_TOL, (K, hr, T)
+            defects.append((K, hr))
+    assert len(defects) <= 15, defects           # all at K = 2000 on the branch without the fix
