@@ -203,6 +203,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/sweep", metavar="DIR", help="output folder: sweep.csv (resumable), sweep.json, sweep.png")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _backend_arg(p, backends.THRESHOLD_DEFAULT)
+    p.add_argument("--no-continuation", action="store_true",
+                   help="start every threshold search cold (default: from the neighbouring points' thresholds)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
@@ -495,7 +498,7 @@ def cmd_sweep(args):
     ratios = sweep.parse_values(args.h_over_r, "--h-over-r") if args.h_over_r else None
     points = sweep.grid(base, params, heights, ratios)
     res = sweep.run(points, args.out, quantities=qs, rate=args.rate, workers=args.workers, scheduler=args.scheduler,
-                    progress=not args.json)
+                    progress=not args.json, backend=args.backend, continuation=not args.no_continuation)
     failed = [r for r in res["rows"] if r["error"]]
     emit(args, {k: v for k, v in res.items() if k != "rows" or args.json},
          [f"{res['points']} points ({res['resumed']} resumed, {res['computed_now']} computed), "

@@ -77,15 +77,26 @@ def point_key(pt: dict) -> str:
     return json.dumps({"changes": pt["changes"], "h": round(pt["h"], 12)}, sort_keys=True)
 
 
-def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5) -> dict:
-    """One grid point (runs in a worker process)."""
+def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5, backend: str = "native",
+                  line=None) -> dict:
+    """One grid point (runs in a worker process).  ``line``: a ``continuation.Line`` of the points
+    before it on its line, whose thresholds start this point's searches (else cold searches)."""
+    from .. import backends
     from ..climb.statics import quasi_static_threshold, rigid_static
     from ..climb.thresholds import min_torque
+    be = backends.get(backend)
+
+    def threshold(kind, r):
+        res = line.threshold(cart, pt["h"], kind, r, be) if line is not None else min_torque(cart, pt["h"], kind, r, backend=be)
+        row[f"{kind}_simulations"] = res["simulations"]
+        return res["torque"]
+
     cart = CartParams(**pt["values"], name="sweep")
     row = {"key": point_key(pt), **{f"param_{k}": v for k, v in pt["changes"].items()},
            "h": pt["h"], "h_over_r": pt["h_over_r"]}
     for q in QUANTITIES:
         row[q] = math.nan
+    row["step_simulations"] = row["ramp_simulations"] = 0
     row["error"] = ""
     try:
         if "static" in quantities:
@@ -93,12 +104,21 @@ def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5) -> dict:
         if "quasi_static" in quantities:
             row["quasi_static"] = quasi_static_threshold(cart, pt["h"])["torque"]
         if "step" in quantities:
-            row["step"] = min_torque(cart, pt["h"], "step")["torque"]
+            row["step"] = threshold("step", None)
         if "ramp" in quantities:
-            row["ramp"] = min_torque(cart, pt["h"], "ramp", rate)["torque"]
+            row["ramp"] = threshold("ramp", rate)
     except (SimulationError, InputError) as exc:       # the point is reported, never guessed
         row["error"] = str(exc).splitlines()[0]
     return row
+
+
+def compute_chain(pts: list[dict], quantities=QUANTITIES, rate: float = 0.5, backend: str = "native",
+                  continuation: bool = True) -> list[dict]:
+    """Points of one line (``continuation.chains``) in order, each threshold search started from
+    the thresholds before it (bracket continuation), or all cold."""
+    from .continuation import Line
+    line = Line() if continuation else None
+    return [compute_point(p, quantities, rate, backend, line) for p in pts]
 
 
 def _ignore_sigint():
@@ -106,7 +126,8 @@ def _ignore_sigint():
 
 
 def _columns(param_keys: list[str]) -> list[str]:
-    return ["key"] + [f"param_{k}" for k in param_keys] + ["h", "h_over_r", *QUANTITIES, "error"]
+    return (["key"] + [f"param_{k}" for k in param_keys] + ["h", "h_over_r", *QUANTITIES, "step_simulations",
+                                                           "ramp_simulations", "error"])
 
 
 def read_rows(path: Path) -> list[dict]:
@@ -131,9 +152,13 @@ def _append(path: Path, columns: list[str], row: dict):
 
 
 def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: float = 0.5, workers: int | None = None,
-        scheduler: str | None = None, progress: bool = True) -> dict:
+        scheduler: str | None = None, progress: bool = True, backend: str = "native",
+        continuation: bool = True) -> dict:
     """Run the missing points of a sweep into ``out`` (resuming what is there).  Ctrl-C lets the
-    running points finish and be written, then raises KeyboardInterrupt."""
+    running points finish and be written, then raises KeyboardInterrupt.  The unit of work is a
+    piece of a line of points (``continuation.chains``), whose thresholds start from their
+    neighbours' (``continuation=False``: every search cold)."""
+    from .continuation import chains
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     csv_path = out / "sweep.csv"
@@ -150,35 +175,40 @@ def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: flo
         stop["now"] = True
 
     previous = signal.signal(signal.SIGINT, on_sigint) if threading.current_thread() is threading.main_thread() else None
+    tasks = chains(todo) if continuation else [[p] for p in todo]
+    kw = dict(quantities=tuple(quantities), rate=rate, backend=backend, continuation=continuation)
+
+    def write(rows):
+        for row in rows:
+            _append(csv_path, columns, row)
+            bar.update()
+
     try:
         if scheduler:
             from distributed import Client, as_completed as dask_completed
             with Client(scheduler, timeout="30s") as client:
-                futures = client.map(compute_point, todo, quantities=tuple(quantities), rate=rate, pure=False)
+                futures = client.map(compute_chain, tasks, **kw, pure=False)
                 for fut in dask_completed(futures):
-                    _append(csv_path, columns, fut.result())
-                    bar.update()
+                    write(fut.result())
                     if stop["now"]:
                         client.cancel(futures)
                         break
         elif todo:
             n = workers or os.cpu_count() or 1
             if n == 1:
-                for p in todo:
-                    _append(csv_path, columns, compute_point(p, tuple(quantities), rate))
-                    bar.update()
+                for task in tasks:
+                    write(compute_chain(task, **kw))
                     if stop["now"]:
                         break
             else:
                 with ProcessPoolExecutor(max_workers=n, initializer=_ignore_sigint) as pool:
-                    futs = [pool.submit(compute_point, p, tuple(quantities), rate) for p in todo]
+                    futs = [pool.submit(compute_chain, task, **kw) for task in tasks]
                     pending = set(futs)
                     while pending:
                         finished, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
                         for fut in finished:
                             if not fut.cancelled():
-                                _append(csv_path, columns, fut.result())
-                                bar.update()
+                                write(fut.result())
                         if stop["now"]:
                             for f in pending:
                                 f.cancel()
@@ -193,11 +223,23 @@ def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: flo
     order = {point_key(p): i for i, p in enumerate(points)}
     rows.sort(key=lambda r: order[r["key"]])
     result = {"points": len(points), "computed_now": len(todo), "resumed": len(points) - len(todo),
-              "quantities": list(quantities), "ramp_rate": rate, "units": UNITS, "rows": rows,
+              "quantities": list(quantities), "ramp_rate": rate, "units": UNITS, "backend": backend,
+              "continuation": continuation, "simulations_per_threshold": simulations_per_threshold(rows, quantities),
+              "rows": rows,
               "csv": str(csv_path), "json": str(out / "sweep.json"), "plot": str(out / "sweep.png")}
     write_json(out / "sweep.json", result, indent=1)
     plot(rows, param_keys, out / "sweep.png", quantities)
     return result
+
+
+def simulations_per_threshold(rows: list[dict], quantities=QUANTITIES) -> dict:
+    """Mean number of simulations per threshold found, per dynamic quantity (step, ramp)."""
+    out = {}
+    for q in ("step", "ramp"):
+        done = [r for r in rows if q in quantities and not r["error"] and math.isfinite(r.get(q, math.nan))]
+        if done:
+            out[q] = sum(float(r.get(f"{q}_simulations", 0)) for r in done) / len(done)
+    return out
 
 
 def plot(rows: list[dict], param_keys: list[str], path: Path, quantities=QUANTITIES):

@@ -21,7 +21,8 @@ QUANT = ("static", "quasi_static", "step")
 
 
 def _points():
-    return sweep.grid(WILHELM2007, {"K": [146.0, 500.0]}, None, [0.1, 0.2])
+    # (K = 500 at h/r = 0.2 has no threshold in the model's domain: every climbing step makes F_N tensile)
+    return sweep.grid(WILHELM2007, {"K": [146.0, 500.0]}, None, [0.1, 0.4])
 
 
 def _same(a, b):
