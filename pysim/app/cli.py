@@ -208,6 +208,43 @@ def build_parser() -> argparse.ArgumentParser:
                    help="start every threshold search cold (default: from the neighbouring points' thresholds)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
+    p = sub.add_parser("uncertainty", help="Monte Carlo of the static torque and the step / ramp thresholds "
+                                           "from parameter tolerances (local processes or Dask)")
+    _common(p)
+    p.add_argument("--tol", action="append", default=[], metavar="NAME=SIGMA|NAME=LO:HI",
+                   help="a parameter tolerance in SI units (repeatable): NAME=SIGMA normal about the cart's value, "
+                        "NAME=LO:HI uniform; e.g. --tol m=0.5 --tol c_y=0.24:0.26 --tol K=130:160")
+    p.add_argument("--samples", type=int, default=1000, metavar="N", help="Monte Carlo samples (default 1000)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--quantities", default="static,step,ramp", help="any of static, step, ramp (default all)")
+    p.add_argument("--rate", type=_finite_float, default=0.5, metavar="R", help="ramp rate in N m/s (default 0.5)")
+    p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
+                   help="bracket width of each threshold in N m (default 1e-3)")
+    p.add_argument("--out", default="out/uncertainty", metavar="DIR", help="output folder: uncertainty.json, uncertainty.png")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _backend_arg(p, backends.THRESHOLD_DEFAULT)
+
+    p = sub.add_parser("design", help="minimise the step threshold (or threshold / rigid static) over cart "
+                                      "parameters within bounds, with a corner-friction constraint")
+    _common(p)
+    p.add_argument("--vary", action="append", default=[], metavar="NAME=LO:HI",
+                   help="a design parameter and its bounds in SI units (repeatable), e.g. --vary c_x=0.1:0.3 --vary K=50:2000")
+    p.add_argument("--objective", choices=["step", "ratio"], default="step",
+                   help="step: the step threshold in N m; ratio: step threshold / rigid static torque (default step)")
+    p.add_argument("--max-mu", type=_finite_float, default=None, metavar="MU",
+                   help="constraint: the largest corner friction coefficient F_T/F_N the climb at the threshold needs, "
+                        "mu_max <= MU (dimensionless)")
+    p.add_argument("--maxiter", type=int, default=15, help="generations of differential evolution (default 15)")
+    p.add_argument("--popsize", type=int, default=8, help="population per varied parameter (default 8)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
+                   help="bracket width of each threshold in N m (default 1e-3)")
+    p.add_argument("--out", default="out/design", metavar="DIR", help="output folder: design.json, design.png")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _backend_arg(p, backends.THRESHOLD_DEFAULT)
+
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
     _common(p)
     p.add_argument("--target", type=_finite_float, required=True, metavar="T",
@@ -505,6 +542,61 @@ def cmd_sweep(args):
           f"{len(failed)} without a verdict", f"wrote {res['csv']}, {res['json']}, {res['plot']}"])
 
 
+def _positive_tol(value: float) -> float:
+    if not value > 0:
+        raise InputError(f"--threshold-tol must be > 0 N m, got {value}")
+    return value
+
+
+def _workers(args):
+    if args.workers is not None and args.workers < 1:
+        raise InputError("--workers must be >= 1")
+    return args.workers
+
+
+def cmd_uncertainty(args):
+    from ..climb.simulate import check_step_height
+    from ..studies import uncertainty as U
+    P = _params(args)
+    h = check_step_height(P, args.step_height)
+    tols = [U.parse_tolerance(t) for t in args.tol]
+    qs = [q.strip() for q in args.quantities.split(",") if q.strip()]
+    res = U.run(P, h, tols, samples=args.samples, seed=args.seed, quantities=qs, rate=args.rate,
+                tol=_positive_tol(args.threshold_tol), backend=args.backend, workers=_workers(args),
+                scheduler=args.scheduler, progress=not args.json, out=args.out)
+    lines = [f"{res['samples']} samples at h = {h} m ({res['errors']} without an answer), {res['wall_s']:.1f} s"]
+    for q in res["quantities"]:
+        st = res["statistics"][q]
+        if st["n"]:
+            qq = st["quantiles"]
+            lines.append(f"  {q}: mean {st['mean']:.4f} N m, std {st['std']:.4f} N m, 5 / 50 / 95 % "
+                         f"{qq['0.05']:.4f} / {qq['0.5']:.4f} / {qq['0.95']:.4f} N m; most influential: "
+                         f"{res['most_influential'][q]} (rank correlation "
+                         f"{res['rank_correlation'][q][res['most_influential'][q]]:+.2f})")
+    fo = res["static_first_order"]
+    lines.append(f"  static torque std: Monte Carlo {fo['mc_std']:.4f} N m, first order {fo['std']:.4f} N m")
+    lines.append(f"wrote {res['json']}, {res['plot']}")
+    emit(args, {k: v for k, v in res.items() if k != "rows" or args.json}, lines)
+
+
+def cmd_design(args):
+    from ..climb.simulate import check_step_height
+    from ..studies import design as D
+    P = _params(args)
+    h = check_step_height(P, args.step_height)
+    vary = [D.parse_bounds(v) for v in args.vary]
+    res = D.run(P, h, vary, objective=args.objective, max_mu=args.max_mu, tol=_positive_tol(args.threshold_tol),
+                backend=args.backend, maxiter=args.maxiter, popsize=args.popsize, seed=args.seed,
+                workers=_workers(args), scheduler=args.scheduler, progress=not args.json, out=args.out)
+    o = res["optimum"]
+    emit(args, res, [
+        "optimum: " + ", ".join(f"{k} = {v:.6g}" for k, v in o["params"].items()),
+        f"  {res['objective_meaning']}: {o['objective']:.5g} (threshold {o['threshold']:.4f} N m, rigid static "
+        f"{o['static']:.4f} N m, mu_max {o['mu_max']:.3g}, feasible: {o['feasible']})",
+        f"{res['evaluations']} evaluations in {res['generations']} generations, {res['wall_s']:.1f} s; "
+        f"wrote {res['json']}, {res['plot']}"])
+
+
 def cmd_run(args):
     from .report import run_all
     P = _params(args)
@@ -522,7 +614,7 @@ def cmd_bench(args):
 COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torque,
             "calibrate-kv": cmd_calibrate, "modelica": cmd_modelica,
             "fmu": cmd_fmu, "cosim": cmd_cosim, "mobility": cmd_mobility, "kinematics": cmd_kinematics,
-            "estimate": cmd_estimate, "sweep": cmd_sweep, "simulate-forklift": cmd_simulate_forklift, "slip-benchmark": cmd_slip_benchmark, "run": cmd_run, "bench": cmd_bench}
+            "estimate": cmd_estimate, "sweep": cmd_sweep, "uncertainty": cmd_uncertainty, "design": cmd_design, "simulate-forklift": cmd_simulate_forklift, "slip-benchmark": cmd_slip_benchmark, "run": cmd_run, "bench": cmd_bench}
 
 
 def main(argv=None) -> int:

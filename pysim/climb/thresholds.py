@@ -54,6 +54,7 @@ def upper_end(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, f
     1.5 while it fails; a hi whose run leaves the model's domain (a torque step so large that the
     wheel would leave the corner) is halved towards lo instead."""
     grow = 0
+    invalid = ""
     while True:
         verdict, res = _outcome(run, hi)
         if verdict == "climbed":
@@ -61,9 +62,11 @@ def upper_end(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, f
         if verdict == "failed":
             grow += 1
             if grow > 8:
-                raise SimulationError(f"no climb found up to {hi:.4g} N m")
+                raise SimulationError(f"no climb found up to {hi:.4g} N m" + (
+                    f" within the model's domain (above it: the {invalid})" if invalid else ""))
             lo, hi = hi, 1.5 * hi
             continue
+        invalid = res.invalid_reason
         if hi - lo <= tol:
             raise SimulationError(f"no climbing torque within the model's domain above {lo:.6g} N m: at "
                                   f"T = {hi:.6g} N m the {res.invalid_reason}")
