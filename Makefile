@@ -43,7 +43,7 @@ fmu: $(STAMP)
 
 ## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
 bench: $(STAMP)
-	$(PYSIM) bench --json
+	@$(PYSIM) bench --json
 
 clean:
 	rm -rf out .pytest_cache fmu/build

@@ -1,4 +1,6 @@
-"""Benchmark: CasADi/IDAS against a baseline of scipy's solve_ivp on the same model, in one run.
+"""Benchmark: every climb backend (native, CasADi/IDAS, the FMUs, Modelica) against a baseline of
+scipy's solve_ivp on the same model, in one run; the Fig. 7 sweep and a Monte Carlo study on the
+native backend.
 
 The baseline integrates the same equations (the CasADi function of the model's accelerations,
 evaluated from Python) with ``solve_ivp`` (LSODA, same tolerances), the same contact and top
@@ -26,7 +28,8 @@ T_CLIMB = 3.92
 
 
 def baseline_simulate(params, h, tin, t_max=None):
-    """solve_ivp version of `simulate` for step inputs; returns an object with .verdict."""
+    """solve_ivp version of `simulate` for step inputs; returns an object with .verdict (and
+    .t_end for the threshold search's retry of an undecided run)."""
     from scipy.integrate import solve_ivp
 
     p = params.vector() + [h]
@@ -58,7 +61,7 @@ def baseline_simulate(params, h, tin, t_max=None):
     ev_contact.direction = -1 if contact else 1
     verdict = "undecided"
     if ev_fail(t, y, contact) < 0:
-        return type("R", (), {"verdict": "failed"})
+        return type("R", (), {"verdict": "failed", "t_end": t, "torque_input": tin})
     while t < t_max:
         sol = solve_ivp(rhs, (t, t_max), y, method="LSODA", rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL,
                         events=(ev_contact, ev_top, ev_fail), args=(contact,))
@@ -77,7 +80,7 @@ def baseline_simulate(params, h, tin, t_max=None):
         ev_contact.direction = -1 if contact else 1        # lift-off: d falls; touch-down: d rises
         y = sol.y_events[0][0]
         t = sol.t_events[0][0]
-    return type("R", (), {"verdict": verdict})
+    return type("R", (), {"verdict": verdict, "t_end": t, "torque_input": tin})
 
 
 def _median_time(fn, repeat):
@@ -120,51 +123,118 @@ def estimator_cost(repeat: int = 5, n: int = 4000) -> dict:
     return out
 
 
-def fig7_sweep_time(workers: int = 2, n_h: int = 30) -> dict:
-    """Wall time of the Fig. 7 sweep: 4 K values x n_h step heights, step thresholds, local processes."""
+def fig7_sweep_time(workers: int = 2, n_h: int = 30, continuation: bool = True) -> dict:
+    """Wall time of the Fig. 7 sweep: 4 K values x n_h step heights, step thresholds on the native
+    backend, local processes; simulations per threshold with and without bracket continuation."""
     import tempfile
     from ..studies import sweep
     pts = sweep.grid(WILHELM2007, {"K": [50.0, 146.0, 500.0, 2000.0]}, None,
                      [float(v) for v in np.round(np.linspace(0.05, 0.5, n_h), 6)])
-    with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
-        t0 = time.perf_counter()
-        res = sweep.run(pts, tmp, quantities=("step",), workers=workers, progress=False)
-        wall = time.perf_counter() - t0
-    return {"points": len(pts), "workers": workers, "wall_s": wall, "target_s": 20.0,
-            "undecided": sum(1 for r in res["rows"] if r["error"])}
+    out = {"points": len(pts), "workers": workers, "backend": "native", "target_s": 2.0}
+    for key, cont in (("", True), ("cold_", False)):
+        with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
+            t0 = time.perf_counter()
+            res = sweep.run(pts, tmp, quantities=("step",), workers=workers, progress=False, continuation=cont)
+            out[f"{key}wall_s"] = time.perf_counter() - t0
+        out[f"{key}simulations_per_threshold"] = res["simulations_per_threshold"].get("step")
+        out[f"{key}without_threshold"] = sum(1 for r in res["rows"] if r["error"])
+    out["without_threshold_reasons"] = {
+        "tyre compression reaches h": sum(1 for r in res["rows"] if "compression" in r["error"]),
+        "tensile corner force F_N < 0": sum(1 for r in res["rows"] if "F_N" in r["error"]),
+        "other": sum(1 for r in res["rows"] if r["error"] and "compression" not in r["error"] and "F_N" not in r["error"])}
+    return out
 
 
-def run_bench(repeat: int = 5, sweep: bool = True) -> dict:
+UNCERTAINTY_TOLS = ("m=0.5", "c_y=0.24:0.26", "K=130:160", "k_v=60000:67000")
+
+
+def uncertainty_time(samples: int = 1000, workers: int = 2) -> dict:
+    """Wall time of a Monte Carlo of the 16 mm step threshold (and static torque) on the native
+    backend, local processes."""
+    from ..studies import uncertainty as U
+    t0 = time.perf_counter()
+    res = U.run(WILHELM2007, H, [U.parse_tolerance(t) for t in UNCERTAINTY_TOLS], samples=samples,
+                quantities=("static", "step"), workers=workers, progress=False)
+    st = res["statistics"]["step"]
+    return {"wall_s": time.perf_counter() - t0, "samples": samples, "workers": workers, "target_s": 15.0,
+            "tolerances": list(UNCERTAINTY_TOLS), "simulations_per_threshold": res["simulations_per_threshold"]["step"],
+            "step_mean": st.get("mean"), "step_std": st.get("std"), "step_q05": st["quantiles"]["0.05"],
+            "step_q95": st["quantiles"]["0.95"], "errors": res["errors"],
+            "static_std_mc": res["static_first_order"]["mc_std"], "static_std_first_order": res["static_first_order"]["std"]}
+
+
+BENCH_BACKENDS = ("native", "casadi", "fmu-cs", "fmu-me", "modelica", "scipy")
+# repetitions per backend relative to ``repeat``: (climbs, threshold searches); the fast ones more
+# often (their times are sub-millisecond and a loaded machine is noisy), the slow ones less
+_REPS = {"native": (40, 4), "casadi": (1, 1), "fmu-cs": (1, 0.5), "fmu-me": (0.5, 0.2), "modelica": (0.5, 0.2),
+         "scipy": (1, 0.5)}
+
+
+def backend_times(name: str, repeat: int) -> dict:
+    """Median wall time of the 16 mm climb and of the 16 mm step-threshold search on one backend."""
     from .. import backends as B
-    fmu_cs, mo = B.get("fmu-cs"), B.get("modelica")
-    baseline = FunctionBackend("scipy", "solve_ivp baseline", lambda: lambda pp, hh, ti, **kw: baseline_simulate(pp, hh, ti))
     P = WILHELM2007
     tin = make_input(P, "step", T_CLIMB)
-    simulate(P, H, tin)                      # compile / warm up
-    assert baseline_simulate(P, H, tin).verdict == "climbed"
-    climb = _median_time(lambda: simulate(P, H, tin), repeat)
-    base_climb = _median_time(lambda: baseline_simulate(P, H, tin), repeat)
-    thr = _median_time(lambda: min_torque(P, H, "step"), repeat)
-    base_thr = _median_time(lambda: min_torque(P, H, "step", backend=baseline), max(1, repeat // 2))
-    fmu_cs.simulate(P, H, tin)               # build / extract the FMU
-    fmu_climb = _median_time(lambda: fmu_cs.simulate(P, H, tin), repeat)
-    fmu_thr = _median_time(lambda: min_torque(P, H, "step", backend=fmu_cs), max(1, repeat // 2))
-    mo.simulate(P, H, tin)                   # compile once
-    mo_climb = _median_time(lambda: mo.simulate(P, H, tin), max(1, repeat // 2))
-    mo_thr = _median_time(lambda: min_torque(P, H, "step", backend=mo), 1)
+    if name == "scipy":
+        be = FunctionBackend("scipy", "solve_ivp baseline",
+                             lambda: lambda pp, hh, ti, **kw: baseline_simulate(pp, hh, ti, kw.get("t_max")))
+    else:
+        be = B.get(name)
+    first = be.simulate(P, H, tin)            # warm up: compile, build or extract, both verdicts
+    be.simulate(P, H, make_input(P, "step", 3.5))
+    rc, rt = (max(1, int(round(f * repeat))) for f in _REPS[name])
+    climb = _median_time(lambda: be.simulate(P, H, tin), rc)
+    thr = {}
+
+    def search():
+        thr.update(min_torque(P, H, "step", backend=be))
+    threshold = _median_time(search, rt)
+    return {"climb_s": climb, "threshold_s": threshold, "simulations_per_threshold": thr["simulations"],
+            "threshold": thr["torque"], "verdict": first.verdict, "repeats": [rc, rt]}
+
+
+def run_bench(repeat: int = 5, sweep: bool = True, uncertainty: bool = True) -> dict:
+    from .. import backends as B
+    per = {name: backend_times(name, repeat) for name in BENCH_BACKENDS}
+    base = per["scipy"]
+    for name, v in per.items():
+        v["climb_speedup_vs_scipy"] = base["climb_s"] / v["climb_s"]
+        v["threshold_speedup_vs_scipy"] = base["threshold_s"] / v["threshold_s"]
+    climb_default, thr_default = B.DEFAULT, B.THRESHOLD_DEFAULT
+    climb, thr = per[climb_default]["climb_s"], per[thr_default]["threshold_s"]
     return {
+        "backends": per,
+        "default_backends": {"climb": climb_default, "threshold": thr_default},
         "climb_s": climb, "threshold_s": thr,
-        "baseline_climb_s": base_climb, "baseline_threshold_s": base_thr,
-        "speedup_climb": base_climb / climb, "speedup_threshold": base_thr / thr,
-        "fmu_cs_climb_s": fmu_climb, "fmu_cs_threshold_s": fmu_thr,
-        "ratio_fmu_cs_climb": fmu_climb / climb, "ratio_fmu_cs_threshold": fmu_thr / thr,
-        "modelica_climb_s": mo_climb, "modelica_threshold_s": mo_thr,
-        "ratio_modelica_climb": mo_climb / climb, "ratio_modelica_threshold": mo_thr / thr,
-        "target_climb_s": 0.005, "target_threshold_s": 0.1,
+        "baseline_climb_s": base["climb_s"], "baseline_threshold_s": base["threshold_s"],
+        "speedup_climb": base["climb_s"] / climb, "speedup_threshold": base["threshold_s"] / thr,
+        "fmu_cs_climb_s": per["fmu-cs"]["climb_s"], "fmu_cs_threshold_s": per["fmu-cs"]["threshold_s"],
+        "ratio_fmu_cs_climb": per["fmu-cs"]["climb_s"] / climb, "ratio_fmu_cs_threshold": per["fmu-cs"]["threshold_s"] / thr,
+        "modelica_climb_s": per["modelica"]["climb_s"], "modelica_threshold_s": per["modelica"]["threshold_s"],
+        "ratio_modelica_climb": per["modelica"]["climb_s"] / climb,
+        "ratio_modelica_threshold": per["modelica"]["threshold_s"] / thr,
+        "targets": {"native_climb_s": 0.0005, "native_climb_speedup_vs_scipy": 200.0, "native_threshold_s": 0.01,
+                    "native_threshold_speedup_vs_scipy": 100.0, "fig7_sweep_wall_s": 2.0, "uncertainty_wall_s": 15.0},
+        "target_climb_s": 0.0005, "target_threshold_s": 0.01,
         "fig7_sweep": fig7_sweep_time() if sweep else None,
-        "repeat": repeat, "case": f"h = {H} m, step {P.T0} -> {T_CLIMB} N m at t_step, until the top",
+        "uncertainty": uncertainty_time() if uncertainty else None,
+        "repeat": repeat, "case": f"h = {H} m, step {WILHELM2007.T0} -> {T_CLIMB} N m at t_step, until the top; "
+                                  f"threshold: 16 mm step input to 1e-3 N m",
         "estimator_cost_per_sample": estimator_cost(repeat),
         "jit": jit_enabled(),
-        "machine": {"cpu": platform.processor() or platform.machine(), "python": platform.python_version(),
-                    "cores": __import__("os").cpu_count()},
+        "machine": machine(),
     }
+
+
+def machine() -> dict:
+    import os
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "python": platform.python_version(), "cores": os.cpu_count(), "system": platform.system(),
+            "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}

@@ -276,7 +276,7 @@ def run_all(P: CartParams, out: str) -> dict:
     from . import bench, htmlreport
     results["equivalence"] = htmlreport.equivalence(P)
     results["mobility"] = htmlreport.mobility_table(robots_dir())
-    results["bench"] = bench.run_bench(repeat=1)
+    results["bench"] = bench.run_bench(repeat=1, uncertainty=False)
     results["figures"] = sorted(p.name for p in outdir.glob("fig*.png"))
     write_json(outdir / "results.json", results, indent=2)
     results["report"] = str(htmlreport.write(outdir, results))

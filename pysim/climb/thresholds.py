@@ -51,26 +51,29 @@ def _verdict(run: Callable, T: float) -> bool:
 
 def upper_end(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, float]:
     """A verified bracket [lo fails, hi climbs] from a failing lo and a first guess hi: hi grows by
-    1.5 while it fails; a hi whose run leaves the model's domain (a torque step so large that the
-    wheel would leave the corner) is halved towards lo instead."""
+    1.5 while it fails; once a run leaves the model's domain (a torque step so large that the wheel
+    would leave the corner), the search for a climbing torque bisects between the highest failing
+    torque and the lowest invalid one instead, and gives up (an error) when they are tol apart."""
     grow = 0
-    invalid = ""
+    invalid = None                       # (lowest torque seen invalid, its run)
     while True:
         verdict, res = _outcome(run, hi)
         if verdict == "climbed":
             return lo, hi
         if verdict == "failed":
-            grow += 1
-            if grow > 8:
-                raise SimulationError(f"no climb found up to {hi:.4g} N m" + (
-                    f" within the model's domain (above it: the {invalid})" if invalid else ""))
-            lo, hi = hi, 1.5 * hi
-            continue
-        invalid = res.invalid_reason
-        if hi - lo <= tol:
+            lo = hi
+            if invalid is None:
+                grow += 1
+                if grow > 8:
+                    raise SimulationError(f"no climb found up to {hi:.4g} N m")
+                hi = 1.5 * hi
+                continue
+        else:
+            invalid = (hi, res)
+        if invalid[0] - lo <= tol:
             raise SimulationError(f"no climbing torque within the model's domain above {lo:.6g} N m: at "
-                                  f"T = {hi:.6g} N m the {res.invalid_reason}")
-        hi = 0.5 * (lo + hi)
+                                  f"T = {invalid[0]:.6g} N m the {invalid[1].invalid_reason}")
+        hi = 0.5 * (lo + invalid[0])
 
 
 def bisect(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, float]:

@@ -100,3 +100,17 @@ def test_cli_bad_input_is_one_line_and_exit_2(args, msg, tmp_path):
     assert proc.returncode == 2, proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and msg in proc.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_uncertainty_on_a_dask_cluster_gives_exactly_the_local_results():
+    import os
+    distributed = pytest.importorskip("distributed")
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])
+    tols = [U.parse_tolerance("m=0.5"), U.parse_tolerance("c_x=0.21:0.22")]
+    kw = dict(samples=60, quantities=("static", "step"), progress=False)
+    local = U.run(P, 0.016, tols, workers=1, **kw)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        remote = U.run(P, 0.016, tols, scheduler=cluster.scheduler_address, **kw)
+    assert [r["step"] for r in remote["rows"]] == [r["step"] for r in local["rows"]]
+    assert remote["statistics"] == local["statistics"]
