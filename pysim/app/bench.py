@@ -238,3 +238,32 @@ def machine() -> dict:
         pass
     return {"cpu": cpu, "python": platform.python_version(), "cores": os.cpu_count(), "system": platform.system(),
             "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}
+
+
+def markdown_table(res: dict) -> str:
+    """The README's benchmark table from a ``make bench`` result (``pysim bench --table FILE``)."""
+    be = res["backends"]
+    rows = ["| backend | one 16 mm climb | x scipy | 16 mm step threshold (1e-3 N m) | x scipy | simulations |",
+            "|---|---|---|---|---|---|"]
+    for name in BENCH_BACKENDS:
+        v = be[name]
+        rows.append(f"| {name} | {_ms(v['climb_s'])} | {v['climb_speedup_vs_scipy']:.3g} | {_ms(v['threshold_s'])} | "
+                    f"{v['threshold_speedup_vs_scipy']:.3g} | {v['simulations_per_threshold']} |")
+    f7, un, m = res.get("fig7_sweep"), res.get("uncertainty"), res["machine"]
+    lines = ["\n".join(rows), ""]
+    if f7:
+        lines.append(f"Fig. 7 sweep (120 step thresholds, native, {f7['workers']} processes): {f7['wall_s']:.2f} s with "
+                     f"bracket continuation ({f7['simulations_per_threshold']:.1f} simulations per threshold), "
+                     f"{f7['cold_wall_s']:.2f} s cold ({f7['cold_simulations_per_threshold']:.1f}); "
+                     f"{f7['without_threshold']} points have no threshold in the model's domain.")
+    if un:
+        lines.append(f"Monte Carlo of the 16 mm step threshold ({un['samples']} samples, {un['workers']} processes, "
+                     f"tolerances {', '.join(un['tolerances'])}): {un['wall_s']:.1f} s, "
+                     f"{un['simulations_per_threshold']:.1f} simulations per threshold.")
+    lines.append(f"Machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, load average "
+                 f"{m['load_average_1min']:.1f} during the run (the machine was shared).")
+    return "\n".join(lines)
+
+
+def _ms(s: float) -> str:
+    return f"{s * 1e3:.3g} ms" if s < 1 else f"{s:.3g} s"

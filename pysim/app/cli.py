@@ -258,6 +258,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="timings of a climb and a threshold search against a scipy baseline")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--repeat", type=int, default=5, help="repetitions per figure (median is reported)")
+    p.add_argument("--table", metavar="BENCH.json", help="print the README's markdown table of a saved result, measure nothing")
     return ap
 
 
@@ -606,7 +607,16 @@ def cmd_run(args):
 
 
 def cmd_bench(args):
-    from .bench import run_bench
+    from .bench import markdown_table, run_bench
+    if args.table:
+        try:
+            saved = json.loads(Path(args.table).read_text())
+            print(markdown_table(saved))
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise InputError(f"--table: not a bench result ({type(exc).__name__}: {exc})") from None
+        return 0
+    if args.repeat < 1:
+        raise InputError("--repeat must be >= 1")
     res = run_bench(repeat=args.repeat)
     emit(args, res, [f"{k}: {v}" for k, v in res.items()])
 

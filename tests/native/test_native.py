@@ -215,3 +215,11 @@ def test_fig7_grid_native_thresholds_are_verified_brackets_of_idas():
             assert abs(run_on.t_liftoff - nat.t_liftoff) <= EVENT_TOL, (K, hr, T)
             defects.append((K, hr))
     assert len(defects) <= 15, defects           # all at K = 2000 on the branch without the fix
+
+
+def test_calibrate_kv_on_native_reproduces_the_preset():
+    """The preset's k_v was calibrated with IDAS on the 16 mm step threshold 3.91 N m."""
+    from pysim.climb.thresholds import calibrate_kv
+    res = calibrate_kv(P, 0.016, 3.91, backend=NATIVE)
+    assert abs(res["k_v"] / P.k_v - 1) < 1e-4
+    assert abs(res["threshold"] - 3.91) <= res["tol_torque"]
