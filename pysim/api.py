@@ -130,9 +130,10 @@ def climb(cart: CartParams, h: float, torque: float, input: str = "step", *, rat
 
 
 def min_torque(cart: CartParams, h: float, input: str = "step", *, rate: float | None = None,
-               tol: float = _thresholds.DEFAULT_TOL, backend: str | Backend = "casadi") -> Threshold:
+               tol: float = _thresholds.DEFAULT_TOL, backend: str | Backend = _backends.THRESHOLD_DEFAULT) -> Threshold:
     """The smallest torque (N m, to ``tol`` N m) that climbs a step of height ``h`` (m) with a
-    step input (or a ramp at ``rate`` N m/s), by bisection between simulated verdicts."""
+    step input (or a ramp at ``rate`` N m/s), by bisection between simulated verdicts (default
+    backend: native, one compiled call per simulation)."""
     b = _backends.get(backend)
     res = _thresholds.min_torque(cart, h, input, rate, tol=tol, backend=b)
     return Threshold(torque=res["torque"], bracket=tuple(res["bracket"]), simulations=res["simulations"],

@@ -125,12 +125,19 @@ def estimator_cost(repeat: int = 5, n: int = 4000) -> dict:
 
 def fig7_sweep_time(workers: int = 2, n_h: int = 30, continuation: bool = True) -> dict:
     """Wall time of the Fig. 7 sweep: 4 K values x n_h step heights, step thresholds on the native
-    backend, local processes; simulations per threshold with and without bracket continuation."""
+    backend, local processes; simulations per threshold with and without bracket continuation.
+    The time is the whole ``sweep.run`` (CSV, JSON and the plot included); matplotlib is imported
+    before (about 1 s once per process, not part of a sweep)."""
     import tempfile
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
     from ..studies import sweep
     pts = sweep.grid(WILHELM2007, {"K": [50.0, 146.0, 500.0, 2000.0]}, None,
                      [float(v) for v in np.round(np.linspace(0.05, 0.5, n_h), 6)])
     out = {"points": len(pts), "workers": workers, "backend": "native", "target_s": 2.0}
+    with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:    # warm up: first plot, pool
+        sweep.run(pts[:2], tmp, quantities=("step",), workers=workers, progress=False)
     for key, cont in (("", True), ("cold_", False)):
         with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
             t0 = time.perf_counter()
