@@ -89,14 +89,19 @@ static int landscape(const double *p, double T, double th, double c, double *V, 
     return native_landscape(arg, res, NULL, NULL, 0);
 }
 
-/* V*(th) = min over c (convex): safeguarded Newton in a sign-change bracket, from *c */
+/* V*(th) = min over c (convex): safeguarded Newton in a sign-change bracket, from *c.  Stops
+ * when the next step is below 1e-14 r (V at that point differs from V at the next by about
+ * V_cc step^2 / 2, far below anything that matters) or the bracket is that narrow. */
 static int min_over_c(const double *p, double T, double th, double *c_io, double *V_out, char *msg, int n) {
-    double r = p[P_r], lo = -0.5 * r, hi = 0.9 * r, c = *c_io, tol = 1e-14 * r, V, Vc, Vcc;
+    double r = p[P_r], lo = -0.5 * r, hi = 0.9 * r, c = *c_io, tol = 1e-14 * r, V = NAN, Vc, Vcc;
     int it;
     if (!(c > lo && c < hi)) c = 0.0;
     for (it = 0; it < 100; it++) {
         double next;
-        if (landscape(p, T, th, c, &V, &Vc, &Vcc) != 0) break;
+        if (landscape(p, T, th, c, &V, &Vc, &Vcc) != 0 || !isfinite(V)) {
+            snprintf(msg, n, "energy barrier: the effective potential is not finite at th = %g rad", th);
+            return -1;
+        }
         if (!(Vcc > 0)) {
             snprintf(msg, n, "effective potential not convex in the tyre compression");
             return -1;
@@ -104,15 +109,11 @@ static int min_over_c(const double *p, double T, double th, double *c_io, double
         if (Vc < 0) lo = c; else hi = c;
         next = c - Vc / Vcc;
         if (next < lo || next > hi) next = 0.5 * (lo + hi);
-        if (fabs(next - c) < tol || hi - lo < tol) { c = next; break; }
+        if (fabs(next - c) < tol || hi - lo < tol) break;
         c = next;
     }
     if (it == 100) {
         snprintf(msg, n, "energy barrier: minimisation over the compression did not converge");
-        return -1;
-    }
-    if (landscape(p, T, th, c, &V, &Vc, &Vcc) != 0 || !isfinite(V)) {
-        snprintf(msg, n, "energy barrier: the effective potential is not finite at th = %g rad", th);
         return -1;
     }
     *c_io = c;
@@ -131,12 +132,14 @@ static int cmp_bpoint(const void *a, const void *b) {
 }
 
 static int barrier_build(const double *p, double T, double th0, Barrier *B, BPoint *pts, char *msg, int n) {
-    double V[BARRIER_POINTS], th[BARRIER_POINTS], c = 0.0, lo[PEAKS_REFINED], hi[PEAKS_REFINED];
+    double V[BARRIER_POINTS], th[BARRIER_POINTS], cs[BARRIER_POINTS], c = 0.0, lo[PEAKS_REFINED], hi[PEAKS_REFINED];
     int peaks[PEAKS_REFINED], np = 0, i, j, lev, count = 0;
     const int m = BARRIER_POINTS / PEAKS_REFINED;
-    for (i = 0; i < BARRIER_POINTS; i++) {
+    for (i = 0; i < BARRIER_POINTS; i++) {      /* Newton from the minimisers before, extrapolated */
         th[i] = lin(HALF_PI, th0, BARRIER_POINTS, i);
+        c = i >= 2 ? 2 * cs[i - 1] - cs[i - 2] : i == 1 ? cs[0] : 0.0;
         if (min_over_c(p, T, th[i], &c, &V[i], msg, n) != 0) return -1;
+        cs[i] = c;
         pts[count].th = th[i];
         pts[count++].V = V[i];
     }
@@ -158,7 +161,7 @@ static int barrier_build(const double *p, double T, double th0, Barrier *B, BPoi
         for (j = 0; j < np; j++) {
             double g[BARRIER_POINTS / PEAKS_REFINED], best = -INFINITY;
             int k = 0;
-            c = 0.0;
+            c = cs[peaks[j]];                    /* the minimiser at the coarse peak */
             for (i = 0; i < m; i++) {
                 double v;
                 g[i] = lin(lo[j], hi[j], m, i);

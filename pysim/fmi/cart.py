@@ -107,7 +107,8 @@ def _cart_extra() -> list[str]:
 
 # common subexpression elimination in the generated code: the expression graphs repeat sin th,
 # cos th, asin ... many times over; merging identical nodes keeps every value bit for bit and
-# halves the cost of a right-hand side (FMUs and the native engine alike)
+# shortens the generated functions by a quarter (gcc -O2 had merged most of them already, so the
+# speed is about the same)
 CSE = {"cse": True}
 
 
