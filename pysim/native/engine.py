@@ -59,8 +59,9 @@ def library() -> C.CDLL:
     global _lib
     if _lib is None:
         lib = C.CDLL(str(build.ensure_built()))
-        lib.native_climb.argtypes = [_DP, C.POINTER(Options), _DP, C.POINTER(C.c_int), C.c_int, _DP, C.c_int,
-                                     C.POINTER(Result), C.c_char_p, C.c_int]
+        # arrays go in as plain addresses (ndarray.ctypes.data): ctypes' data_as costs several µs a call
+        lib.native_climb.argtypes = [C.c_void_p, C.POINTER(Options), C.c_void_p, C.c_void_p, C.c_int, C.c_void_p,
+                                     C.c_int, C.POINTER(Result), C.c_char_p, C.c_int]
         lib.native_climb.restype = C.c_int
         lib.native_barrier.argtypes = [_DP, C.c_double, C.c_double, _DP, _DP, _DP, C.c_int, C.c_char_p, C.c_int]
         lib.native_barrier.restype = C.c_int
@@ -111,8 +112,8 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
         ev_k = np.empty(max_events + 8, dtype=np.intc)
         out = np.empty((n_out, NCOL))
         res = Result()
-        rc = lib.native_climb(_ptr(p), C.byref(opt), _ptr(ev_t), ev_k.ctypes.data_as(C.POINTER(C.c_int)),
-                              ev_t.size, _ptr(out), n_out, C.byref(res), msg, len(msg))
+        rc = lib.native_climb(p.ctypes.data, C.byref(opt), ev_t.ctypes.data, ev_k.ctypes.data, ev_t.size,
+                              out.ctypes.data, n_out, C.byref(res), msg, len(msg))
         if rc != -2:
             break
         n_out *= 4                     # output arrays too small (should not happen): retry larger
