@@ -10,6 +10,7 @@ answer the same question.  Every figure is the median of ``repeat`` runs.
 
 from __future__ import annotations
 
+import math
 import platform
 import statistics
 import time
@@ -123,7 +124,7 @@ def estimator_cost(repeat: int = 5, n: int = 4000) -> dict:
     return out
 
 
-def fig7_sweep_time(workers: int = 2, n_h: int = 30, continuation: bool = True) -> dict:
+def fig7_sweep_time(workers: int = 2, n_h: int = 30) -> dict:
     """Wall time of the Fig. 7 sweep: 4 K values x n_h step heights, step thresholds on the native
     backend, local processes; simulations per threshold with and without bracket continuation.
     The time is the whole ``sweep.run`` (CSV, JSON and the plot included); matplotlib is imported
@@ -135,16 +136,18 @@ def fig7_sweep_time(workers: int = 2, n_h: int = 30, continuation: bool = True) 
     from ..studies import sweep
     pts = sweep.grid(WILHELM2007, {"K": [50.0, 146.0, 500.0, 2000.0]}, None,
                      [float(v) for v in np.round(np.linspace(0.05, 0.5, n_h), 6)])
-    out = {"points": len(pts), "workers": workers, "backend": "native", "target_s": 2.0}
-    with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:    # warm up: first plot, pool
-        sweep.run(pts[:2], tmp, quantities=("step",), workers=workers, progress=False)
-    for key, cont in (("", True), ("cold_", False)):
-        with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
-            t0 = time.perf_counter()
-            res = sweep.run(pts, tmp, quantities=("step",), workers=workers, progress=False, continuation=cont)
-            out[f"{key}wall_s"] = time.perf_counter() - t0
-        out[f"{key}simulations_per_threshold"] = res["simulations_per_threshold"].get("step")
-        out[f"{key}without_threshold"] = sum(1 for r in res["rows"] if r["error"])
+    out = {"points": len(pts), "workers": workers, "backend": "native", "target_s": 2.0, "runs": 2,
+           "timing": "best of 2 runs of each, alternating (the first sweep of a process pays for loading "
+                     "plotting and process-pool machinery)"}
+    for rep in range(2):
+        for key, cont in (("", True), ("cold_", False)):
+            with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
+                t0 = time.perf_counter()
+                res = sweep.run(pts, tmp, quantities=("step",), workers=workers, progress=False, continuation=cont)
+                wall = time.perf_counter() - t0
+            out[f"{key}wall_s"] = min(wall, out.get(f"{key}wall_s", math.inf))
+            out[f"{key}simulations_per_threshold"] = res["simulations_per_threshold"].get("step")
+            out[f"{key}without_threshold"] = sum(1 for r in res["rows"] if r["error"])
     out["without_threshold_reasons"] = {
         "tyre compression reaches h": sum(1 for r in res["rows"] if "compression" in r["error"]),
         "tensile corner force F_N < 0": sum(1 for r in res["rows"] if "F_N" in r["error"]),
