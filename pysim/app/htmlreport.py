@@ -162,17 +162,21 @@ def write(outdir: Path, results: dict) -> Path:
     b = results.get("bench")
     if b:
         parts.append("<h2>5. Benchmark</h2>")
-        brows = [["one 16 mm climb", b["climb_s"], b["baseline_climb_s"], b["speedup_climb"], b["fmu_cs_climb_s"],
-                  b["modelica_climb_s"], b["target_climb_s"]],
-                 ["one 16 mm step-threshold search", b["threshold_s"], b["baseline_threshold_s"], b["speedup_threshold"],
-                  b["fmu_cs_threshold_s"], b["modelica_threshold_s"], b["target_threshold_s"]]]
-        parts.append(_table(["task", "CasADi/IDAS [s]", "scipy solve_ivp [s]", "speed-up", "FMU CS [s]",
-                             "Modelica/rumoca [s]", "target [s]"], brows,
-                            f"Median of {b['repeat']} runs, measured in the same process on {html.escape(str(b['machine']))}."))
+        per = b.get("backends", {})
+        brows = [[name, v["climb_s"], v["climb_speedup_vs_scipy"], v["threshold_s"], v["threshold_speedup_vs_scipy"],
+                  v["simulations_per_threshold"]] for name, v in per.items()]
+        parts.append(_table(["backend", "one 16 mm climb [s]", "x scipy", "16 mm step threshold [s]", "x scipy",
+                             "simulations"], brows,
+                            f"Medians measured in the same process on {html.escape(str(b['machine']))}; x scipy: "
+                            f"speed-up against the scipy solve_ivp baseline on the same equations. Targets (native): "
+                            f"climb {b['target_climb_s'] * 1e3:g} ms, threshold {b['target_threshold_s'] * 1e3:g} ms."))
         if b.get("fig7_sweep"):
             s = b["fig7_sweep"]
-            parts.append(f"<p>Fig. 7 sweep: {s['points']} step thresholds on {s['workers']} processes in "
-                         f"{s['wall_s']:.1f} s (target {s['target_s']:.0f} s).</p>")
+            parts.append(f"<p>Fig. 7 sweep: {s['points']} step thresholds on {s['workers']} processes, native "
+                         f"backend, in {s['wall_s']:.2f} s with bracket continuation "
+                         f"({s['simulations_per_threshold']:.1f} simulations per threshold; cold: "
+                         f"{s['cold_wall_s']:.2f} s, {s['cold_simulations_per_threshold']:.1f}); target "
+                         f"{s['target_s']:.0f} s.</p>")
         est = b.get("estimator_cost_per_sample", {})
         parts.append(_table(["estimator", "streaming [&micro;s/sample]", "whole log [&micro;s/sample]",
                              "paper Table 4 [&micro;s]"],
