@@ -34,10 +34,12 @@ modelica: $(STAMP)
 	$(PYSIM) modelica check
 	$(PY) -m pytest -q tests/modelica
 
-## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator
+## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator;
+## and the native climb library (the same C solver and model code) into fmu/build/native/
 fmu: $(STAMP) system-packages
 	$(PYSIM) fmu build
 	$(PYSIM) fmu validate
+	$(PY) -c "from pysim.native import build; print(build.build())"
 
 ## make system-packages: mingw-w64, wine, TBB, libtidy for the Windows DLLs, the importer and validator tests
 ## (apt-get as root when missing; else those tests skip with the reason)
@@ -46,7 +48,7 @@ system-packages:
 
 ## make bench: timings against a scipy baseline measured in the same run (JSON on stdout)
 bench: $(STAMP)
-	$(PYSIM) bench --json
+	@$(PYSIM) bench --json
 
 clean:
 	rm -rf out .pytest_cache fmu/build

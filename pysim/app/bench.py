@@ -1,4 +1,6 @@
-"""Benchmark: CasADi/IDAS against a baseline of scipy's solve_ivp on the same model, in one run.
+"""Benchmark: every climb backend (native, CasADi/IDAS, the FMUs, Modelica) against a baseline of
+scipy's solve_ivp on the same model, in one run; the Fig. 7 sweep and a Monte Carlo study on the
+native backend.
 
 The baseline integrates the same equations (the CasADi function of the model's accelerations,
 evaluated from Python) with ``solve_ivp`` (LSODA, same tolerances), the same contact and top
@@ -8,6 +10,7 @@ answer the same question.  Every figure is the median of ``repeat`` runs.
 
 from __future__ import annotations
 
+import math
 import platform
 import statistics
 import time
@@ -19,18 +22,19 @@ from ..climb.backend import FunctionBackend
 from ..core.jit import jit_enabled
 from ..climb.params import WILHELM2007
 from ..climb.domain import HALF_PI
-from ..climb.simulate import DEFAULT_ATOL, DEFAULT_RTOL, energy_barrier, equilibrium, simulate
+from ..climb.simulate import DEFAULT_ATOL, DEFAULT_RTOL, energy_barrier, equilibrium
 from ..climb.thresholds import make_input, min_torque
 
-__all__ = ["H", "T_CLIMB", "baseline_simulate", "PAPER_TABLE4_US", "estimator_cost", "fig7_sweep_time",
-           "run_bench"]
+__all__ = ["H", "T_CLIMB", "PAPER_TABLE4_US", "UNCERTAINTY_TOLS", "BENCH_BACKENDS", "baseline_simulate", "estimator_cost",
+           "fig7_sweep_time", "uncertainty_time", "backend_times", "run_bench", "machine", "markdown_table"]
 
 H = 0.016
 T_CLIMB = 3.92
 
 
 def baseline_simulate(params, h, tin, t_max=None):
-    """solve_ivp version of `simulate` for step inputs; returns an object with .verdict."""
+    """solve_ivp version of `simulate` for step inputs; returns an object with .verdict (and
+    .t_end for the threshold search's retry of an undecided run)."""
     from scipy.integrate import solve_ivp
 
     p = params.vector() + [h]
@@ -62,7 +66,7 @@ def baseline_simulate(params, h, tin, t_max=None):
     ev_contact.direction = -1 if contact else 1
     verdict = "undecided"
     if ev_fail(t, y, contact) < 0:
-        return type("R", (), {"verdict": "failed"})
+        return type("R", (), {"verdict": "failed", "t_end": t, "torque_input": tin})
     while t < t_max:
         sol = solve_ivp(rhs, (t, t_max), y, method="LSODA", rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL,
                         events=(ev_contact, ev_top, ev_fail), args=(contact,))
@@ -81,7 +85,7 @@ def baseline_simulate(params, h, tin, t_max=None):
         ev_contact.direction = -1 if contact else 1        # lift-off: d falls; touch-down: d rises
         y = sol.y_events[0][0]
         t = sol.t_events[0][0]
-    return type("R", (), {"verdict": verdict})
+    return type("R", (), {"verdict": verdict, "t_end": t, "torque_input": tin})
 
 
 def _median_time(fn, repeat):
@@ -125,52 +129,160 @@ def estimator_cost(repeat: int = 5, n: int = 4000) -> dict:
 
 
 def fig7_sweep_time(workers: int = 2, n_h: int = 30) -> dict:
-    """Wall time of the Fig. 7 sweep: 4 K values x n_h step heights, step thresholds, local processes."""
+    """Wall time of the Fig. 7 sweep: 4 K values x n_h step heights, step thresholds on the native
+    backend, local processes; simulations per threshold with and without bracket continuation.
+    The time is the whole ``sweep.run`` (CSV, JSON and the plot included); matplotlib is imported
+    before (about 1 s once per process, not part of a sweep)."""
     import tempfile
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
     from ..studies import sweep
     pts = sweep.grid(WILHELM2007, {"K": [50.0, 146.0, 500.0, 2000.0]}, None,
                      [float(v) for v in np.round(np.linspace(0.05, 0.5, n_h), 6)])
-    with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
-        t0 = time.perf_counter()
-        res = sweep.run(pts, tmp, quantities=("step",), workers=workers, progress=False)
-        wall = time.perf_counter() - t0
-    return {"points": len(pts), "workers": workers, "wall_s": wall, "target_s": 20.0,
-            "undecided": sum(1 for r in res["rows"] if r["error"])}
+    out = {"points": len(pts), "workers": workers, "backend": "native", "target_s": 2.0, "runs": 2,
+           "timing": "best of 2 runs of each, alternating (the first sweep of a process pays for loading "
+                     "plotting and process-pool machinery)"}
+    for rep in range(2):
+        for key, cont in (("", True), ("cold_", False)):
+            with tempfile.TemporaryDirectory(prefix="bench_sweep_") as tmp:
+                t0 = time.perf_counter()
+                res = sweep.run(pts, tmp, quantities=("step",), workers=workers, progress=False, continuation=cont)
+                wall = time.perf_counter() - t0
+            out[f"{key}wall_s"] = min(wall, out.get(f"{key}wall_s", math.inf))
+            out[f"{key}simulations_per_threshold"] = res["simulations_per_threshold"].get("step")
+            out[f"{key}without_threshold"] = sum(1 for r in res["rows"] if r["error"])
+    out["without_threshold_reasons"] = {
+        "tyre compression reaches h": sum(1 for r in res["rows"] if "compression" in r["error"]),
+        "the wheel leaves the corner": sum(1 for r in res["rows"] if "leaves the corner" in r["error"]),
+        "other": sum(1 for r in res["rows"] if r["error"] and "compression" not in r["error"]
+                     and "leaves the corner" not in r["error"])}
+    return out
 
 
-def run_bench(repeat: int = 5, sweep: bool = True) -> dict:
-    """The benchmark of ``make bench``: median wall times (s) of one climb and one threshold search per
-    backend beside the scipy baseline of the same run, the Fig. 7 sweep and the estimator cost."""
+UNCERTAINTY_TOLS = ("m=0.5", "c_y=0.24:0.26", "K=130:160", "k_v=60000:67000")
+
+
+def uncertainty_time(samples: int = 1000, workers: int = 2) -> dict:
+    """Wall time of a Monte Carlo of the 16 mm step threshold (and static torque) on the native
+    backend, local processes."""
+    from ..studies import uncertainty as U
+    t0 = time.perf_counter()
+    res = U.run(WILHELM2007, H, [U.parse_tolerance(t) for t in UNCERTAINTY_TOLS], samples=samples,
+                quantities=("static", "step"), workers=workers, progress=False)
+    st = res["statistics"]["step"]
+    return {"wall_s": time.perf_counter() - t0, "samples": samples, "workers": workers, "target_s": 15.0,
+            "tolerances": list(UNCERTAINTY_TOLS), "simulations_per_threshold": res["simulations_per_threshold"]["step"],
+            "step_mean": st.get("mean"), "step_std": st.get("std"), "step_q05": st["quantiles"]["0.05"],
+            "step_q95": st["quantiles"]["0.95"], "errors": res["errors"],
+            "static_std_mc": res["static_first_order"]["mc_std"], "static_std_first_order": res["static_first_order"]["std"]}
+
+
+BENCH_BACKENDS = ("native", "casadi", "fmu-cs", "fmu-me", "modelica", "scipy")
+# repetitions per backend relative to ``repeat``: (climbs, threshold searches); the fast ones more
+# often (their times are sub-millisecond and a loaded machine is noisy), the slow ones less
+_REPS = {"native": (40, 4), "casadi": (1, 1), "fmu-cs": (1, 0.5), "fmu-me": (0.5, 0.2), "modelica": (0.5, 0.2),
+         "scipy": (1, 0.5)}
+
+
+def backend_times(name: str, repeat: int) -> dict:
+    """Median wall time of the 16 mm climb and of the 16 mm step-threshold search on one backend."""
     from .. import backends as B
-    fmu_cs, mo = B.get("fmu-cs"), B.get("modelica")
-    baseline = FunctionBackend("scipy", "solve_ivp baseline", lambda: lambda pp, hh, ti, **kw: baseline_simulate(pp, hh, ti))
     P = WILHELM2007
     tin = make_input(P, "step", T_CLIMB)
-    simulate(P, H, tin)                      # compile / warm up
-    assert baseline_simulate(P, H, tin).verdict == "climbed"
-    climb = _median_time(lambda: simulate(P, H, tin), repeat)
-    base_climb = _median_time(lambda: baseline_simulate(P, H, tin), repeat)
-    thr = _median_time(lambda: min_torque(P, H, "step"), repeat)
-    base_thr = _median_time(lambda: min_torque(P, H, "step", backend=baseline), max(1, repeat // 2))
-    fmu_cs.simulate(P, H, tin)               # build / extract the FMU
-    fmu_climb = _median_time(lambda: fmu_cs.simulate(P, H, tin), repeat)
-    fmu_thr = _median_time(lambda: min_torque(P, H, "step", backend=fmu_cs), max(1, repeat // 2))
-    mo.simulate(P, H, tin)                   # compile once
-    mo_climb = _median_time(lambda: mo.simulate(P, H, tin), max(1, repeat // 2))
-    mo_thr = _median_time(lambda: min_torque(P, H, "step", backend=mo), 1)
+    if name == "scipy":
+        be = FunctionBackend("scipy", "solve_ivp baseline",
+                             lambda: lambda pp, hh, ti, **kw: baseline_simulate(pp, hh, ti, kw.get("t_max")))
+    else:
+        be = B.get(name)
+    first = be.simulate(P, H, tin)            # warm up: compile, build or extract, both verdicts
+    be.simulate(P, H, make_input(P, "step", 3.5))
+    rc, rt = (max(1, int(round(f * repeat))) for f in _REPS[name])
+    climb = _median_time(lambda: be.simulate(P, H, tin), rc)
+    thr = {}
+
+    def search():
+        thr.update(min_torque(P, H, "step", backend=be))
+    threshold = _median_time(search, rt)
+    return {"climb_s": climb, "threshold_s": threshold, "simulations_per_threshold": thr["simulations"],
+            "threshold": thr["torque"], "verdict": first.verdict, "repeats": [rc, rt]}
+
+
+def run_bench(repeat: int = 5, sweep: bool = True, uncertainty: bool = True) -> dict:
+    """The benchmark of ``make bench``: per backend the median wall times (s) of one climb and one
+    threshold search, measured in the same run, with their speed-ups against the scipy baseline;
+    the Fig. 7 sweep on 2 workers; a 1000-sample uncertainty run; the estimator cost per sample."""
+    from .. import backends as B
+    per = {name: backend_times(name, repeat) for name in BENCH_BACKENDS}
+    base = per["scipy"]
+    for name, v in per.items():
+        v["climb_speedup_vs_scipy"] = base["climb_s"] / v["climb_s"]
+        v["threshold_speedup_vs_scipy"] = base["threshold_s"] / v["threshold_s"]
+    climb_default, thr_default = B.DEFAULT, B.THRESHOLD_DEFAULT
+    climb, thr = per[climb_default]["climb_s"], per[thr_default]["threshold_s"]
     return {
+        "backends": per,
+        "default_backends": {"climb": climb_default, "threshold": thr_default},
         "climb_s": climb, "threshold_s": thr,
-        "baseline_climb_s": base_climb, "baseline_threshold_s": base_thr,
-        "speedup_climb": base_climb / climb, "speedup_threshold": base_thr / thr,
-        "fmu_cs_climb_s": fmu_climb, "fmu_cs_threshold_s": fmu_thr,
-        "ratio_fmu_cs_climb": fmu_climb / climb, "ratio_fmu_cs_threshold": fmu_thr / thr,
-        "modelica_climb_s": mo_climb, "modelica_threshold_s": mo_thr,
-        "ratio_modelica_climb": mo_climb / climb, "ratio_modelica_threshold": mo_thr / thr,
-        "target_climb_s": 0.005, "target_threshold_s": 0.1,
+        "baseline_climb_s": base["climb_s"], "baseline_threshold_s": base["threshold_s"],
+        "speedup_climb": base["climb_s"] / climb, "speedup_threshold": base["threshold_s"] / thr,
+        "fmu_cs_climb_s": per["fmu-cs"]["climb_s"], "fmu_cs_threshold_s": per["fmu-cs"]["threshold_s"],
+        "ratio_fmu_cs_climb": per["fmu-cs"]["climb_s"] / climb, "ratio_fmu_cs_threshold": per["fmu-cs"]["threshold_s"] / thr,
+        "modelica_climb_s": per["modelica"]["climb_s"], "modelica_threshold_s": per["modelica"]["threshold_s"],
+        "ratio_modelica_climb": per["modelica"]["climb_s"] / climb,
+        "ratio_modelica_threshold": per["modelica"]["threshold_s"] / thr,
+        "targets": {"native_climb_s": 0.0005, "native_climb_speedup_vs_scipy": 200.0, "native_threshold_s": 0.01,
+                    "native_threshold_speedup_vs_scipy": 100.0, "fig7_sweep_wall_s": 2.0, "uncertainty_wall_s": 15.0},
+        "target_climb_s": 0.0005, "target_threshold_s": 0.01,
         "fig7_sweep": fig7_sweep_time() if sweep else None,
-        "repeat": repeat, "case": f"h = {H} m, step {P.T0} -> {T_CLIMB} N m at t_step, until the top",
+        "uncertainty": uncertainty_time() if uncertainty else None,
+        "repeat": repeat, "case": f"h = {H} m, step {WILHELM2007.T0} -> {T_CLIMB} N m at t_step, until the top; "
+                                  f"threshold: 16 mm step input to 1e-3 N m",
         "estimator_cost_per_sample": estimator_cost(repeat),
         "jit": jit_enabled(),
-        "machine": {"cpu": platform.processor() or platform.machine(), "python": platform.python_version(),
-                    "cores": __import__("os").cpu_count()},
+        "machine": machine(),
     }
+
+
+def machine() -> dict:
+    """The machine the benchmark ran on: CPU, cores, load, Python."""
+    import os
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu, "python": platform.python_version(), "cores": os.cpu_count(), "system": platform.system(),
+            "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}
+
+
+def markdown_table(res: dict) -> str:
+    """The README's benchmark table from a ``make bench`` result (``pysim bench --table FILE``)."""
+    be = res["backends"]
+    rows = ["| backend | one 16 mm climb | x scipy | 16 mm step threshold (1e-3 N m) | x scipy | simulations |",
+            "|---|---|---|---|---|---|"]
+    for name in BENCH_BACKENDS:
+        v = be[name]
+        rows.append(f"| {name} | {_ms(v['climb_s'])} | {v['climb_speedup_vs_scipy']:.3g} | {_ms(v['threshold_s'])} | "
+                    f"{v['threshold_speedup_vs_scipy']:.3g} | {v['simulations_per_threshold']} |")
+    f7, un, m = res.get("fig7_sweep"), res.get("uncertainty"), res["machine"]
+    lines = ["\n".join(rows), ""]
+    if f7:
+        lines.append(f"Fig. 7 sweep (120 step thresholds, native, {f7['workers']} processes): {f7['wall_s']:.2f} s with "
+                     f"bracket continuation ({f7['simulations_per_threshold']:.1f} simulations per threshold), "
+                     f"{f7['cold_wall_s']:.2f} s cold ({f7['cold_simulations_per_threshold']:.1f}); "
+                     f"{f7['without_threshold']} points have no threshold in the model's domain.")
+    if un:
+        lines.append(f"Monte Carlo of the 16 mm step threshold ({un['samples']} samples, {un['workers']} processes, "
+                     f"tolerances {', '.join(un['tolerances'])}): {un['wall_s']:.1f} s, "
+                     f"{un['simulations_per_threshold']:.1f} simulations per threshold.")
+    lines.append(f"Machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, load average "
+                 f"{m['load_average_1min']:.1f} during the run (the machine was shared).")
+    return "\n".join(lines)
+
+
+def _ms(s: float) -> str:
+    return f"{s * 1e3:.3g} ms" if s < 1 else f"{s:.3g} s"

@@ -69,14 +69,18 @@ def _common(p: argparse.ArgumentParser, height: bool = True):
                        help="step height h in metres (0 < h < r)")
 
 
-def _input_args(p: argparse.ArgumentParser):
+def _backend_arg(p: argparse.ArgumentParser, default: str):
+    p.add_argument("--backend", choices=backends.names(), default=default,
+                   help="; ".join(f"{b.name}: {b.summary}" for b in backends.BACKENDS.values())
+                        + f" (default {default})")
+
+
+def _input_args(p: argparse.ArgumentParser, default_backend: str = backends.DEFAULT):
     p.add_argument("--input", choices=["step", "ramp"], default="step",
                    help="torque input: step from T0 at t_step, or capped ramp from T0 at t_step (default step)")
     p.add_argument("--rate", type=_finite_float, default=None, metavar="R",
                    help="ramp rate in N m/s (required for --input ramp)")
-    p.add_argument("--backend", choices=backends.names(), default=backends.DEFAULT,
-                   help="; ".join(f"{b.name}: {b.summary}" for b in backends.BACKENDS.values())
-                        + f" (default {backends.DEFAULT})")
+    _backend_arg(p, default_backend)
 
 
 def _steer_arg(p):
@@ -136,7 +140,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("min-torque", help="minimum torque that climbs (bisection on a verified bracket)")
     _common(p)
-    _input_args(p)
+    _input_args(p, backends.THRESHOLD_DEFAULT)
     p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bracket width in N m (default 1e-3)")
 
     p = sub.add_parser("modelica", help="check the Modelica library with rumoca, or rewrite its reference trajectories")
@@ -226,7 +230,6 @@ def build_parser() -> argparse.ArgumentParser:
                    help="any of static, quasi_static, step, ramp (default all)")
     p.add_argument("--rate", type=_finite_float, default=0.5, metavar="R", help="ramp rate in N m/s (default 0.5)")
     p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bisection tolerance of the thresholds in N m (default 1e-3)")
-    p.add_argument("--backend", choices=backends.names(), default=backends.DEFAULT, help="backend of the thresholds")
     p.add_argument("--out", default="out/sweep", metavar="DIR",
                    help="output folder: sweep.csv (resumable with the same configuration), sweep.json, sweep.png, "
                         "sweep_config.json")
@@ -235,12 +238,53 @@ def build_parser() -> argparse.ArgumentParser:
                         "configuration: base cart, quantities, rate, tolerance, backend or pysim version)")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _backend_arg(p, backends.THRESHOLD_DEFAULT)
+    p.add_argument("--no-continuation", action="store_true",
+                   help="start every threshold search cold (default: from the neighbouring points' thresholds)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+
+    p = sub.add_parser("uncertainty", help="Monte Carlo of the static torque and the step / ramp thresholds "
+                                           "from parameter tolerances (local processes or Dask)")
+    _common(p)
+    p.add_argument("--tol", action="append", default=[], metavar="NAME=SIGMA|NAME=LO:HI",
+                   help="a parameter tolerance in SI units (repeatable): NAME=SIGMA normal about the cart's value, "
+                        "NAME=LO:HI uniform; e.g. --tol m=0.5 --tol c_y=0.24:0.26 --tol K=130:160")
+    p.add_argument("--samples", type=int, default=1000, metavar="N", help="Monte Carlo samples (default 1000)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--quantities", default="static,step,ramp", help="any of static, step, ramp (default all)")
+    p.add_argument("--rate", type=_finite_float, default=0.5, metavar="R", help="ramp rate in N m/s (default 0.5)")
+    p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
+                   help="bracket width of each threshold in N m (default 1e-3)")
+    p.add_argument("--out", default="out/uncertainty", metavar="DIR", help="output folder: uncertainty.json, uncertainty.png")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _backend_arg(p, backends.THRESHOLD_DEFAULT)
+
+    p = sub.add_parser("design", help="minimise the step threshold (or threshold / rigid static) over cart "
+                                      "parameters within bounds, with a corner-friction constraint")
+    _common(p)
+    p.add_argument("--vary", action="append", default=[], metavar="NAME=LO:HI",
+                   help="a design parameter and its bounds in SI units (repeatable), e.g. --vary c_x=0.1:0.3 --vary K=50:2000")
+    p.add_argument("--objective", choices=["step", "ratio"], default="step",
+                   help="step: the step threshold in N m; ratio: step threshold / rigid static torque (default step)")
+    p.add_argument("--max-mu", type=_finite_float, default=None, metavar="MU",
+                   help="constraint: the largest corner friction coefficient F_T/F_N the climb at the threshold needs, "
+                        "mu_max <= MU (dimensionless)")
+    p.add_argument("--maxiter", type=int, default=15, help="generations of differential evolution (default 15)")
+    p.add_argument("--popsize", type=int, default=8, help="population per varied parameter (default 8)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
+                   help="bracket width of each threshold in N m (default 1e-3)")
+    p.add_argument("--out", default="out/design", metavar="DIR", help="output folder: design.json, design.png")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _backend_arg(p, backends.THRESHOLD_DEFAULT)
 
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")
     _common(p)
     p.add_argument("--target", type=_finite_float, required=True, metavar="T",
                    help="target step-input threshold in N m (the paper: 3.91 at 0.016 m)")
+    _backend_arg(p, backends.THRESHOLD_DEFAULT)
 
     p = sub.add_parser("run", help="the paper's results: Table II, Figs. 2 and 4-7, out/results.json")
     _common(p, height=False)
@@ -249,6 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="timings of a climb and a threshold search against a scipy baseline")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--repeat", type=int, default=5, help="repetitions per figure (median is reported)")
+    p.add_argument("--table", metavar="BENCH.json", help="print the README's markdown table of a saved result, measure nothing")
     for action in sub._choices_actions:                      # each subcommand's one-line description
         sub.choices[action.dest].description = action.help[0].upper() + action.help[1:] + "."
     return ap
@@ -326,7 +371,8 @@ def cmd_min_torque(args):
 def cmd_calibrate(args):
     from ..climb.thresholds import calibrate_kv
     P = _params(args)
-    res = calibrate_kv(P, args.step_height, args.target)
+    res = calibrate_kv(P, args.step_height, args.target, backend=backends.get(args.backend))
+    res["backend"] = args.backend
     emit(args, res, [f"k_v = {res['k_v']:.6g} N/m gives a step threshold of {res['threshold']:.5f} N m "
                      f"at h = {args.step_height} m ({len(res['trials'])} threshold searches)"])
 
@@ -540,11 +586,67 @@ def cmd_sweep(args):
     ratios = sweep.parse_values(args.h_over_r, "--h-over-r") if args.h_over_r else None
     points = sweep.grid(base, params, heights, ratios)
     res = sweep.run(points, args.out, quantities=qs, rate=args.rate, tol=args.tol, backend=args.backend,
-                    workers=args.workers, scheduler=args.scheduler, progress=not args.json, restart=args.restart)
+                    workers=args.workers, scheduler=args.scheduler, progress=not args.json, restart=args.restart,
+                    continuation=not args.no_continuation)
     failed = [r for r in res["rows"] if r["error"]]
     emit(args, {k: v for k, v in res.items() if k != "rows" or args.json},
          [f"{res['points']} points ({res['resumed']} resumed, {res['computed_now']} computed), "
           f"{len(failed)} without a verdict", f"wrote {res['csv']}, {res['json']}, {res['plot']}"])
+
+
+def _positive_tol(value: float) -> float:
+    if not value > 0:
+        raise InputError(f"--threshold-tol must be > 0 N m, got {value}")
+    return value
+
+
+def _workers(args):
+    if args.workers is not None and args.workers < 1:
+        raise InputError("--workers must be >= 1")
+    return args.workers
+
+
+def cmd_uncertainty(args):
+    from ..climb.domain import check_step_height
+    from ..studies import uncertainty as U
+    P = _params(args)
+    h = check_step_height(P, args.step_height)
+    tols = [U.parse_tolerance(t) for t in args.tol]
+    qs = [q.strip() for q in args.quantities.split(",") if q.strip()]
+    res = U.run(P, h, tols, samples=args.samples, seed=args.seed, quantities=qs, rate=args.rate,
+                tol=_positive_tol(args.threshold_tol), backend=args.backend, workers=_workers(args),
+                scheduler=args.scheduler, progress=not args.json, out=args.out)
+    lines = [f"{res['samples']} samples at h = {h} m ({res['errors']} without an answer), {res['wall_s']:.1f} s"]
+    for q in res["quantities"]:
+        st = res["statistics"][q]
+        if st["n"]:
+            qq = st["quantiles"]
+            lines.append(f"  {q}: mean {st['mean']:.4f} N m, std {st['std']:.4f} N m, 5 / 50 / 95 % "
+                         f"{qq['0.05']:.4f} / {qq['0.5']:.4f} / {qq['0.95']:.4f} N m; most influential: "
+                         f"{res['most_influential'][q]} (rank correlation "
+                         f"{res['rank_correlation'][q][res['most_influential'][q]]:+.2f})")
+    fo = res["static_first_order"]
+    lines.append(f"  static torque std: Monte Carlo {fo['mc_std']:.4f} N m, first order {fo['std']:.4f} N m")
+    lines.append(f"wrote {res['json']}, {res['plot']}")
+    emit(args, {k: v for k, v in res.items() if k != "rows" or args.json}, lines)
+
+
+def cmd_design(args):
+    from ..climb.domain import check_step_height
+    from ..studies import design as D
+    P = _params(args)
+    h = check_step_height(P, args.step_height)
+    vary = [D.parse_bounds(v) for v in args.vary]
+    res = D.run(P, h, vary, objective=args.objective, max_mu=args.max_mu, tol=_positive_tol(args.threshold_tol),
+                backend=args.backend, maxiter=args.maxiter, popsize=args.popsize, seed=args.seed,
+                workers=_workers(args), scheduler=args.scheduler, progress=not args.json, out=args.out)
+    o = res["optimum"]
+    emit(args, res, [
+        "optimum: " + ", ".join(f"{k} = {v:.6g}" for k, v in o["params"].items()),
+        f"  {res['objective_meaning']}: {o['objective']:.5g} (threshold {o['threshold']:.4f} N m, rigid static "
+        f"{o['static']:.4f} N m, mu_max {o['mu_max']:.3g}, feasible: {o['feasible']})",
+        f"{res['evaluations']} evaluations in {res['generations']} generations, {res['wall_s']:.1f} s; "
+        f"wrote {res['json']}, {res['plot']}"])
 
 
 def cmd_run(args):
@@ -557,7 +659,14 @@ def cmd_run(args):
 
 
 def cmd_bench(args):
-    from .bench import run_bench
+    from .bench import markdown_table, run_bench
+    if args.table:
+        try:
+            saved = json.loads(Path(args.table).read_text())
+            print(markdown_table(saved))
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise InputError(f"--table: not a bench result ({type(exc).__name__}: {exc})") from None
+        return 0
     if not 1 <= args.repeat <= 100:
         raise InputError(f"--repeat must be between 1 and 100, got {args.repeat}")
     res = run_bench(repeat=args.repeat)
@@ -567,7 +676,7 @@ def cmd_bench(args):
 COMMANDS = {"static": cmd_static, "climb": cmd_climb, "min-torque": cmd_min_torque,
             "calibrate-kv": cmd_calibrate, "modelica": cmd_modelica,
             "fmu": cmd_fmu, "cosim": cmd_cosim, "mobility": cmd_mobility, "kinematics": cmd_kinematics,
-            "estimate": cmd_estimate, "sweep": cmd_sweep, "simulate-forklift": cmd_simulate_forklift, "slip-benchmark": cmd_slip_benchmark, "run": cmd_run, "bench": cmd_bench}
+            "estimate": cmd_estimate, "sweep": cmd_sweep, "uncertainty": cmd_uncertainty, "design": cmd_design, "simulate-forklift": cmd_simulate_forklift, "slip-benchmark": cmd_slip_benchmark, "run": cmd_run, "bench": cmd_bench}
 
 
 def main(argv=None) -> int:

@@ -12,6 +12,8 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
+import numpy as np
+
 from ..core.errors import InputError
 
 __all__ = ["TorqueInput", "step", "ramp", "from_callable"]
@@ -72,6 +74,17 @@ class TorqueInput:
         if self.kind == "step":
             return self.T1
         return min(self.T0 + self.rate * (t - self.t_on), self.T1) if self.T1 >= self.T0 else self.T1
+
+    def values(self, t: np.ndarray) -> np.ndarray:
+        """The torque (N m) at the times t (s), as ``value`` (a step's new torque from t_on on)."""
+        t = np.asarray(t, dtype=float)
+        if self.kind == "callable":
+            return np.array([self.value(v) for v in t])
+        if self.kind == "step":
+            return np.where(t < self.t_on, self.T0, self.T1)
+        if self.T1 < self.T0:
+            return np.where(t < self.t_on, self.T0, self.T1)
+        return np.where(t < self.t_on, self.T0, np.minimum(self.T0 + self.rate * (t - self.t_on), self.T1))
 
     def describe(self) -> dict:
         d = {"input": self.kind, "T0": self.T0, "torque": self.T1, "t_on": self.t_on}

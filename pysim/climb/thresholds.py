@@ -12,7 +12,7 @@ from ..core.errors import InputError, SimulationError
 from .params import CartParams
 from .statics import rigid_static
 
-__all__ = ["DEFAULT_TOL", "make_input", "min_torque", "calibrate_kv"]
+__all__ = ["DEFAULT_TOL", "make_input", "upper_end", "bisect", "min_torque", "calibrate_kv"]
 
 DEFAULT_TOL = 1e-3      # N m
 
@@ -29,10 +29,10 @@ def make_input(params: CartParams, kind: str, torque: float, rate: float | None 
     raise InputError(f"unknown input type {kind!r} (step, ramp)")
 
 
-def _verdict(run: Callable, T: float):
-    """The verdict of a run with T ("climbed", "failed" or "invalid") and the run; a run that is
-    undecided is repeated once with a 4x longer horizon (near the quasi-static threshold the cart
-    can hang close to a very low barrier), then it is an error."""
+def _outcome(run: Callable, T: float):
+    """The verdict with T ("climbed", "failed" or "invalid") and the run; a run that is undecided
+    is repeated once with a 4x longer horizon (near the quasi-static threshold the cart can hang
+    close to a very low barrier)."""
     res = run(T)
     if res.verdict == "undecided":
         horizon = res.t_end - res.torque_input.t_start
@@ -43,17 +43,63 @@ def _verdict(run: Callable, T: float):
     return res.verdict, res
 
 
+def _verdict(run: Callable, T: float) -> bool:
+    """True if the cart climbs with T, False if it fails; a run that leaves the model's domain
+    stops the search with an error."""
+    verdict, res = _outcome(run, T)
+    if verdict == "invalid":
+        raise DomainError(f"at T = {T:.6g} N m the run leaves the model's domain, so no threshold is given: "
+                          f"{res.invalid_reason}")
+    return verdict == "climbed"
+
+
+def upper_end(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, float]:
+    """A verified bracket [lo fails, hi climbs] from a failing lo and a first guess hi: hi grows by
+    1.5 while it fails; once a run leaves the model's domain (a torque step so large that the wheel
+    would leave the corner), the search for a climbing torque bisects between the highest failing
+    torque and the lowest invalid one instead, and gives up (an error) when they are tol apart."""
+    grow = 0
+    invalid = None                       # (lowest torque seen invalid, its run)
+    while True:
+        verdict, res = _outcome(run, hi)
+        if verdict == "climbed":
+            return lo, hi
+        if verdict == "failed":
+            lo = hi
+            if invalid is None:
+                grow += 1
+                if grow > 8:
+                    raise SimulationError(f"no climb found up to {hi:.4g} N m")
+                hi = 1.5 * hi
+                continue
+        else:
+            invalid = (hi, res)
+        if invalid[0] - lo <= tol:
+            raise DomainError(f"at T = {invalid[0]:.6g} N m the run leaves the model's domain, so no threshold is "
+                              f"given (no climbing torque inside it above {lo:.6g} N m): {invalid[1].invalid_reason}")
+        hi = 0.5 * (lo + invalid[0])
+
+
+def bisect(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, float]:
+    """Bisection of a verified bracket [lo fails, hi climbs] down to a width <= tol."""
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if _verdict(run, mid):
+            hi = mid
+        else:
+            lo = mid
+    return lo, hi
+
+
 def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | None = None,
                tol: float = DEFAULT_TOL, backend: Backend = CASADI, **sim_kw) -> dict:
     """Smallest torque (to ``tol``) with which the cart climbs, for a step or capped-ramp input.
 
     The lower end of the bracket is the preload T0 (the cart rests there), checked to fail; the
-    upper end starts at the rigid static torque and grows until a climb is seen.  A run that
-    leaves the model's domain (verdict "invalid", e.g. a torque step so hard that it throws the
-    wheel off the corner) is no bracket end: below such a torque a valid climbing torque is looked
-    for by halving the gap.  Every bracket end is simulated to a verdict; an undecided simulation
-    stops the search with an error, and an invalid run inside the final bracket makes the
-    threshold undefined (a DomainError with the reason).
+    upper end starts at the rigid static torque and grows until a climb is seen (or, where a run
+    leaves the model's domain, is halved towards the lower end).  Every bisection point is
+    simulated to a verdict; an undecided simulation stops the search with an error (SimulationError),
+    an invalid one inside the bracket too (DomainError: no threshold inside the model's domain).
     Returns a dict: ``torque`` (N m) the smallest torque seen to climb, ``bracket`` [fails, climbs]
     (N m), ``simulations`` (count), the input, rate (N m/s), step height (m) and tolerance (N m).
     """
@@ -66,52 +112,11 @@ def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | N
         n += 1
         return backend.simulate(params, h, make_input(params, kind, T, rate), **{**sim_kw, **extra})
 
-    def invalid(T, res):
-        return DomainError(f"at T = {T:.6g} N m the run leaves the model's domain, so no threshold is given: "
-                           f"{res.invalid_reason}")
-
     lo = params.T0
-    verdict, res = _verdict(run, lo)
-    if verdict == "invalid":
-        raise invalid(lo, res)
-    if verdict == "climbed":
+    if _verdict(run, lo):
         raise SimulationError(f"the cart climbs already under the preload T0 = {lo} N m")
-    hi = 1.05 * rigid_static(params, h)["torque_peak"]
-    for _ in range(8):
-        verdict, res = _verdict(run, hi)
-        if verdict == "climbed":
-            break
-        if verdict == "failed":
-            lo, hi = hi, 1.5 * hi
-            continue
-        first_invalid = (hi, res)            # look below for a valid climb
-        for _ in range(12):
-            if hi - lo <= tol:
-                raise invalid(*first_invalid)
-            mid = 0.5 * (lo + hi)
-            verdict, res = _verdict(run, mid)
-            if verdict == "climbed":
-                hi = mid
-                break
-            if verdict == "failed":
-                lo = mid
-            else:
-                hi = mid
-        else:
-            raise invalid(*first_invalid)
-        if verdict == "climbed":
-            break
-    else:
-        raise SimulationError(f"no climb found up to {hi:.4g} N m")
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        verdict, res = _verdict(run, mid)
-        if verdict == "invalid":
-            raise invalid(mid, res)
-        if verdict == "climbed":
-            hi = mid
-        else:
-            lo = mid
+    lo, hi = upper_end(run, lo, 1.05 * rigid_static(params, h)["torque_peak"], tol)
+    lo, hi = bisect(run, lo, hi, tol)
     return {"torque": hi, "bracket": [lo, hi], "simulations": n, "input": kind, "rate": rate,
             "step_height": h, "tol": tol}
 

@@ -16,8 +16,6 @@ th = 90 deg; failure proven by the energy barrier applied to the FMU's own outpu
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import math
 import time
 from pathlib import Path
@@ -149,17 +147,23 @@ def initial_state_deps(vars_: list[Var]) -> dict[str, list[str]]:
     return {v.name: deps for v in vars_ if v.kind in ("state", "mode")}
 
 
+# common subexpression elimination in the generated code: the expression graphs repeat sin th,
+# cos th, asin ... many times over; merging identical nodes keeps every value bit for bit and
+# shortens the generated functions by a quarter
+CSE = {"cse": True}
+
+
 def generate_casadi(dest: Path) -> Path:
     """Write cart_casadi.c: the ODE right-hand side, the outputs and the static residual."""
     e = _expressions()
     x, p, contact, T, q, f = e["x"], e["p"], e["mode"], e["u"], e["q"], e["f"]
-    ode = ca.Function("cart_ode", [x, p, contact, T], [ca.densify(e["dx"])], ["x", "p", "contact", "T"], ["dx"])
+    ode = ca.Function("cart_ode", [x, p, contact, T], [ca.densify(e["dx"])], ["x", "p", "contact", "T"], ["dx"], CSE)
     outs = ca.Function("cart_out", [x, p, contact, T], [ca.densify(ca.vertcat(e["y"], e["d_d"]))],
-                       ["x", "p", "contact", "T"], ["y"])
+                       ["x", "p", "contact", "T"], ["y"], CSE)
     st = f["static"](q, p, contact, T)
     J = f["static_jac"](q, p, contact, T)[0]
     static = ca.Function("cart_static", [q, p, contact, T], [ca.densify(st), ca.densify(J)],
-                         ["q", "p", "contact", "T"], ["res", "J"])
+                         ["q", "p", "contact", "T"], ["res", "J"], CSE)
     return generate_functions(dest, "cart_casadi", (ode, outs, static))
 
 

@@ -36,8 +36,8 @@ from .. import backends
 from ..climb.params import DERIVED, SPECS, CartParams, with_overrides
 from ..climb.thresholds import DEFAULT_TOL
 
-__all__ = ["QUANTITIES", "UNITS", "parse_values", "grid", "point_key", "compute_point", "read_rows", "run",
-           "plot"]
+__all__ = ["QUANTITIES", "UNITS", "CONFIG_FILE", "parse_values", "grid", "configuration", "config_hash", "point_key",
+           "compute_point", "compute_chain", "read_rows", "run", "simulations_per_threshold", "plot"]
 
 QUANTITIES = ("static", "quasi_static", "step", "ramp")
 UNITS = {"static": "N m", "quasi_static": "N m", "step": "N m", "ramp": "N m", "h": "m", "h_over_r": "1"}
@@ -82,14 +82,15 @@ def grid(base: CartParams, params: dict[str, list[float]], heights: list[float] 
     return points
 
 
-def configuration(points: list[dict], quantities, rate: float, tol: float, backend: str) -> dict:
+def configuration(points: list[dict], quantities, rate: float, tol: float, backend: str,
+                  continuation: bool = True) -> dict:
     """Everything besides the grid that decides a row's numbers: the base cart, the swept
-    parameters, the quantities, the ramp rate, the bisection tolerance, the backend and the pysim
-    version.  A folder holds the rows of one configuration only."""
+    parameters, the quantities, the ramp rate, the bisection tolerance, the backend, whether brackets
+    are continued along lines, and the pysim version.  A folder holds the rows of one configuration only."""
     from ..core.version import __version__
     return {"base": points[0]["base"] if points else {}, "swept": sorted(points[0]["changes"]) if points else [],
             "quantities": sorted(quantities), "ramp_rate": float(rate), "tol": float(tol), "backend": backend,
-            "pysim": __version__}
+            "continuation": bool(continuation), "pysim": __version__}
 
 
 def config_hash(config: dict) -> str:
@@ -103,18 +104,27 @@ def point_key(pt: dict) -> str:
     return json.dumps({"changes": pt["changes"], "h": round(pt["h"], 12)}, sort_keys=True)
 
 
-def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5, tol: float = DEFAULT_TOL,
-                  backend: str = backends.DEFAULT, config: str = "") -> dict:
+def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5, backend: str = "native",
+                  line=None, tol: float = DEFAULT_TOL, config: str = "") -> dict:
     """One grid point (runs in a worker process): the requested quantities in N m, or the reason
-    why there is none."""
+    why there is none.  ``line``: a ``continuation.Line`` of the points before it on its line,
+    whose thresholds start this point's searches (else cold searches)."""
     from ..climb.statics import quasi_static_threshold, rigid_static
     from ..climb.thresholds import min_torque
+    be = backends.get(backend)
+
+    def threshold(kind, r):
+        res = (line.threshold(cart, pt["h"], kind, r, be) if line is not None
+               else min_torque(cart, pt["h"], kind, r, tol=tol, backend=be))
+        row[f"{kind}_simulations"] = res["simulations"]
+        return res["torque"]
+
     cart = CartParams(**pt["values"], name="sweep")
-    b = backends.get(backend)
     row = {"key": point_key(pt), "config": config, **{f"param_{k}": v for k, v in pt["changes"].items()},
            "h": pt["h"], "h_over_r": pt["h_over_r"]}
     for q in QUANTITIES:
         row[q] = math.nan
+    row["step_simulations"] = row["ramp_simulations"] = 0
     row["error"] = ""
     try:
         if "static" in quantities:
@@ -122,12 +132,21 @@ def compute_point(pt: dict, quantities=QUANTITIES, rate: float = 0.5, tol: float
         if "quasi_static" in quantities:
             row["quasi_static"] = quasi_static_threshold(cart, pt["h"])["torque"]
         if "step" in quantities:
-            row["step"] = min_torque(cart, pt["h"], "step", tol=tol, backend=b)["torque"]
+            row["step"] = threshold("step", None)
         if "ramp" in quantities:
-            row["ramp"] = min_torque(cart, pt["h"], "ramp", rate, tol=tol, backend=b)["torque"]
+            row["ramp"] = threshold("ramp", rate)
     except (SimulationError, InputError) as exc:       # the point is reported, never guessed
         row["error"] = str(exc).splitlines()[0]
     return row
+
+
+def compute_chain(pts: list[dict], quantities=QUANTITIES, rate: float = 0.5, backend: str = "native",
+                  continuation: bool = True, tol: float = DEFAULT_TOL, config: str = "") -> list[dict]:
+    """Points of one line (``continuation.chains``) in order, each threshold search started from
+    the thresholds before it (bracket continuation), or all cold."""
+    from .continuation import Line
+    line = Line(tol) if continuation else None
+    return [compute_point(p, quantities, rate, backend, line, tol, config) for p in pts]
 
 
 def _ignore_sigint():
@@ -135,7 +154,8 @@ def _ignore_sigint():
 
 
 def _columns(param_keys: list[str]) -> list[str]:
-    return ["key", "config"] + [f"param_{k}" for k in param_keys] + ["h", "h_over_r", *QUANTITIES, "error"]
+    return (["key", "config"] + [f"param_{k}" for k in param_keys] + ["h", "h_over_r", *QUANTITIES,
+                                                                     "step_simulations", "ramp_simulations", "error"])
 
 
 def read_rows(path: Path) -> list[dict]:
@@ -245,24 +265,29 @@ def _claim(out: Path, config: dict, restart: bool) -> str:
 
 
 def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: float = 0.5, tol: float = DEFAULT_TOL,
-        backend: str = backends.DEFAULT, workers: int | None = None, scheduler: str | None = None,
-        progress: bool = True, restart: bool = False) -> dict:
+        backend: str = "native", workers: int | None = None, scheduler: str | None = None, progress: bool = True,
+        continuation: bool = True, restart: bool = False) -> dict:
     """Run the missing points of a sweep into ``out`` (resuming what is there, if the folder holds
     the same configuration, see ``configuration``).  Ctrl-C lets the running points finish and be
-    written, then raises KeyboardInterrupt."""
+    written, then raises KeyboardInterrupt.  The unit of work is a piece of a line of points
+    (``continuation.chains``), whose thresholds start from their neighbours' (``continuation=False``:
+    every search cold)."""
     out = Path(out)
     backends.get(backend)                       # an unknown backend is refused before any work
-    config = configuration(points, quantities, rate, tol, backend)
+    config = configuration(points, quantities, rate, tol, backend, continuation)
     check_output_dir(out, "sweep output folder")
     client = _connect(scheduler) if scheduler else None        # an unusable cluster: nothing written
     try:
-        return _run(points, out, config, client, quantities, rate, tol, backend, workers, progress, restart)
+        return _run(points, out, config, client, quantities, rate, tol, backend, workers, progress,
+                    continuation, restart)
     finally:
         if client is not None:
             client.close()
 
 
-def _run(points, out, config, client, quantities, rate, tol, backend, workers, progress, restart) -> dict:
+def _run(points, out, config, client, quantities, rate, tol, backend, workers, progress, continuation,
+         restart) -> dict:
+    from .continuation import chains
     chash = _claim(out, config, restart)
     csv_path = out / "sweep.csv"
     param_keys = list(points[0]["changes"]) if points else []
@@ -278,35 +303,40 @@ def _run(points, out, config, client, quantities, rate, tol, backend, workers, p
         stop["now"] = True
 
     previous = signal.signal(signal.SIGINT, on_sigint) if threading.current_thread() is threading.main_thread() else None
+    tasks = chains(todo) if continuation else [[p] for p in todo]
+    kw = dict(quantities=tuple(quantities), rate=rate, backend=backend, continuation=continuation, tol=tol,
+              config=chash)
+
+    def write(rows):
+        for row in rows:
+            _append(csv_path, columns, row)
+            bar.update()
+
     try:
         if client is not None:
             from distributed import as_completed as dask_completed
-            futures = client.map(compute_point, todo, quantities=tuple(quantities), rate=rate, tol=tol,
-                                 backend=backend, config=chash, pure=False)
+            futures = client.map(compute_chain, tasks, **kw, pure=False)
             for fut in dask_completed(futures):
-                _append(csv_path, columns, fut.result())
-                bar.update()
+                write(fut.result())
                 if stop["now"]:
                     client.cancel(futures)
                     break
         elif todo:
             n = workers or os.cpu_count() or 1
             if n == 1:
-                for p in todo:
-                    _append(csv_path, columns, compute_point(p, tuple(quantities), rate, tol, backend, chash))
-                    bar.update()
+                for task in tasks:
+                    write(compute_chain(task, **kw))
                     if stop["now"]:
                         break
             else:
                 with ProcessPoolExecutor(max_workers=n, initializer=_ignore_sigint) as pool:
-                    futs = [pool.submit(compute_point, p, tuple(quantities), rate, tol, backend, chash) for p in todo]
+                    futs = [pool.submit(compute_chain, task, **kw) for task in tasks]
                     pending = set(futs)
                     while pending:
                         finished, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
                         for fut in finished:
                             if not fut.cancelled():
-                                _append(csv_path, columns, fut.result())
-                                bar.update()
+                                write(fut.result())
                         if stop["now"]:
                             for f in pending:
                                 f.cancel()
@@ -321,12 +351,23 @@ def _run(points, out, config, client, quantities, rate, tol, backend, workers, p
     order = {point_key(p): i for i, p in enumerate(points)}
     rows.sort(key=lambda r: order[r["key"]])
     result = {"points": len(points), "computed_now": len(todo), "resumed": len(points) - len(todo),
-              "quantities": list(quantities), "ramp_rate": rate, "tol": tol, "backend": backend,
-              "config_hash": chash, "units": UNITS, "rows": rows,
+              "quantities": list(quantities), "ramp_rate": rate, "tol": tol, "units": UNITS, "backend": backend,
+              "continuation": continuation, "config_hash": chash,
+              "simulations_per_threshold": simulations_per_threshold(rows, quantities), "rows": rows,
               "csv": str(csv_path), "json": str(out / "sweep.json"), "plot": str(out / "sweep.png")}
     write_json(out / "sweep.json", result, indent=1)
     plot(rows, param_keys, out / "sweep.png", quantities)
     return result
+
+
+def simulations_per_threshold(rows: list[dict], quantities=QUANTITIES) -> dict:
+    """Mean number of simulations per threshold found, per dynamic quantity (step, ramp)."""
+    out = {}
+    for q in ("step", "ramp"):
+        done = [r for r in rows if q in quantities and not r["error"] and math.isfinite(r.get(q, math.nan))]
+        if done:
+            out[q] = sum(float(r.get(f"{q}_simulations", 0)) for r in done) / len(done)
+    return out
 
 
 def plot(rows: list[dict], param_keys: list[str], path: Path, quantities=QUANTITIES):

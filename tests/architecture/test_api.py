@@ -66,7 +66,7 @@ def test_the_api_results_are_typed(cart):
     assert isinstance(s, pysim.StaticTorque) and s.torque == pytest.approx(4.6554, abs=1e-4)
     t = pysim.min_torque(cart, 0.016)
     assert isinstance(t, pysim.Threshold) and t.bracket[0] < t.torque == t.bracket[1]
-    assert t.bracket[1] - t.bracket[0] <= t.tol and t.backend == "casadi"
+    assert t.bracket[1] - t.bracket[0] <= t.tol and t.backend == "native"        # the threshold default
     res = pysim.climb(cart, 0.016, t.torque)
     assert isinstance(res, pysim.ClimbResult) and res.verdict == "climbed"
     for name in ("t", "x", "contact", "work_in", "dissipated"):

@@ -21,6 +21,7 @@ QUANT = ("static", "quasi_static", "step")
 
 
 def _points():
+    # (K = 500 at h/r = 0.2 has no threshold in the model's domain: its climbing steps throw the wheel off the corner)
     return sweep.grid(WILHELM2007, {"K": [146.0, 500.0]}, None, [0.1, 0.25])
 
 
