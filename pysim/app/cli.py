@@ -1,4 +1,4 @@
-"""Command line: ``python -m pysim COMMAND ...`` (``--help`` on any command).
+"""Command line: ``pysim COMMAND ...`` (or ``python -m pysim``; ``--help`` on any command).
 
 Every command prints one JSON object with ``--json``.  Bad input: one line on stderr, exit 2.
 A simulation or solver that does not converge: one line on stderr, exit 3, and no verdict.

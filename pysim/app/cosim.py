@@ -6,7 +6,7 @@ the tyre leave the lower ground (the FMU's ``contact`` output), holds the torque
 plus a margin.  It only sees the plant's outputs at the communication points, as a real
 controller would.
 
-    python -m pysim cosim --json
+    pysim cosim --json
 """
 
 from __future__ import annotations

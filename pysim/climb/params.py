@@ -158,7 +158,7 @@ _K_PAPER = 146.0
 # k_v was measured by the authors but not published.  It is calibrated here on a single published
 # number, the simulated 16 mm step-input threshold of Table II (3.91 N m), with every other
 # parameter at Table I; everything else (8.42 mm, ramp inputs, Fig. 7) is then a prediction.
-# Re-run with:  python -m pysim calibrate-kv --step-height 0.016 --target 3.91
+# Re-run with:  pysim calibrate-kv --step-height 0.016 --target 3.91
 KV_CALIBRATED = 63742.8
 KV_PROVENANCE = ("calibrated (not published): thresholds.calibrate_kv(h = 0.016 m, target 3.91 N m, step "
                  "input, threshold tolerance 2e-5 N m, k_v bracket [3e4, 1e5] N/m) gave 63742.8 N/m with "

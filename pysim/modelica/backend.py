@@ -313,7 +313,7 @@ def read_reference(cls: ModelicaClass) -> tuple[np.ndarray, dict[str, np.ndarray
     """An example's stored reference trajectory: times (s) and columns."""
     path = reference_path(cls)
     if not path.exists():
-        raise SimulationError(f"{cls.name}: no reference trajectory {path.name} (python -m pysim modelica references)")
+        raise SimulationError(f"{cls.name}: no reference trajectory {path.name} (pysim modelica references)")
     data = np.genfromtxt(path, delimiter=",", names=True, deletechars="")
     names = list(data.dtype.names)
     return np.asarray(data[names[0]]), {k: np.asarray(data[k]) for k in names[1:]}
