@@ -1,5 +1,6 @@
-"""Running independent tasks on local processes or a dask.distributed cluster, as the sweep does,
-with a progress bar counted in units (samples, evaluations) rather than tasks."""
+"""Running independent tasks on local processes or a dask.distributed cluster, with a progress bar
+counted in units (samples, evaluations) rather than tasks; ``connect`` checks a cluster before
+any work is sent to it (used by the sweep, the uncertainty and the design studies)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,61 @@ import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Callable, Iterable
 
-__all__ = ["run_tasks", "ordered_map"]
+from ..core.errors import InputError
+
+__all__ = ["connect", "run_tasks", "ordered_map"]
+
+
+# ----------------------------------------------------------------------------------------------
+# dask.distributed: the cluster must run the same pysim as this process
+# ----------------------------------------------------------------------------------------------
+_PROBE_SOURCE = """
+def probe():
+    import importlib, platform, sys
+    try:
+        module = importlib.import_module("pysim.core.version")
+        return platform.node(), module.__version__, sys.executable, ""
+    except Exception as exc:
+        return platform.node(), None, sys.executable, f"{type(exc).__name__}: {exc}"
+"""
+
+
+def _probe():
+    """A function that reports whether pysim imports where it runs.  Defined as if in __main__ so
+    that dask ships it by value: it must run on hosts where pysim does not import."""
+    namespace = {"__name__": "__main__"}
+    exec(_PROBE_SOURCE, namespace)
+    return namespace["probe"]
+
+
+def connect(address: str, timeout: float = 20.0):
+    """A dask.distributed Client for ``address``, after checking that the scheduler and every
+    worker import the same pysim version as this process (the scheduler unpickles the tasks, the
+    workers run them).  Any problem is one InputError that names the host and what it lacks."""
+    from distributed import Client
+    from ..core.version import __version__
+    try:
+        client = Client(address, timeout=f"{timeout}s")
+    except (OSError, TimeoutError) as exc:
+        raise InputError(f"cannot reach the dask scheduler at {address}: {str(exc).splitlines()[0]}") from None
+    try:
+        probe = _probe()
+        found = {"scheduler": client.run_on_scheduler(probe)}
+        workers = client.run(probe)
+        if not workers:
+            raise InputError(f"the dask cluster at {address} has no workers (start some with: dask worker {address})")
+        found.update({f"worker {addr}": res for addr, res in workers.items()})
+        for role, (host, version, python, error) in found.items():
+            if version is None:
+                raise InputError(f"dask cluster {address}: the {role} on host {host} cannot import pysim ({error}); "
+                                 f"install pysim into its Python ({python}) and restart it")
+            if version != __version__:
+                raise InputError(f"dask cluster {address}: the {role} on host {host} has pysim {version}, "
+                                 f"this process {__version__}; install the same version everywhere")
+    except BaseException:
+        client.close()
+        raise
+    return client
 
 
 def _bar(total: int, desc: str, unit: str, progress: bool):
@@ -23,8 +78,8 @@ def run_tasks(fn: Callable, tasks: list, *, size: Callable = len, workers: int |
     out = [None] * len(tasks)
     with _bar(sum(size(t) for t in tasks), desc, unit, progress) as bar:
         if scheduler:
-            from distributed import Client, as_completed as dask_completed
-            with Client(scheduler, timeout="30s") as client:
+            from distributed import as_completed as dask_completed
+            with connect(scheduler) as client:
                 futures = client.map(fn, tasks, pure=False)
                 index = {f.key: i for i, f in enumerate(futures)}
                 for fut in dask_completed(futures):

@@ -35,6 +35,7 @@ from ..core.fileio import check_output_dir, write_json
 from .. import backends
 from ..climb.params import DERIVED, SPECS, CartParams, with_overrides
 from ..climb.thresholds import DEFAULT_TOL
+from .parallel import connect
 
 __all__ = ["QUANTITIES", "UNITS", "CONFIG_FILE", "parse_values", "grid", "configuration", "config_hash", "point_key",
            "compute_point", "compute_chain", "read_rows", "run", "simulations_per_threshold", "plot"]
@@ -180,58 +181,6 @@ def _append(path: Path, columns: list[str], row: dict):
         os.fsync(fh.fileno())
 
 
-# ----------------------------------------------------------------------------------------------
-# dask.distributed: the cluster must run the same pysim as this process
-# ----------------------------------------------------------------------------------------------
-_PROBE_SOURCE = """
-def probe():
-    import importlib, platform, sys
-    try:
-        module = importlib.import_module("pysim.core.version")
-        return platform.node(), module.__version__, sys.executable, ""
-    except Exception as exc:
-        return platform.node(), None, sys.executable, f"{type(exc).__name__}: {exc}"
-"""
-
-
-def _probe():
-    """A function that reports whether pysim imports where it runs.  Defined as if in __main__ so
-    that dask ships it by value: it must run on hosts where pysim does not import."""
-    namespace = {"__name__": "__main__"}
-    exec(_PROBE_SOURCE, namespace)
-    return namespace["probe"]
-
-
-def _connect(address: str, timeout: float = 20.0):
-    """A dask.distributed Client for ``address``, after checking that the scheduler and every
-    worker import the same pysim version as this process (the scheduler unpickles the tasks, the
-    workers run them).  Any problem is one InputError that names the host and what it lacks."""
-    from distributed import Client
-    from ..core.version import __version__
-    try:
-        client = Client(address, timeout=f"{timeout}s")
-    except (OSError, TimeoutError) as exc:
-        raise InputError(f"cannot reach the dask scheduler at {address}: {str(exc).splitlines()[0]}") from None
-    try:
-        probe = _probe()
-        found = {"scheduler": client.run_on_scheduler(probe)}
-        workers = client.run(probe)
-        if not workers:
-            raise InputError(f"the dask cluster at {address} has no workers (start some with: dask worker {address})")
-        found.update({f"worker {addr}": res for addr, res in workers.items()})
-        for role, (host, version, python, error) in found.items():
-            if version is None:
-                raise InputError(f"dask cluster {address}: the {role} on host {host} cannot import pysim ({error}); "
-                                 f"install pysim into its Python ({python}) and restart it")
-            if version != __version__:
-                raise InputError(f"dask cluster {address}: the {role} on host {host} has pysim {version}, "
-                                 f"this process {__version__}; install the same version everywhere")
-    except BaseException:
-        client.close()
-        raise
-    return client
-
-
 CONFIG_FILE = "sweep_config.json"
 OUTPUTS = ("sweep.csv", "sweep.json", "sweep.png", CONFIG_FILE)
 
@@ -276,7 +225,7 @@ def run(points: list[dict], out: str | Path, *, quantities=QUANTITIES, rate: flo
     backends.get(backend)                       # an unknown backend is refused before any work
     config = configuration(points, quantities, rate, tol, backend, continuation)
     check_output_dir(out, "sweep output folder")
-    client = _connect(scheduler) if scheduler else None        # an unusable cluster: nothing written
+    client = connect(scheduler) if scheduler else None         # an unusable cluster: nothing written
     try:
         return _run(points, out, config, client, quantities, rate, tol, backend, workers, progress,
                     continuation, restart)
