@@ -76,6 +76,7 @@ _PLANT_DEFAULTS = {
     "tyre_variation": 0.10, "steer_time_constant": 0.10, "steer_rate_limit": 1.5, "steer_limit_deg": 85.0,
     "speed_kp": 150.0, "speed_ki": 600.0, "torque_limit": 1200.0, "lookahead": 3.0, "speed": 2.0,
     "acceleration": 0.8, "wander_deg": 1.5, "encoder_ppr": 8290, "steering_counts": 256, "sample_time": 0.01,
+    "steering_offset_deg": 0.0,
 }
 
 
@@ -275,7 +276,9 @@ def plant_parameters(fk: Forklift, scenario: Scenario, rng: np.random.Generator 
 
 
 PATHS = ("rectangle", "eight", "turns3")
-NET_ROTATION = {"rectangle": 2 * math.pi, "eight": 0.0, "turns3": 6 * math.pi}
+NET_ROTATION = {"rectangle": 2 * math.pi, "eight": 0.0, "turns3": 6 * math.pi, "line": 0.0}
+# "line" (30 m straight ahead, an open path) is not one of the closed PATHS: it is the measured
+# straight distance a geometry calibration needs for the overall scale (pysim.wmr.geometry)
 
 
 def path_points(kind: str, size: float = 1.0, ds: float = 0.05) -> np.ndarray:
@@ -311,12 +314,15 @@ def path_points(kind: str, size: float = 1.0, ds: float = 0.05) -> np.ndarray:
         ang = math.atan2(1.0, 0.0) - math.atan2(d0[1], d0[0])
         c, s = math.cos(ang), math.sin(ang)
         return pts @ np.array([[c, s], [-s, c]])
+    if kind == "line":
+        n = int(30.0 * size / ds)
+        return np.c_[np.zeros(n), np.linspace(0.0, 30.0 * size, n)]
     if kind == "turns3":
         R = 6.0 * size
         n = int(3 * 2 * math.pi * R / ds)
         a = np.linspace(0, 6 * math.pi, n)
         return np.c_[-R + R * np.cos(a), R * np.sin(a)]
-    raise InputError(f"unknown path {kind!r} (rectangle, eight, turns3)")
+    raise InputError(f"unknown path {kind!r} (rectangle, eight, turns3, line)")
 
 
 @dataclass
@@ -355,7 +361,7 @@ def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float 
     seg = np.diff(path_closed, axis=0)
     length = float(np.sum(np.hypot(seg[:, 0], seg[:, 1])))
     # the driver looks past the end along the start direction, so it arrives with the start heading
-    lead = np.c_[np.zeros(40), np.linspace(0.05, 2 * fk.plant["lookahead"], 40)]
+    lead = path_closed[-1] + np.c_[np.zeros(40), np.linspace(0.05, 2 * fk.plant["lookahead"], 40)]
     path = np.vstack([path_closed, lead])
     seg = np.diff(path, axis=0)
     s_path = np.concatenate([[0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
@@ -363,6 +369,7 @@ def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float 
     # at rest at the start, static loads (a = 0)
     enc = 2 * math.pi / pl["encoder_ppr"]
     st_res = 2 * math.pi / pl["steering_counts"]
+    st_off = math.radians(pl["steering_offset_deg"])         # encoder zero misaligned by this much
     wander = [(pl["wander_deg"] * math.pi / 180 / 2 * rng.uniform(0.5, 1.0), rng.uniform(0.05, 0.3),
                rng.uniform(0, 2 * math.pi)) for _ in range(3)] if scenario.wander else []
     integ = np.zeros(2)
@@ -380,7 +387,7 @@ def simulate(fk: Forklift, scenario: Scenario, exp: Experiment, *, t_max: float 
         counts = np.floor(x[8:10] / enc)
         rates = (counts - counts_prev) * enc / T if k > 0 else np.zeros(2)
         counts_prev = counts
-        beta_meas = st_res * np.round(x[10] / st_res)
+        beta_meas = st_res * np.round((x[10] + st_off) / st_res)
         rows.append((t, rates[0], rates[1], beta_meas, X, Y, th))
         states.append(x.copy())
         if done:
