@@ -201,6 +201,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="scenario (repeatable; default linear and saturating)")
     p.add_argument("--train", type=int, default=10, help="training experiments (default 10)")
     p.add_argument("--test", type=int, default=5, help="held-out experiments (default 5)")
+    from .wmr import studycli
+    studycli.add_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("sweep", help="thresholds over a grid of cart parameters and step heights (local processes or Dask)")
@@ -493,13 +495,15 @@ def cmd_slip_benchmark(args):
     from tqdm import tqdm
     with tqdm(total=total, desc="simulating experiments", unit="run", disable=args.json or not sys.stderr.isatty()) as bar:
         res = V.benchmark(scen, args.train, args.test, progress=bar.update)
+    from .wmr import studycli
+    study_lines = studycli.run(args, res)
     lines = []
     for sc, d in res["scenarios"].items():
         lines.append(f"{sc} ({d['description']}): ranking on the test set {', '.join(d['ranking_test'])}")
         for m, e in d["estimators"].items():
             lines.append(f"  {m:4s} J train {100 * e['J_train']:.2f} %  test {100 * e['J_test']:.2f} %  "
                          f"{' '.join(f'{k}={v:.3g}' for k, v in e['params'].items())}")
-    emit(args, res, lines)
+    emit(args, res, lines + study_lines)
 
 
 def cmd_sweep(args):

@@ -161,6 +161,9 @@ def write(outdir: Path, results: dict) -> Path:
                      "fig_slip_sensors.png"):
             if (outdir / name).exists():
                 parts.append(_figure(name, FIGURES[name]))
+        if slip.get("study"):
+            from .wmr import studyreport
+            parts.append(studyreport.html_section(slip["study"], outdir))
     b = results.get("bench")
     if b:
         parts.append("<h2>5. Benchmark</h2>")

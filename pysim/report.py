@@ -219,6 +219,11 @@ def slip_odometry(outdir: Path) -> dict:
     _label(a2, "time t [s]", "steering angle [deg]", "")
     _save(fig, outdir / "fig_slip_sensors.png")
     figures.append("fig_slip_sensors.png")
+    from .wmr import study, studyreport
+    sbar = _progress(range(10 ** 6), None, "slip study runs")
+    sit = iter(sbar)
+    res["study"] = study.run_study(cache_dir=outdir / "slip_cache", progress=lambda: next(sit, None))
+    figures += studyreport.figures(res["study"], outdir)
     res["figures"] = figures
     _write_json_atomic(outdir / "slip_benchmark.json", res)
     return res

@@ -249,7 +249,7 @@ def test_cli_simulate_estimate_and_benchmark(tmp_path):
         assert len(d["final_pose"]) == 3 and d["distance"] > 10 and 0 < d["J"] < 0.5 and d["J_true"] is not None
     q = run("estimate", "--log", str(f), "--model", "wls", "--param", "k99=1")
     assert q.returncode == 2 and "k99" in q.stderr
-    q = run("slip-benchmark", "--scenario", "linear", "--train", "2", "--test", "1", "--json")
+    q = run("slip-benchmark", "--scenario", "linear", "--train", "2", "--test", "1", "--no-study", "--json")
     assert q.returncode == 0, q.stderr
     d = json.loads(q.stdout)["scenarios"]["linear"]["estimators"]
     assert set(d) == set(E.MODELS) and all(0 < e["J_test"] < 0.5 for e in d.values())

@@ -20,15 +20,17 @@ calibrated from these sensors and is always held at its nominal value.  On close
 common scale of (r1, r2, l12) is invisible too: the estimated path scales about its start, and so
 do its end-point error and the distance travelled, so J does not change.  A UMBmark-style
 calibration therefore adds straight runs of known length (path ``line``), whose end-point error
-does see the scale.
+does see the scale (on closed paths only the driver's closing gap carries it, weakly).
 
 The calibration minimises the same J (against the true final pose) as ``evaluate.calibrate``,
 with scipy's least_squares on the per-run residuals, over log-parameters for the positive
 quantities and beta0 in radians.  Identifiability: the residual Jacobian at the solution, each
 column scaled by a plausible range of its parameter (factor e for the slip / noise parameters,
-1 % for radii and l12, 1 deg for beta0), has singular values sigma_k; moving a whole plausible
-range along the k-th singular direction changes J by about sigma_k^2.  A direction whose
-sigma_k^2 is below 1e-3 J is not determined by the data: the parameter with the largest share in
+1 % for radii and l12, 1 deg for beta0), has singular values sigma_k.  The residuals are model
+error, of size sqrt(J), so along the k-th singular direction the data pin the parameters only to
+about sqrt(J) / sigma_k plausible ranges.  A direction where that exceeds half a range
+(sigma_k^2 < 4 J: e.g. a radius uncertain by more than 0.5 %) is not determined by the data: the
+parameter with the largest share in
 it is fixed at its nominal value (all such directions at once) and the calibration repeated once.  The report lists what was fixed.
 """
 
@@ -48,7 +50,7 @@ from .evaluate import FIT_PARAMS, _terms
 GEOMETRY = ("r1", "r2", "l12", "beta0")            # calibrated (r3 and l3 are always held)
 SCALE = {"r1": 0.01, "r2": 0.01, "l12": 0.01, "beta0": math.radians(1.0)}   # plausible ranges
 UNITS = {"r1": "m", "r2": "m", "r3": "m", "l12": "m", "l3": "m", "beta0": "rad"}
-UNDETERMINED = 1e-3          # sigma^2 / J below this: the direction is not determined
+UNDETERMINED = 4.0           # sigma^2 / J below this: the direction is not determined (half a range)
 USES_STEERING = {"wls": True, "ls": True, "kf1": True, "kf2": True, "dm": False}
 
 
@@ -241,8 +243,9 @@ def calibrate(model: str, g0: FullGeometry, logs, *, geometry: bool = True, para
             if not v.any():
                 continue
             worst = jac_names[int(np.argmax(v))]
-            fixed[worst] = (f"not determined: the direction with sigma^2 = {sv[k] ** 2:.2e} (< {UNDETERMINED:g} J "
-                            f"over a plausible range) is {100 * v.max() ** 2:.0f} % this parameter")
+            fixed[worst] = (f"not determined: the data pin the direction with sigma = {sv[k]:.3g} only to "
+                            f"{math.sqrt(max(J, 0.0)) / max(sv[k], 1e-300):.2g} plausible ranges (> 0.5); "
+                            f"it is {100 * v.max() ** 2:.0f} % this parameter")
             free.remove(worst)
             if worst in base:
                 p_fit[worst] = start[worst]          # back to its start value

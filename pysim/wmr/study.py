@@ -435,8 +435,9 @@ def run_study(*, budget_train=3, budget_test=3, rank_train=24, rank_test=12, n_l
     geo = {"truth_static": truth, "nominal": g0.as_dict(), "estimators": _geometry_table(cal_g, g0, truth),
            "J_test_nominal": rk["nominal_geometry"]["bootstrap"]["J"],
            "J_test_calibrated": rk["calibrated_geometry"]["bootstrap"]["J"], "effect": rk["geometry_effect"],
-           "criterion": f"a direction is not determined when sigma^2 < {G.UNDETERMINED:g} J (columns scaled by "
-                        f"plausible ranges: factor e for slip / noise parameters, 1 % for r1, r2, l12, 1 deg for beta0)"}
+           "criterion": f"a direction is not determined when sigma^2 < {G.UNDETERMINED:g} J, i.e. the model error "
+                        f"sqrt(J) leaves it uncertain by more than half a plausible range (columns scaled by plausible "
+                        f"ranges: factor e for slip / noise parameters, 1 % for r1, r2, l12, 1 deg for beta0)"}
     t_rank = time.perf_counter() - t0
     t1 = time.perf_counter()
     budget = error_budget(fk, g0, n_train=budget_train, n_test=budget_test, cache_dir=cache_dir,
