@@ -295,6 +295,13 @@ def run_all(P: CartParams, out: str) -> dict:
         best = d["ranking_test"]
         lines.append(f"slip odometry, {sc}: J_test " + ", ".join(
             f"{m} {100 * d['estimators'][m]['J_test']:.2f} %" for m in best))
+    st = slip.get("study")
+    if st:
+        for key in ("nominal_geometry", "calibrated_geometry"):
+            d = st["ranking"][key]
+            lines.append(f"slip study, default scenario, {key.replace('_', ' ')}: " + ", ".join(
+                f"{m} {100 * d['bootstrap']['J'][m]:.2f} %" for m in d["order"]) +
+                f"; paper's ranking {'holds' if d['paper_claim']['holds'] else 'does not hold'}")
     lines.append(f"report: {results['report']}")
     results["summary_lines"] = lines
     return results

@@ -156,7 +156,7 @@ def budget_configs(fk: F.Forklift) -> list[tuple[str, str, float, Config]]:
             else:
                 apply(p, v)
             rows.append((name, f"{desc} = {v:g} {unit}", v, Config(freeze(p), variation, speed, payload)))
-    rows.append(("all", "every source at the plant's value (default scenario)", 1.0,
+    rows.append(("all", "every source at the plant's value (2 m/s, no payload)", 1.0,
                  Config(freeze(fk.plant), True, None, None)))
     return rows
 
@@ -212,15 +212,29 @@ def _sim_all(fk, cfg, rs, law, cache_dir, progress):
 # ----------------------------------------------------------------------------------------------
 # Calibration and J per run
 # ----------------------------------------------------------------------------------------------
+def _calibrate_one(args):
+    m, g0, train_logs, geometry, p0, max_nfev, open_runs, identify = args
+    return G.calibrate(m, g0, train_logs, geometry=geometry, params0=p0, max_nfev=max_nfev,
+                       open_runs=open_runs, identify=identify)
+
+
 def _calibrate_all(g0, train_logs, *, geometry: bool, params0: dict | None = None, max_nfev_per=None,
-                   open_runs=None, identify=True) -> dict:
-    out = {}
+                   open_runs=None, identify=True, workers: int = 1) -> dict:
+    """Calibrate every estimator; workers > 1 runs them in that many forked processes (the two
+    Kalman filters, the costly ones, first)."""
+    jobs = []
     for m in E.MODELS:
         n = len(V.FIT_PARAMS[m]) + (len(G.GEOMETRY) if geometry else 0)
-        out[m] = G.calibrate(m, g0, train_logs, geometry=geometry, params0=(params0 or {}).get(m),
-                             max_nfev=(max_nfev_per * max(n, 1)) if max_nfev_per else None,
-                             open_runs=open_runs, identify=identify)
-    return out
+        jobs.append((m, g0, train_logs, geometry, (params0 or {}).get(m),
+                     (max_nfev_per * max(n, 1)) if max_nfev_per else None, open_runs, identify))
+    if workers <= 1:
+        return {j[0]: _calibrate_one(j) for j in jobs}
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+    order = sorted(jobs, key=lambda j: j[0] not in ("kf1", "kf2"))
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as ex:
+        res = dict(zip([j[0] for j in order], ex.map(_calibrate_one, order)))
+    return {m: res[m] for m in E.MODELS}
 
 
 def _J_test(cal: dict, test_logs) -> dict:
@@ -263,31 +277,53 @@ def paper_claim(bs: dict) -> dict:
 # ----------------------------------------------------------------------------------------------
 # The study
 # ----------------------------------------------------------------------------------------------
+def _budget_row(job):
+    fk, g0, (name, label, value, cfg), tr, te, cache_dir, params0 = job
+    t0 = time.perf_counter()
+    train = _sim_all(fk, cfg, tr, "magic", cache_dir, None)
+    test = _sim_all(fk, cfg, te, "magic", cache_dir, None)
+    cal = _calibrate_all(g0, [s["log"] for s in train], geometry=False, params0=params0, max_nfev_per=12,
+                         identify=False)
+    Jt = _J_test(cal, [s["log"] for s in test])
+    return ({m: float(np.mean(v)) for m, v in Jt.items()}, {m: c["J"] for m, c in cal.items()},
+            {m: c["params"] for m, c in cal.items()}, time.perf_counter() - t0)
+
+
 def error_budget(fk, g0, *, n_train=3, n_test=3, cache_dir=None, params0=None, progress=None,
-                 sources: tuple | None = None) -> dict:
+                 sources: tuple | None = None, workers: int = 2) -> dict:
     rows = budget_configs(fk)
     if sources:
         bad = [s for s in sources if s not in {r[0] for r in rows}]
         if bad:
             raise InputError(f"unknown error source {bad[0]!r} ({', '.join(dict.fromkeys(r[0] for r in rows))})")
-        rows = [r for r in rows if r[0] in ("none",) + tuple(sources)]
+        rows = [r for r in rows if r[0] in ("none", "all") + tuple(sources)]
     tr, te = runs(n_train, 300, payload_max=0.0, speed_range=(2.0, 2.0)), runs(n_test, 400, payload_max=0.0, speed_range=(2.0, 2.0))
     srcs = _sources(fk.plant)
+    jobs = [(fk, g0, row, tr, te, cache_dir, params0) for row in rows]
+    if workers <= 1:
+        results = []
+        for j in jobs:
+            results.append(_budget_row(j))
+            if progress:
+                for _ in range(len(tr) + len(te)):
+                    progress()
+    else:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+        results = []
+        with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("fork")) as ex:
+            for r in ex.map(_budget_row, jobs):
+                results.append(r)
+                if progress:
+                    for _ in range(len(tr) + len(te)):
+                        progress()
     out = []
-    for name, label, value, cfg in rows:
-        t0 = time.perf_counter()
-        train = _sim_all(fk, cfg, tr, "magic", cache_dir, progress)
-        test = _sim_all(fk, cfg, te, "magic", cache_dir, progress)
-        cal = _calibrate_all(g0, [s["log"] for s in train], geometry=False, params0=params0, max_nfev_per=12,
-                             identify=False)
-        Jt = _J_test(cal, [s["log"] for s in test])
+    for (name, label, value, cfg), (J_test, J_train, params, seconds) in zip(rows, results):
         plant_val = srcs[name][4] if name in srcs else None
         out.append({"source": name, "label": label, "value": value,
                     "unit": srcs[name][1] if name in srcs else "",
                     "plant_value": plant_val, "is_plant_value": plant_val is not None and value == plant_val,
-                    "J_test": {m: float(np.mean(v)) for m, v in Jt.items()},
-                    "J_train": {m: c["J"] for m, c in cal.items()},
-                    "params": {m: c["params"] for m, c in cal.items()}, "seconds": time.perf_counter() - t0})
+                    "J_test": J_test, "J_train": J_train, "params": params, "seconds": seconds})
     off = {k: (srcs[k][2] if srcs[k][2] is not None else "plant value") for k in srcs}
     return {"rows": out, "train_runs": n_train, "test_runs": n_test, "off_values": off,
             "traction_law": "magic", "paths": list(F.PATHS), "speed_m_per_s": 2.0}
@@ -317,7 +353,7 @@ def static_truth(fk: F.Forklift) -> dict:
 
 
 def ranking(fk, g0, *, n_train=24, n_test=12, n_lines=3, cache_dir=None, progress=None, reps=2000,
-            max_nfev_per=20) -> dict:
+            max_nfev_per=6, workers=2) -> dict:
     cfg = default_config(fk)
     tr, te = runs(n_train, 0), runs(n_test, 100)
     lines = [Run("line", float(s), 2.0, 200 + i, 0.0) for i, s in enumerate(np.linspace(0.9, 1.1, n_lines))]
@@ -325,13 +361,14 @@ def ranking(fk, g0, *, n_train=24, n_test=12, n_lines=3, cache_dir=None, progres
     test = _sim_all(fk, cfg, te, "magic", cache_dir, progress)
     line_runs = _sim_all(fk, cfg, lines, "magic", cache_dir, progress)
     t0 = time.perf_counter()
-    cal = _calibrate_all(g0, [s["log"] for s in train], geometry=False, max_nfev_per=max_nfev_per * 3, identify=False)
+    cal = _calibrate_all(g0, [s["log"] for s in train], geometry=False, max_nfev_per=20, identify=False,
+                         workers=workers)
     t_nom = time.perf_counter() - t0
     logs_g = [s["log"] for s in train + line_runs]
     open_g = [False] * len(train) + [True] * len(line_runs)
     t0 = time.perf_counter()
     cal_g = _calibrate_all(g0, logs_g, geometry=True, params0={m: c["params"] for m, c in cal.items()},
-                           max_nfev_per=max_nfev_per, open_runs=open_g)
+                           max_nfev_per=max_nfev_per, open_runs=open_g, workers=workers)
     t_geo = time.perf_counter() - t0
     test_logs = [s["log"] for s in test]
     J_nom, J_geo = _J_test(cal, test_logs), _J_test(cal_g, test_logs)
@@ -415,20 +452,29 @@ def approximation_levels(fk, cal_wls: dict, train, test, *, law="magic") -> dict
                        np.concatenate(err_all[lv]), sp, cv)}
     order = sorted(out, key=lambda lv: out[lv]["v_rms_m_per_s"])
     claimed = ["qs66", "qs67", "wls70"]
+    breaks = []
+    for kind in ("speed_m_per_s", "curvature_per_m"):
+        for b in out["qs66"]["by_bin"][kind]:
+            e = [out[lv]["by_bin"][kind].get(b) for lv in claimed]
+            if None not in e and not (e[0] < e[1] < e[2]):
+                breaks.append({"bin": kind, "range": b, "rms_m_per_s": dict(zip(claimed, e))})
     return {"law": law, "test_runs": len(test), "levels": out, "order_by_velocity_error": order,
             "order_by_J": sorted(out, key=lambda lv: out[lv]["J"]),
             "claimed_order_holds_velocity": order == claimed,
             "claimed_order_holds_J": sorted(out, key=lambda lv: out[lv]["J"]) == claimed,
-            "wls70_params": cal70["params"]}
+            "wls70_params": cal70["params"], "order_breaks_in_bins": breaks}
 
 
 def run_study(*, budget_train=3, budget_test=3, rank_train=24, rank_test=12, n_lines=3, approx_linear_runs=6,
-              cache_dir=None, progress=None, budget_sources=None, reps=2000) -> dict:
+              cache_dir=None, progress=None, budget_sources=None, reps=2000, progress_text=None,
+              workers: int = 2) -> dict:
+    """The whole study; workers: forked processes for the budget rows and the geometry
+    calibrations (the machine's two cores by default)."""
     t0 = time.perf_counter()
     fk = F.load()
     g0 = G.nominal(fk)
     rk = ranking(fk, g0, n_train=rank_train, n_test=rank_test, n_lines=n_lines, cache_dir=cache_dir,
-                 progress=progress, reps=reps)
+                 progress=progress, reps=reps, workers=workers)
     cal, cal_g = rk.pop("_cal")
     train, test, line_runs = rk.pop("_data")
     truth = static_truth(fk)
@@ -439,9 +485,13 @@ def run_study(*, budget_train=3, budget_test=3, rank_train=24, rank_test=12, n_l
                         f"sqrt(J) leaves it uncertain by more than half a plausible range (columns scaled by plausible "
                         f"ranges: factor e for slip / noise parameters, 1 % for r1, r2, l12, 1 deg for beta0)"}
     t_rank = time.perf_counter() - t0
+    if progress_text:
+        progress_text(f"ranking and geometry: {t_rank:.0f} s (nominal {rk['nominal_geometry']['seconds']:.0f} s, "
+                      f"geometry {rk['calibrated_geometry']['seconds']:.0f} s)")
     t1 = time.perf_counter()
     budget = error_budget(fk, g0, n_train=budget_train, n_test=budget_test, cache_dir=cache_dir,
-                          params0=rk["nominal_geometry"]["params"], progress=progress, sources=budget_sources)
+                          params0=rk["nominal_geometry"]["params"], progress=progress, sources=budget_sources,
+                          workers=workers)
     t_budget = time.perf_counter() - t1
     t2 = time.perf_counter()
     appr = {"magic": approximation_levels(fk, rk["nominal_geometry"]["params"]["wls"], train, test, law="magic")}
@@ -484,6 +534,13 @@ def conclusions(budget, rk, geo, appr) -> list[str]:
     kf2_gain = [(r["source"], r["value"], r["J_test"]["dm"] - r["J_test"]["kf2"]) for r in budget["rows"] if r["source"] != "none"]
     out.append("KF2 is more than 0.1 point better than DM in: " +
                (", ".join(f"{s} {v:g}" for s, v, d in kf2_gain if d > 0.001) or "no row") + ".")
+    pr = rk["nominal_geometry"]["params"]
+    fmt = lambda d: ", ".join(f"{k} = {v:.3g}" for k, v in d.items())
+    out.append(f"Calibrated on the default scenario: WLS {fmt(pr['wls'])}; KF1 {fmt(pr['kf1'])}; KF2 {fmt(pr['kf2'])}. "
+               f"The weight of the steered wheel's row against the drive-wheel rows (WLS: k12; KF2: (k17 / k18)^2 = "
+               f"{(pr['kf2']['k17'] / pr['kf2']['k18']) ** 2:.3g}; KF1: (k14 / k15)^2 = {(pr['kf1']['k14'] / pr['kf1']['k15']) ** 2:.3g}) "
+               f"says how much of the yaw rate comes from the steering angle rather than from the wheel-rate "
+               f"difference, which a left/right radius mismatch corrupts and DM uses alone.")
     bs = rk["nominal_geometry"]["bootstrap"]
     out.append("Default scenario, nominal geometry, test J (95 % interval): " + ", ".join(
         f"{m} {_pc(bs['J'][m])} [{_pc(bs['J_ci95'][m][0])}, {_pc(bs['J_ci95'][m][1])}]" for m in rk["nominal_geometry"]["order"]) +
@@ -501,5 +558,7 @@ def conclusions(budget, rk, geo, appr) -> list[str]:
                    f"J {_pc(lv['qs66']['J'])}, {_pc(lv['qs67']['J'])}, {_pc(lv['wls70']['J'])}; the claimed order "
                    f"66 < 67 < 70 {'holds' if a['claimed_order_holds_velocity'] else 'does not hold'} in velocity error "
                    f"(order {', '.join(a['order_by_velocity_error'])}) and "
-                   f"{'holds' if a['claimed_order_holds_J'] else 'does not hold'} in J.")
+                   f"{'holds' if a['claimed_order_holds_J'] else 'does not hold'} in J; it breaks in the bins " +
+                   (", ".join(f"{b['bin'].split('_')[0]} {b['range']} (" + ", ".join(f"{k} {1e3 * v:.1f}" for k, v in b['rms_m_per_s'].items()) + " mm/s)"
+                              for b in a["order_breaks_in_bins"]) or "none") + ".")
     return out

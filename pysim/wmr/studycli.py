@@ -21,6 +21,7 @@ def add_arguments(p):
                    help="train and test runs of the linear-traction plant for the approximation levels (default 6; 0: none)")
     g.add_argument("--bootstrap", type=int, default=2000, help="bootstrap replicates (default 2000)")
     g.add_argument("--cache", metavar="DIR", help="cache simulated runs in DIR (re-runs reuse them)")
+    g.add_argument("--workers", type=int, default=2, help="processes for the budget rows and calibrations (default 2)")
 
 
 def check(args):
@@ -31,6 +32,8 @@ def check(args):
         raise InputError("--rank-test must be >= 2 (the bootstrap needs two runs)")
     if args.approx_linear < 0:
         raise InputError("--approx-linear must be >= 0")
+    if args.workers < 1:
+        raise InputError("--workers must be >= 1")
     if args.bootstrap < 100:
         raise InputError("--bootstrap must be >= 100")
 
@@ -55,12 +58,12 @@ def run(args, res: dict) -> list[str]:
     bad = [x for x in (sources or ()) if x not in known]
     if bad or (sources is not None and not sources):
         raise InputError(f"--sources: unknown source {bad[0] if bad else '(none)'!r} ({', '.join(known)})")
-    n_rows = len(rows) if not sources else 1 + sum(1 for r in rows if r[0] in sources)
+    n_rows = len(rows) if not sources else 2 + sum(1 for r in rows if r[0] in sources)
     with tqdm(total=total_runs(args, n_rows), desc="slip study runs", unit="run",
               disable=args.json or not sys.stderr.isatty()) as bar:
         st = S.run_study(budget_train=args.budget_train, budget_test=args.budget_test, rank_train=args.rank_train,
                          rank_test=args.rank_test, n_lines=args.lines, approx_linear_runs=args.approx_linear,
                          cache_dir=Path(args.cache) if args.cache else None, progress=bar.update,
-                         budget_sources=sources, reps=args.bootstrap)
+                         budget_sources=sources, reps=args.bootstrap, workers=args.workers)
     res.update(st)
     return ["", "slip study:"] + [f"  {c}" for c in st["conclusions"]]
