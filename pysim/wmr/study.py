@@ -88,16 +88,16 @@ def _scaled(lst, i, f):
 def _sources(pl: dict) -> dict:
     lon0, lat0 = pl["magic_longitudinal"], pl["magic_lateral"]
     return {
-        "longitudinal_slip": ("traction-tyre slip stiffness B C D (magic formula, per unit load)", "1",
+        "longitudinal_slip": ("traction-tyre slip stiffness B C D (magic formula), times the plant's", "x",
                               1.4, (0.25, 0.5, 1.0), 1.0,
                               lambda p, v: p.update(magic_longitudinal=_scaled(lon0, 0, v), linear_c=_scaled(p["linear_c"], 1, v))),
-        "lateral_slip": ("cornering stiffness B C D (magic formula, per unit load and rad)", "1",
+        "lateral_slip": ("cornering stiffness B C D (magic formula), times the plant's", "x",
                          5.0, (0.5, 1.0, 2.0), 1.0,
                          lambda p, v: p.update(magic_lateral=_scaled(lat0, 0, v), linear_c=_scaled(p["linear_c"], 0, v))),
         "load_radius": ("effective rolling-radius stiffness k in r = r0 - F_N / k", "N/m",
                         1e15, (1.2e6, 2.4e6, 4.8e6), pl["tyre_radial_stiffness"],
                         lambda p, v: p.update(tyre_radial_stiffness=v)),
-        "radius_mismatch": ("left/right radius mismatch (+m right, -m left)", "1",
+        "radius_mismatch": ("left/right radius mismatch (+m right, -m left), fraction of r", "",
                             0.0, (0.001, 0.002, 0.004), pl["radius_mismatch"], lambda p, v: p.update(radius_mismatch=v)),
         "steering_quantisation": ("steering-encoder counts per revolution", "counts",
                                   65536, (1024, 256, 64), pl["steering_counts"], lambda p, v: p.update(steering_counts=v)),
@@ -108,7 +108,7 @@ def _sources(pl: dict) -> dict:
                            lambda p, v: p.update(wander_deg=v, steer_time_constant=max(0.02, pl["steer_time_constant"] * v / 1.5))),
         "encoder_quantisation": ("drive-encoder pulses per revolution", "pulses",
                                  2 ** 20, (33160, 8290, 1024), pl["encoder_ppr"], lambda p, v: p.update(encoder_ppr=v)),
-        "tyre_variation": ("relative spread of the tyre coefficients between runs", "1",
+        "tyre_variation": ("relative spread of the tyre coefficients between runs, fraction", "",
                            0.0, (0.05, 0.10, 0.20), pl["tyre_variation"], lambda p, v: p.update(tyre_variation=v)),
         "speed": ("driving speed (with the plant's tyre slip: without slip speed changes nothing)", "m/s",
                   None, (1.0, 2.0, 3.0), pl["speed"], None),

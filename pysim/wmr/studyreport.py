@@ -23,7 +23,7 @@ def figures(study: dict, outdir: Path) -> list[str]:
     M = np.array([[100 * r["J_test"][m] for m in E.MODELS] for r in rows])
     labels = [f"{r['source']} = {r['value']:g} {r['unit']}".strip() if r["source"] not in ("none", "all") else r["source"]
               for r in rows]
-    fig, ax = plt.subplots(figsize=(7.5, 0.28 * len(rows) + 1.6))
+    fig, ax = plt.subplots(figsize=(8.5, 0.28 * len(rows) + 1.6))
     im = ax.imshow(np.log10(np.maximum(M, 1e-3)), aspect="auto", cmap="viridis")
     for i in range(M.shape[0]):
         for j in range(M.shape[1]):
