@@ -222,7 +222,11 @@ def slip_odometry(outdir: Path) -> dict:
     from .wmr import study, studyreport
     sbar = _progress(range(10 ** 6), None, "slip study runs")
     sit = iter(sbar)
-    res["study"] = study.run_study(cache_dir=outdir / "slip_cache", progress=lambda: next(sit, None))
+    # PYSIM_SLIP_STUDY=quick: a few runs only (the report test checks that the page builds)
+    quick = os.environ.get("PYSIM_SLIP_STUDY") == "quick"
+    small = dict(budget_train=1, budget_test=1, rank_train=3, rank_test=2, n_lines=1, approx_linear_runs=0,
+                 budget_sources=("radius_mismatch",), reps=200) if quick else {}
+    res["study"] = study.run_study(cache_dir=outdir / "slip_cache", progress=lambda: next(sit, None), **small)
     figures += studyreport.figures(res["study"], outdir)
     res["figures"] = figures
     _write_json_atomic(outdir / "slip_benchmark.json", res)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
@@ -11,8 +12,9 @@ from pysim import htmlreport
 
 
 def test_make_run_writes_the_report(tmp_path):
+    env = {**os.environ, "PYSIM_SLIP_STUDY": "quick"}          # the study's content is tested in test_slip_study
     p = subprocess.run([sys.executable, "-m", "pysim", "run", "--out", str(tmp_path), "--json"], cwd=ROOT,
-                       capture_output=True, text=True, timeout=1800)
+                       capture_output=True, text=True, timeout=1800, env=env)
     assert p.returncode == 0, p.stderr[-2000:]
     out = json.loads(p.stdout)
     report = tmp_path / "report.html"
@@ -22,7 +24,8 @@ def test_make_run_writes_the_report(tmp_path):
     for name in images:
         assert (tmp_path / name).stat().st_size > 1000, name
     text = report.read_text()
-    for section in ("Step climbing", "Three toolchains", "Kinematics", "slip odometry", "Benchmark"):
+    for section in ("Step climbing", "Three toolchains", "Kinematics", "slip odometry", "Benchmark",
+                    "The paper's claim put to a test", "fig_slip_error_budget.png", "Joint calibration"):
         assert section in text, section
     assert text.count("<figcaption>") == len(images)
     res = json.loads((tmp_path / "results.json").read_text())

@@ -260,6 +260,13 @@ def bootstrap(Jr: dict, reps: int = 2000, seed: int = 7) -> dict:
     return {"J": means, "J_ci95": ci, "differences": diffs, "runs": n, "replicates": reps}
 
 
+def paper_pattern(J: dict) -> bool:
+    """The paper's pattern in point values: WLS and KF2 within 25 % of each other, both below 0.75
+    times the better of KF1 and DM."""
+    lead = max(J["wls"], J["kf2"])
+    return bool(abs(J["wls"] - J["kf2"]) <= 0.25 * lead and lead < 0.75 * min(J["kf1"], J["dm"]))
+
+
 def paper_claim(bs: dict) -> dict:
     """The paper's ranking: WLS and KF2 both ahead of KF1 and DM (intervals of the differences
     below zero), WLS and KF2 comparable, KF1 and DM comparable."""
@@ -323,7 +330,8 @@ def error_budget(fk, g0, *, n_train=3, n_test=3, cache_dir=None, params0=None, p
         out.append({"source": name, "label": label, "value": value,
                     "unit": srcs[name][1] if name in srcs else "",
                     "plant_value": plant_val, "is_plant_value": plant_val is not None and value == plant_val,
-                    "J_test": J_test, "J_train": J_train, "params": params, "seconds": seconds})
+                    "J_test": J_test, "J_train": J_train, "params": params, "seconds": seconds,
+                    "paper_order": paper_pattern(J_test)})
     off = {k: (srcs[k][2] if srcs[k][2] is not None else "plant value") for k in srcs}
     return {"rows": out, "train_runs": n_train, "test_runs": n_test, "off_values": off,
             "traction_law": "magic", "paths": list(F.PATHS), "speed_m_per_s": 2.0}
@@ -531,6 +539,11 @@ def conclusions(budget, rk, geo, appr) -> list[str]:
     hurt = [f"{s} {v:g}" for s, v, d in wls_gain if d < -0.001]
     out.append("The WLS is more than 0.1 point of J better than DM in: " + (", ".join(helped) or "no row") +
                "; worse by more than 0.1 point in: " + (", ".join(hurt) or "no row") + ".")
+    yes = [f"{r['source']} {r['value']:g}" for r in budget["rows"] if r.get("paper_order")]
+    no = [f"{r['source']} {r['value']:g}" for r in budget["rows"] if not r.get("paper_order")]
+    out.append("The paper's pattern (WLS and KF2 within 25 % of each other and both below 0.75 x the better of "
+               "KF1 and DM; point values of 3 test runs, no intervals) appears in the budget rows: " +
+               (", ".join(yes) or "none") + "; not in: " + (", ".join(no) or "none") + ".")
     kf2_gain = [(r["source"], r["value"], r["J_test"]["dm"] - r["J_test"]["kf2"]) for r in budget["rows"] if r["source"] != "none"]
     out.append("KF2 is more than 0.1 point better than DM in: " +
                (", ".join(f"{s} {v:g}" for s, v, d in kf2_gain if d > 0.001) or "no row") + ".")

@@ -11,7 +11,7 @@ model Forklift "Tricycle forklift on a horizontal floor, slipping tyres, load tr
   parameter SI.Length r = 0.23 "nominal drive wheel radius";
   parameter SI.Length r3 = 0.19 "steer wheel radius";
   parameter Real mismatch(unit = "1") = 0.002 "right drive radius larger, left smaller by this fraction";
-  parameter SI.TranslationalSpringConstant k_radial = 8e5 "radial tyre stiffness";
+  parameter SI.TranslationalSpringConstant k_radial = 2.4e6 "stiffness of the effective rolling radius r = r0 - F_N/k (a third of the radial deflection of a ~8e5 N/m tyre)";
   parameter SI.MomentOfInertia J_drive = 4 "drive wheel and motor inertia";
   parameter SI.Time load_lag = 0.05 "lag of the load transfer behind the acceleration";
   parameter SI.Acceleration g = 9.81 "gravitational acceleration";
