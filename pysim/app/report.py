@@ -9,6 +9,7 @@ fig_slip_paths_{rectangle,eight,turns3}.png and fig_slip_sensors.png.
 from __future__ import annotations
 
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -245,6 +246,15 @@ def slip_odometry(outdir: Path) -> dict:
     _label(a2, "time t [s]", "steering angle [deg]", "")
     _save(fig, outdir / "fig_slip_sensors.png")
     figures.append("fig_slip_sensors.png")
+    from ..wmr import study, studyreport
+    sbar = _progress(range(10 ** 6), None, "slip study runs")
+    sit = iter(sbar)
+    # PYSIM_SLIP_STUDY=quick: a few runs only (the report test checks that the page builds)
+    quick = os.environ.get("PYSIM_SLIP_STUDY") == "quick"
+    small = dict(budget_train=1, budget_test=1, rank_train=3, rank_test=2, n_lines=1, approx_linear_runs=0,
+                 budget_sources=("radius_mismatch",), reps=200) if quick else {}
+    res["study"] = study.run_study(cache_dir=outdir / "slip_cache", progress=lambda: next(sit, None), **small)
+    figures += studyreport.figures(res["study"], outdir)
     res["figures"] = figures
     write_json(outdir / "slip_benchmark.json", res, indent=2)
     return res
@@ -316,6 +326,13 @@ def run_all(P: CartParams, out: str) -> dict:
         best = d["ranking_test"]
         lines.append(f"slip odometry, {sc}: J_test " + ", ".join(
             f"{m} {100 * d['estimators'][m]['J_test']:.2f} %" for m in best))
+    st = slip.get("study")
+    if st:
+        for key in ("nominal_geometry", "calibrated_geometry"):
+            d = st["ranking"][key]
+            lines.append(f"slip study, default scenario, {key.replace('_', ' ')}: " + ", ".join(
+                f"{m} {100 * d['bootstrap']['J'][m]:.2f} %" for m in d["order"]) +
+                f"; paper's ranking {'holds' if d['paper_claim']['holds'] else 'does not hold'}")
     lines.append(f"report: {results['report']}")
     results["summary_lines"] = lines
     return results
