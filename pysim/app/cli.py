@@ -83,6 +83,12 @@ def _input_args(p: argparse.ArgumentParser, default_backend: str = backends.DEFA
     _backend_arg(p, default_backend)
 
 
+def _parallel_args(p):
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on a dask.distributed cluster, e.g. tcp://host:8786 (every host needs the same pysim)")
+
+
 def _steer_arg(p):
     p.add_argument("--steer", action="append", default=[], metavar="WHEEL=DEG",
                    help="steering angle of an orientable or castor wheel in degrees (repeatable)")
@@ -238,8 +244,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--restart", action="store_true",
                    help="discard the results already in --out (needed when they were computed with another "
                         "configuration: base cart, quantities, rate, tolerance, backend or pysim version)")
-    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _parallel_args(p)
     _backend_arg(p, backends.THRESHOLD_DEFAULT)
     p.add_argument("--no-continuation", action="store_true",
                    help="start every threshold search cold (default: from the neighbouring points' thresholds)")
@@ -258,8 +263,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
                    help="bracket width of each threshold in N m (default 1e-3)")
     p.add_argument("--out", default="out/uncertainty", metavar="DIR", help="output folder: uncertainty.json, uncertainty.png")
-    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _parallel_args(p)
     _backend_arg(p, backends.THRESHOLD_DEFAULT)
 
     p = sub.add_parser("design", help="minimise the step threshold (or threshold / rigid static) over cart "
@@ -278,8 +282,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
                    help="bracket width of each threshold in N m (default 1e-3)")
     p.add_argument("--out", default="out/design", metavar="DIR", help="output folder: design.json, design.png")
-    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed cluster, e.g. tcp://host:8786")
+    _parallel_args(p)
     _backend_arg(p, backends.THRESHOLD_DEFAULT)
 
     p = sub.add_parser("calibrate-kv", help="vertical tyre stiffness k_v that reproduces a threshold")

@@ -23,7 +23,7 @@ from ..climb.params import DERIVED, SPECS, CartParams, with_overrides
 from ..climb.statics import rigid_static
 from ..climb.thresholds import DEFAULT_TOL, make_input, min_torque
 from ..core.errors import InputError, SimulationError
-from ..core.fileio import write_json
+from ..core.fileio import check_output_dir, write_json
 from .parallel import ordered_map
 
 __all__ = ["parse_bounds", "evaluate", "run", "OBJECTIVES"]
@@ -81,6 +81,8 @@ def run(cart: CartParams, h: float, vary: list[tuple[str, float, float]], *, obj
     from scipy.optimize import NonlinearConstraint, differential_evolution
     from tqdm import tqdm
     import sys
+    if out is not None:
+        check_output_dir(out, "--out")                # before any work
     if objective not in OBJECTIVES:
         raise InputError(f"--objective: unknown {objective!r} ({', '.join(OBJECTIVES)})")
     if not vary:

@@ -25,7 +25,7 @@ from ..climb.params import DERIVED, SPECS, CartParams, with_overrides
 from ..climb.statics import rigid_static
 from ..climb.thresholds import DEFAULT_TOL, min_torque
 from ..core.errors import InputError, SimulationError
-from ..core.fileio import write_json
+from ..core.fileio import check_output_dir, write_json
 from .continuation import near_threshold
 from .parallel import run_tasks
 
@@ -195,6 +195,8 @@ def run(cart: CartParams, h: float, tols: list[Tolerance], *, samples: int = 100
         progress: bool = True, out: str | Path | None = None) -> dict:
     """The Monte Carlo study; see the module docstring.  Writes uncertainty.json and
     uncertainty.png into ``out`` if given."""
+    if out is not None:
+        check_output_dir(out, "--out")                # before any work
     if not tols:
         raise InputError("give at least one tolerance (--tol NAME=SIGMA or NAME=LO:HI)")
     if isinstance(samples, bool) or not isinstance(samples, int) or samples < 2:

@@ -111,6 +111,10 @@ CASES = {
     "sweep step above the radius": ["sweep", "--h-over-r", "1.5", "--out", "sw"],
     "sweep tolerance zero": ["sweep", "--h-over-r", "0.1", "--tol", "0", "--out", "sw"],
     "sweep no heights": ["sweep", "--out", "sw"],
+    "uncertainty into a read-only folder": ["uncertainty", *H, "--tol", "m=0.5", "--samples", "4", "--out", "/sys/pysim"],
+    "uncertainty without tolerances": ["uncertainty", *H, "--out", "unc"],
+    "design onto an existing file": ["design", *H, "--vary", "c_x=0.1:0.3", "--out", "exists.txt"],
+    "design without a varied parameter": ["design", *H, "--out", "des"],
     # benchmark
     "bench zero repeats": ["bench", "--repeat", "0"],
     "bench negative repeats": ["bench", "--repeat", "-3"],
