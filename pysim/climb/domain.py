@@ -22,6 +22,7 @@ The paper's reproduction lies inside it (its 16 mm climb has F_N >= 7.2 N and c 
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -58,6 +59,12 @@ def theta_init_rigid(r: float, h: float) -> float:
     return math.pi - math.acos(math.sqrt(h * (2 * r - h)) / r)
 
 
+@lru_cache(maxsize=4096)
+def _static_at_base(params: CartParams, h: float) -> float:
+    """The rigid static torque (N m) at the base of the step (cached: asked once per run)."""
+    return float(model.functions()["static_rigid"](theta_init_rigid(params.r, h), param_vector(params, h))[0])
+
+
 def check_case(params: CartParams, h, tin: TorqueInput) -> float:
     """Refuse a case outside the model's domain (DomainError naming the rule); returns h (m)."""
     h = check_step_height(params, h)
@@ -67,8 +74,7 @@ def check_case(params: CartParams, h, tin: TorqueInput) -> float:
         if abs(T) > limit:
             raise DomainError(f"{what} = {T:g} N m is beyond the plausible range |T| <= {limit:.4g} N m "
                               f"({TORQUE_LIMIT_FACTOR:g} m g r)")
-    th0 = theta_init_rigid(params.r, h)
-    T_static = float(model.functions()["static_rigid"](th0, param_vector(params, h))[0])
+    T_static = _static_at_base(params, h)
     if tin.T0 >= T_static:
         raise DomainError(f"the preload T0 = {tin.T0:g} N m is not below the rigid static torque "
                           f"{T_static:.4g} N m at the base of the {h * 1e3:g} mm step: the cart cannot rest "

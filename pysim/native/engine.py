@@ -119,23 +119,23 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     if rc != 0:
         text = msg.value.decode(errors="replace") or "output arrays too small"
         raise SimulationError(f"native engine: {text}")
-    rows = out[:res.n_out]
+    rows = out[:res.n_out]               # views of this call's own buffer: no copies needed
     check_start(params, h, rows[0, 1:3])
-    t, x, contact = rows[:, 0], rows[:, 1:5].T, rows[:, 5]
-    work, dissipated, torque = rows[:, 6], rows[:, 7], tin.values(rows[:, 0])
-    k = int(np.searchsorted(t, tin.t_on))
-    if tin.kind == "step" and k < t.size and t[k] == tin.t_on and torque[k] != tin.T0:
+    torque = tin.values(rows[:, 0])
+    k = int(np.searchsorted(rows[:, 0], tin.t_on))
+    if tin.kind == "step" and k < len(rows) and rows[k, 0] == tin.t_on and torque[k] != tin.T0:
         # the state just before the step, with the preload, beside the one just after it
-        t, contact, work, dissipated = (np.insert(a, k, a[k]) for a in (t, contact, work, dissipated))
-        x, torque = np.insert(x, k, x[:, k], axis=1), np.insert(torque, k, tin.T0)
+        keep = np.r_[0:k + 1, k:len(rows)]
+        rows, torque = rows[keep], torque[keep]
+        torque[k] = tin.T0
+    t, x, contact, work, dissipated = rows[:, 0], rows[:, 1:5].T, rows[:, 5], rows[:, 6], rows[:, 7]
     events = [{"t": float(ev_t[i]), "kind": EVENTS[int(ev_k[i])]} for i in range(res.n_events)]
     verdict = VERDICTS[res.verdict]
     stats = {"steps": int(res.n_steps), "rejected_steps": int(res.n_rejected), "rhs_evaluations": int(res.n_rhs),
              "barrier_points": int(res.barrier_points), "rtol": rtol, "atol": rtol * 1e-2,
              "wall_s": time.perf_counter() - wall0}
     return ClimbResult(verdict=verdict, params=params, h=h, torque_input=tin, events=events, backend="native",
-                       t=t.copy(), x=x.copy(), contact=contact.copy(), work_in=work.copy(),
-                       dissipated=dissipated.copy(), torque=torque, stats=stats,
+                       t=t, x=x, contact=contact, work_in=work, dissipated=dissipated, torque=torque, stats=stats,
                        invalid_reason=_invalid_reason(params, h, float(t[-1]), x[:, -1]) if verdict == "invalid" else "")
 
 
