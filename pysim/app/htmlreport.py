@@ -141,10 +141,10 @@ def write(outdir: Path, results: dict) -> Path:
                     "simulation beside this project's values. k_v was calibrated on the 16 mm step threshold; the "
                     "three cells marked &#9733; were predicted blind."),
              "" if miss is None else
-             f"<p>The paper's own model misses the 16 mm ramp experiment by "
-             f"{miss['paper_simulation_vs_experiment_percent']:.0f} % ({miss['paper_simulation']} against "
+             f"<p>The paper's own model misses the 16 mm ramp experiment (it needs less torque than measured) by "
+             f"{abs(miss['paper_simulation_vs_experiment_percent']):.0f} % ({miss['paper_simulation']} against "
              f"{miss['experiment'][0]} &plusmn; {miss['experiment'][1]} N m); this project's model, with the same "
-             f"assumptions, misses it by {miss['project_vs_experiment_percent']:.0f} %, while it agrees with the "
+             f"assumptions, misses it by {abs(miss['project_vs_experiment_percent']):.0f} %, while it agrees with the "
              f"paper's simulation to {abs(miss['project_vs_paper_simulation_percent']):.1f} %. A model that leaves out "
              "what the slower ramp brings in (for instance friction losses and slip at the corner, which a slow "
              "climb accumulates) cannot close that gap by calibration.</p>",
