@@ -20,6 +20,7 @@ from .climb import thresholds as _thresholds
 from .climb.backend import Backend
 from .climb.params import WILHELM2007, CartParams
 from .climb.result import ClimbResult
+from .core.errors import InputError
 from .wmr import estimators as _estimators
 from .wmr import evaluate as _evaluate
 from .wmr import kinematics as _kinematics
@@ -166,7 +167,6 @@ def estimate(log: Log, model: str = "wls", geometry: Geometry | None = None, par
     poses (x, y in m, theta in rad), the final pose, the distance (m) and angle (rad) travelled and
     the error index J (dimensionless; J_true against the true end pose when the log has truth)."""
     if model not in ESTIMATORS:
-        from .core.errors import InputError
         raise InputError(f"unknown estimator {model!r} ({', '.join(ESTIMATORS)})")
     if geometry is None:
         from .wmr import forklift

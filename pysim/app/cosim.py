@@ -18,11 +18,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.errors import InputError
+from ..climb.domain import HALF_PI
 from ..climb.params import CartParams
 
-__all__ = ["HALF_PI", "LiftOffController", "run_fmu", "run_idas"]
-
-HALF_PI = 0.5 * math.pi
+__all__ = ["LiftOffController", "run_fmu", "run_idas"]
 
 
 @dataclass

@@ -28,7 +28,7 @@ from ..climb.inputs import TorqueInput
 from ..climb.params import SPECS, WILHELM2007, CartParams
 from ..climb.result import ClimbResult
 from ..climb.sampled import horizons, sampled_result
-from ..climb.domain import check_case, check_start
+from ..climb.domain import HALF_PI, check_case, check_start
 from ..climb.simulate import energy_barrier, equilibrium
 from ..core.errors import InputError, SimulationError
 from . import docs as _docs
@@ -260,7 +260,7 @@ def simulate_cs(params: CartParams, h: float, torque_input: TorqueInput, *, t_ma
             T = tin.value(t0 + 0.5 * step)
             out = cart.step(step, T)
             record(out, T, t0 + step)
-            if out["th"] <= 0.5 * math.pi:
+            if out["th"] <= HALF_PI:
                 break
             if stop_at_failure and t0 + step >= tin.t_const - 1e-12:
                 H1 = out["H"] + (T - tin.T1) * (out["al"] - out["th"])

@@ -83,5 +83,6 @@ def test_the_api_estimates_a_path_from_a_log(tmp_path):
     log = pysim.read_log(path)
     est = pysim.estimate(log, "dm", net_rotation=run["net_rotation"])
     assert isinstance(est, pysim.PathError) and est.J_true < 0.01
-    with pytest.raises(pysim.api.InputError if hasattr(pysim.api, "InputError") else Exception):
+    from pysim.core.errors import InputError
+    with pytest.raises(InputError, match="unknown estimator"):
         pysim.estimate(log, "nonsense")
