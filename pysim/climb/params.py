@@ -20,7 +20,7 @@ from pathlib import Path
 from ..core.errors import InputError
 from ..core.fileio import read_toml
 
-__all__ = ["Spec", "SPECS", "DERIVED", "CartParams", "with_overrides", "KV_CALIBRATED", "KV_PROVENANCE",
+__all__ = ["Spec", "SPECS", "OPTIONAL", "DERIVED", "CartParams", "with_overrides", "KV_CALIBRATED", "KV_PROVENANCE",
            "WILHELM2007", "PRESETS", "STEP_HEIGHTS_PAPER", "preset", "load_toml", "parse_overrides"]
 
 
@@ -54,7 +54,12 @@ SPECS: dict[str, Spec] = {
     "g": Spec("m/s^2", "gravitational acceleration", minimum=0.1, maximum=100.0, positive=True),
     "T0": Spec("N m", "preload torque holding the wheel against the corner", minimum=0.0, maximum=1e5),
     "t_step": Spec("s", "time at which the torque leaves the preload", minimum=0.0, maximum=1e4),
+    "J_w": Spec("kg m^2", "spin inertia of the climbing wheel with what turns with it (free-wheel model only; "
+                "the paper's model has a massless wheel)", minimum=0.0, maximum=1e4),
 }
+
+# Parameters that may be left out of a complete parameter file (they take the given value).
+OPTIONAL = {"J_w": 0.0}
 
 # Derived inputs accepted wherever a parameter may be set (TOML or --param).
 DERIVED = {
@@ -78,6 +83,7 @@ class CartParams:
     g: float
     T0: float
     t_step: float
+    J_w: float = 0.0
     name: str = "custom"
     sources: dict = field(default_factory=dict, compare=False, hash=False, repr=False)
 
@@ -154,6 +160,7 @@ _G = 9.81
 _M = 20.64
 _B = 0.477
 _K_PAPER = 146.0
+_J_W = 2.0e-3
 
 # k_v was measured by the authors but not published.  It is calibrated here on a single published
 # number, the simulated 16 mm step-input threshold of Table II (3.91 N m), with every other
@@ -179,6 +186,7 @@ WILHELM2007 = CartParams(
     g=_G,
     T0=0.73,
     t_step=3.0,
+    J_w=_J_W,
     name="wilhelm2007",
     sources={
         "m": f"{_TABLE_I}: cart mass 20.64 kg",
@@ -195,6 +203,9 @@ WILHELM2007 = CartParams(
         "g": "standard value 9.81 m/s^2",
         "T0": "Sec. IV.A: initial torque 0.73 N m removes play and seats the wheel on the corner",
         "t_step": "Figs. 5 and 6: torque change at 3 s",
+        "J_w": ("assumed (not in the paper, whose wheel is massless): a wheel and tyre of about 0.5 kg "
+                "(1/2 m r^2 = 1.4e-3 kg m^2) plus the motor and gearbox turning with it; used only by the "
+                "free-wheel model (corner slip, leaving the corner, approach)"),
     },
 )
 
@@ -238,7 +249,7 @@ def load_toml(path: str | Path) -> CartParams:
     table = {k: v for k, v in table.items() if not isinstance(v, dict)}   # other robot sections
     if base_name is None:
         given = set(table) | ({"k_c"} if "K" in table else set()) | ({"k_v"} if "K_v" in table else set())
-        missing = [k for k in SPECS if k not in given]
+        missing = [k for k in SPECS if k not in given and k not in OPTIONAL]
         if missing:
             raise InputError(f"{path}: missing parameters {', '.join(missing)} "
                              "(or set preset = \"wilhelm2007\" to take the rest from the paper's cart)")

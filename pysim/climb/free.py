@@ -1,0 +1,204 @@
+"""Equations of the free-wheel cart (docs/free_model.md), written once, as CasADi expressions.
+
+The paper's model (``model``) ties the climbing wheel to the corner and lets it roll there.  Here
+the wheel centre W = (x, y) is free and the wheel has its own spin angle phi (clockwise positive)
+and spin inertia J_w, so that the wheel can slip on the corner (Coulomb friction with a stick/slip
+switch), leave it and hit it again (a unilateral spring-damper), arrive with speed, be the rear
+wheel, or be pushed by the other axle.  The corner C is the origin, the lower ground y = -h.
+
+Modes (numbers, so that one generated function serves every mode):
+
+* ``gamma``: 1 while the tyre penetrates the lower ground (the paper's law, d > 0);
+* ``kappa``: 1 while the corner pushes the tyre (c > 0 and k_c c + k_d c' > 0);
+* ``stick``: 1 while the tyre sticks on the corner (theta' + phi' = 0, multiplier lam);
+* ``s``: slip direction (+1, -1; 0 when sticking or off the corner): friction -s mu F_N.
+
+Run options in the parameter vector after the paper model's: ``mu`` (corner friction coefficient),
+``wheel`` (0: the front wheel climbs, the rear axle rolls on the lower ground; 1: the rear wheel
+climbs, the front axle rolls on the upper ground), ``drive_climb`` and ``drive_other`` (1 where the
+torque T acts: on the climbing wheel, on the other axle).
+
+The equations of motion follow from the Lagrangian by automatic differentiation; in stick the
+constraint is adjoined with its multiplier:
+
+    M qdd - st G^T lam = f + (1 - st) Q_slip,      st G qdd + (1 - st) lam = -st G' qd
+
+with G = d(theta + phi)/dq.  The friction force on the tyre along t = (-sin th, cos th) is lam/rho
+in stick and -s mu F_N in slip.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+
+from ..core.jit import jit_options
+from .model import PARAM_NAMES as PAPER_NAMES
+
+__all__ = ["OPTION_NAMES", "PARAM_NAMES", "MODE_NAMES", "FreeSymbols", "geometry", "symbols", "functions",
+           "compiled"]
+
+OPTION_NAMES = ["mu", "wheel", "drive_climb", "drive_other"]
+PARAM_NAMES = PAPER_NAMES + OPTION_NAMES
+MODE_NAMES = ["gamma", "kappa", "stick", "s"]
+
+
+@dataclass
+class FreeSymbols:
+    q: ca.SX
+    qd: ca.SX
+    z: ca.SX             # (qdd, lam)
+    p: ca.SX
+    mode: ca.SX          # MODE_NAMES
+    torque: ca.SX
+    e: dict
+
+
+def _P(p) -> dict:
+    return {n: p[i] for i, n in enumerate(PARAM_NAMES)}
+
+
+def geometry(q, p) -> dict:
+    """Positions from q = (x, y, phi) and the parameter vector (docs/free_model.md)."""
+    P = _P(p)
+    x, y = q[0], q[1]
+    w = P["wheel"]
+    sigma = 1 - 2 * w
+    y_o = P["r"] - (1 - w) * P["h"]            # centre height of the other axle
+    al = ca.asin(sigma * (y - y_o) / P["b"])
+    ux, uy = ca.cos(al), ca.sin(al)
+    nx, ny = -uy, ux
+    lever = w * P["b"] - P["c_x"]
+    xB = x + lever * ux + P["c_y"] * nx
+    yB = y + lever * uy + P["c_y"] * ny
+    x_o = x - sigma * P["b"] * ux
+    rho = ca.sqrt(x ** 2 + y ** 2)
+    th = ca.atan2(y, x)
+    return dict(al=al, xB=xB, yB=yB, x_o=x_o, y_o=y_o, rho=rho, th=th, c=P["r"] - rho,
+                d=P["r"] - P["h"] - y, sigma=sigma)
+
+
+@lru_cache(maxsize=None)
+def symbols() -> FreeSymbols:
+    q = ca.SX.sym("q", 3)
+    qd = ca.SX.sym("qd", 3)
+    z = ca.SX.sym("z", 4)
+    qdd, lam = z[:3], z[3]
+    p = ca.SX.sym("p", len(PARAM_NAMES))
+    mode = ca.SX.sym("mode", len(MODE_NAMES))
+    gamma, kappa, st, s = (mode[i] for i in range(4))
+    T = ca.SX.sym("T")
+    P = _P(p)
+    G = geometry(q, p)
+
+    def rate(expr):
+        return ca.jtimes(expr, q, qd)
+
+    vB = ca.vertcat(rate(G["xB"]), rate(G["yB"]))
+    al_d, c_d, d_d, th_d = rate(G["al"]), rate(G["c"]), rate(G["d"]), rate(G["th"])
+    phi_d = qd[2]
+    x_o_d = rate(G["x_o"])
+    kinetic = 0.5 * P["m"] * ca.dot(vB, vB) + 0.5 * P["I"] * al_d ** 2 + 0.5 * P["J_w"] * phi_d ** 2
+    U_corner = kappa * 0.5 * P["k_c"] * G["c"] ** 2
+    U_ground = gamma * 0.5 * P["k_v"] * G["d"] ** 2
+    U_gravity = P["m"] * P["g"] * G["yB"]
+    U = U_corner + U_ground + U_gravity
+    D = kappa * 0.5 * P["k_d"] * c_d ** 2 + gamma * 0.5 * P["k_dv"] * d_d ** 2
+    # the torque's coordinate: its work is T d(drive)
+    drive = P["drive_climb"] * (q[2] + G["al"]) + P["drive_other"] * (G["x_o"] / P["r"] + G["al"])
+    Q_T = T * ca.gradient(drive, q)
+    power_in = T * rate(drive)
+    F_N_raw = P["k_c"] * G["c"] + P["k_d"] * c_d           # radial force the spring-damper would give
+    F_N = kappa * F_N_raw
+    v_s = G["rho"] * (th_d + phi_d)                        # slip of the tyre's material point at C
+    jac_vs = ca.vertcat(-q[1] / G["rho"], q[0] / G["rho"], G["rho"])   # d v_s / d qd
+    F_slip = -s * P["mu"] * F_N
+    Q_slip = kappa * (1 - st) * F_slip * jac_vs
+
+    L = kinetic - U
+    mom = ca.gradient(L, qd)
+    M = ca.jacobian(mom, qd)
+    f = -ca.jacobian(mom, q) @ qd + ca.gradient(L, q) - ca.gradient(D, qd) + Q_T
+    Gc = ca.gradient(G["th"] + q[2], q).T                   # stick constraint theta' + phi' = 0
+    Gdot_qd = ca.dot(qd, ca.jacobian(ca.gradient(G["th"], q), q) @ qd)
+    res_dyn = M @ qdd - st * Gc.T * lam - f - Q_slip
+    res_con = st * (Gc @ qdd + Gdot_qd) + (1 - st) * lam
+    residual = ca.vertcat(res_dyn, res_con)
+    F_fric = st * lam / G["rho"] + (1 - st) * kappa * F_slip     # friction on the tyre along t
+    slip_power = kappa * (1 - st) * F_slip * v_s                 # <= 0: heat at the corner
+    e = dict(G, vB=vB, al_d=al_d, c_d=c_d, d_d=d_d, th_d=th_d, x_o_d=x_o_d, kinetic=kinetic,
+             U_corner=U_corner, U_ground=U_ground, U_gravity=U_gravity, U=U, D=D, drive=drive,
+             power_in=power_in, F_N_raw=F_N_raw, F_N=F_N, v_s=v_s, F_fric=F_fric, slip_power=slip_power,
+             F_ground=gamma * (P["k_v"] * G["d"] + P["k_dv"] * d_d), M=M, f=f, Gc=Gc, Gdot_qd=Gdot_qd,
+             residual=residual, H=kinetic + U - T * drive)
+    return FreeSymbols(q=q, qd=qd, z=z, p=p, mode=mode, torque=T, e=e)
+
+
+OUTPUTS = ["al", "al_d", "xB", "yB", "x_o", "y_o", "rho", "th", "th_d", "c", "c_d", "d", "d_d", "F_N", "F_N_raw",
+           "F_ground", "v_s", "F_fric", "kinetic", "U_corner", "U_ground", "U_gravity", "H", "power_in",
+           "slip_power", "D"]
+
+
+@lru_cache(maxsize=None)
+def functions() -> dict[str, ca.Function]:
+    """Numerical CasADi functions of the free-wheel model (not compiled)."""
+    S = symbols()
+    E = S.e
+    A = ca.jacobian(E["residual"], S.z)                    # the residual is linear in z
+    rhs = -ca.substitute(E["residual"], S.z, ca.DM.zeros(4))
+    z_expl = ca.solve(A, rhs)
+    args = [S.q, S.qd, S.p, S.mode, S.torque]
+    names = ["q", "qd", "p", "mode", "T"]
+    f = {"residual": ca.Function("free_residual", [S.q, S.qd, S.z, S.p, S.mode, S.torque], [E["residual"]],
+                                 ["q", "qd", "z", "p", "mode", "T"], ["res"]),
+         "accel": ca.Function("free_accel", args, [z_expl], names, ["z"])}
+    # the stick friction force and normal force whatever the present mode (for the switch tests)
+    stick_mode = ca.vertcat(S.mode[0], 1, 1, 0)
+    z_stick = ca.substitute(z_expl, S.mode, stick_mode)
+    F_stick = z_stick[3] / E["rho"]
+    Eo = [ca.substitute(E[k], S.z, z_expl) for k in OUTPUTS]
+    f["outputs"] = ca.Function("free_outputs", args, Eo, names, OUTPUTS)
+    k_c = S.p[PARAM_NAMES.index("k_c")]
+    f["monitor"] = ca.Function(
+        "free_monitor", args,
+        [E["d"], E["d_d"], ca.fmin(k_c * E["c"], E["F_N_raw"]), E["F_N_raw"], E["v_s"], F_stick, E["c"],
+         E["H"], ca.norm_2(S.qd[:2]), E["xB"], E["vB"][0]],
+        names, ["d", "d_d", "corner", "F_N_raw", "v_s", "F_stick", "c", "H", "speed", "xB", "vxB"])
+    # statics in stick on the corner: phi = -theta, coordinates (x, y)
+    xy = ca.SX.sym("xy", 2)
+    q_st = ca.vertcat(xy, -ca.atan2(xy[1], xy[0]))
+    V = ca.substitute(E["U"] - S.torque * E["drive"], S.q, q_st)
+    V = ca.substitute(V, S.mode[1], 1)
+    gV = ca.gradient(V, xy)
+    f["static"] = ca.Function("free_static", [xy, S.p, S.mode[0], S.torque], [gV, ca.jacobian(gV, xy)],
+                              ["xy", "p", "gamma", "T"], ["res", "jac"])
+    # vertical equilibrium on the lower ground, off the corner (start of an approach)
+    yv = ca.SX.sym("y")
+    qv = ca.vertcat(-1.0, yv, 0.0)
+    Vg = ca.substitute(ca.substitute(E["U"], S.mode, ca.vertcat(1, 0, 0, 0)), S.q, qv)
+    f["ground_static"] = ca.Function("free_ground_static", [yv, S.p], [ca.gradient(Vg, yv), ca.hessian(Vg, yv)[0]],
+                                     ["y", "p"], ["res", "jac"])
+    # rigid wheel rolling on the corner (c = 0, phi = -theta): virtual work T d(drive) = m g d yB
+    th = ca.SX.sym("th")
+    r = S.p[PARAM_NAMES.index("r")]
+    q_r = ca.vertcat(r * ca.cos(th), r * ca.sin(th), -th)
+    yB_r, drive_r = (ca.substitute(E[k], S.q, q_r) for k in ("yB", "drive"))
+    m_g = S.p[PARAM_NAMES.index("m")] * S.p[PARAM_NAMES.index("g")]
+    T_rigid = m_g * ca.jacobian(yB_r, th) / ca.jacobian(drive_r, th)
+    f["static_rigid"] = ca.Function("free_static_rigid", [th, S.p], [T_rigid, ca.substitute(E["al"], S.q, q_r)],
+                                    ["th", "p"], ["T", "al"])
+    return f
+
+
+@lru_cache(maxsize=None)
+def compiled(name: str, n: int = 1) -> ca.Function:
+    """A function of `functions()`, evaluated column-wise over n columns, compiled with gcc."""
+    f = functions()[name]
+    if n == 1:
+        return ca.Function(f"{f.name()}_c", f.sx_in(), f.call(f.sx_in()), f.name_in(), f.name_out(), jit_options())
+    ins = [ca.MX.sym(f.name_in(i), f.size1_in(i), f.size2_in(i) * n) for i in range(f.n_in())]
+    outs = f.map(n)(*ins)
+    outs = outs if isinstance(outs, (list, tuple)) else [outs]
+    return ca.Function(f"{f.name()}_{n}", ins, list(outs), f.name_in(), f.name_out(), jit_options())

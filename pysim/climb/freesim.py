@@ -1,0 +1,629 @@
+"""Simulation of the free-wheel cart (``free``, docs/free_model.md) with CasADi/IDAS.
+
+The state is x = (x, y, phi, x', y', phi'), the algebraic variables z = (x'', y'', phi'', lam);
+each mode (ground contact, corner contact, stick or slip direction) is a parameter of one IDAS
+DAE.  The integration runs in windows; on each window's output grid the switching conditions are
+scanned:
+
+* ground: the penetration d changes sign;
+* corner: the corner starts or stops pushing (min(k_c c, k_c c + k_d c') changes sign);
+* friction: in stick, the friction needed reaches mu F_N; in slip, the slip velocity reaches zero;
+* top: the wheel centre passes over the corner (x = 0): ``climbed``;
+* domain: the compression reaches the step height or the radius: ``invalid``.
+
+The first one is located by integrating its grid interval again on finer grids down to 1e-10 s,
+the mode changed and the integration restarted.  ``failed``: with the torque constant, the wheel
+centre stays at rest (speed below ``V_REST`` for ``REST_DWELL``) below the top, or the cart is
+thrown back: off the corner, with nothing horizontal acting on it (the lower ground carries no
+friction, the other axle is not driven), its centre of mass moving away so far that the wheel can
+no longer reach the corner.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+
+import casadi as ca
+import numpy as np
+
+from . import free
+from ..core.errors import InputError, SimulationError
+from ..core.jit import in_jit_folder
+from .domain import HALF_PI, TORQUE_LIMIT_FACTOR, DomainError, check_step_height, theta_init_rigid
+from .inputs import TorqueInput
+from .params import CartParams
+from .result import param_vector
+from .simulate import _advance, _Integrator, _hermite_root
+
+__all__ = ["MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "REST_DWELL", "free_vector",
+           "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
+           "approach_input", "SCAN_POINTS", "min_torque_free"]
+
+MU_NO_SLIP = 100.0       # a coefficient the paper's cart never needs (its largest need is about 7.4)
+WHEELS = ("front", "rear")
+DRIVES = ("front", "rear", "all")
+V_REST = 1e-5            # m/s: the wheel centre counts as at rest below this speed ...
+REST_DWELL = 0.2         # s: ... for this long
+N_OUT = 200
+WINDOW = 0.2             # s
+VS_BAND = 1e-9           # m/s: a slip velocity below this counts as zero when a contact starts
+RTOL, ATOL = 1e-8, 1e-10
+
+
+@dataclass(frozen=True)
+class FreeOptions:
+    """What the free-wheel model adds to a run: corner friction coefficient ``mu`` (1), the climbing
+    wheel (``front`` | ``rear``), the driven axles (``front`` | ``rear`` | ``all``; the same torque on
+    each driven axle) and the approach speed (m/s; 0: standing start against the corner)."""
+    mu: float = MU_NO_SLIP
+    wheel: str = "front"
+    drive: str = "front"
+    approach_speed: float = 0.0
+
+    def __post_init__(self):
+        for name, lo, hi in (("mu", 0.0, 1e3), ("approach_speed", 0.0, 5.0)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise InputError(f"{name} must be a finite number, got {v!r}")
+            if name == "mu" and not (lo < v <= hi):
+                raise InputError(f"corner friction coefficient must be > 0 and <= {hi:g}, got {v!r}")
+            if name == "approach_speed" and not (lo <= v <= hi):
+                raise InputError(f"approach speed must be between 0 and {hi:g} m/s, got {v!r}")
+        if self.wheel not in WHEELS:
+            raise InputError(f"unknown climbing wheel {self.wheel!r} (front, rear)")
+        if self.drive not in DRIVES:
+            raise InputError(f"unknown drive {self.drive!r} (front, rear, all)")
+
+    @property
+    def drive_climb(self) -> int:
+        """1 if the climbing wheel is driven."""
+        return int(self.drive in (self.wheel, "all"))
+
+    @property
+    def drive_other(self) -> int:
+        """1 if the other axle is driven."""
+        other = "rear" if self.wheel == "front" else "front"
+        return int(self.drive in (other, "all"))
+
+    def to_dict(self) -> dict:
+        return {"corner_friction": self.mu, "wheel": self.wheel, "drive": self.drive,
+                "approach_speed": self.approach_speed}
+
+
+def free_vector(params: CartParams, h: float, opts: FreeOptions) -> list[float]:
+    """The free model's parameter vector (free.PARAM_NAMES)."""
+    return param_vector(params, h) + [float(opts.mu), float(opts.wheel == "rear"), float(opts.drive_climb),
+                                      float(opts.drive_other)]
+
+
+def _check(params: CartParams, h, opts: FreeOptions) -> float:
+    h = check_step_height(params, h)
+    if not params.J_w > 0:
+        raise InputError("the free-wheel model needs the wheel's spin inertia J_w > 0 kg m^2 (set --param J_w=...)")
+    return h
+
+
+def _check_case(params: CartParams, h, tin: TorqueInput, opts: FreeOptions) -> float:
+    """Refuse a case outside the model's domain (DomainError naming the rule); returns h (m)."""
+    h = _check(params, h, opts)
+    limit = TORQUE_LIMIT_FACTOR * params.m * params.g * params.r
+    for what, T in {"preload T0": tin.T0, "torque": tin.T1}.items():
+        if abs(T) > limit:
+            raise DomainError(f"{what} = {T:g} N m is beyond the plausible range |T| <= {limit:.4g} N m "
+                              f"({TORQUE_LIMIT_FACTOR:g} m g r)")
+    if opts.approach_speed == 0:
+        T_static = rigid_static_free(params, h, opts, n=2)["torque"]
+        if tin.T0 >= T_static:
+            raise DomainError(f"the preload T0 = {tin.T0:g} N m is not below the rigid static torque "
+                              f"{T_static:.4g} N m at the base of the {h * 1e3:g} mm step: the cart cannot rest "
+                              "against the step before the torque changes")
+    return h
+
+
+def approach_input(params: CartParams, kind: str, torque: float, rate: float | None = None) -> TorqueInput:
+    """The torque input of an approach run: from the impact (t = 0) on, a step to ``torque`` or a
+    ramp from T0 at ``rate`` (the cart arrives with speed; there is no resting preload phase)."""
+    from . import inputs
+    if kind == "step":
+        return inputs.step(torque, T0=params.T0, t_on=0.0)
+    if rate is None:
+        raise InputError("a ramp input needs --rate (N m/s)")
+    return inputs.ramp(torque, rate=rate, T0=params.T0, t_on=0.0)
+
+
+# ----------------------------------------------------------------------------------------------
+# start states
+# ----------------------------------------------------------------------------------------------
+@lru_cache(maxsize=512)
+def equilibrium_free(params: CartParams, h: float, opts: FreeOptions, torque: float):
+    """Static equilibrium against the corner, the tyre sticking: (q, mode) with q = (x, y, phi)."""
+    h = _check(params, h, opts)
+    f = free.functions()
+    p = free_vector(params, h, opts)
+    th0 = theta_init_rigid(params.r, h)
+    for gamma in (1, 0):
+        xy = np.array([params.r * math.cos(th0), params.r * math.sin(th0)])
+        ok = False
+        for _ in range(80):
+            res, J = (np.array(a) for a in f["static"](xy, p, gamma, torque))
+            try:
+                dxy = np.linalg.solve(J, -res.ravel())
+            except np.linalg.LinAlgError:
+                break
+            step = 1.0
+            while step > 1e-6:
+                cand = xy + step * dxy
+                if cand[0] < 0 and abs(math.hypot(*cand) - params.r) < 0.5 * params.r:
+                    break
+                step *= 0.5
+            xy = cand
+            if np.max(np.abs(step * dxy)) < 1e-15:
+                ok = True
+                break
+        if not ok:
+            continue
+        q = np.array([xy[0], xy[1], -math.atan2(xy[1], xy[0])])
+        mon = _monitor1(q, np.zeros(3), p, [gamma, 1, 1, 0], torque)
+        if (gamma == 1) != (mon["d"] > 0) or mon["c"] <= 0:
+            continue
+        if abs(mon["F_stick"]) > opts.mu * mon["F_N_raw"]:
+            raise DomainError(f"the wheel cannot rest against the corner under the preload T0 = {torque:g} N m: it "
+                              f"would need a friction factor {abs(mon['F_stick']) / mon['F_N_raw']:.3g} > mu = {opts.mu:g}")
+        q.setflags(write=False)
+        return q, (gamma, 1, 1, 0)
+    raise DomainError(f"no static equilibrium against the {h * 1e3:g} mm step under the torque {torque:g} N m")
+
+
+def start_state(params: CartParams, h: float, opts: FreeOptions, T0: float):
+    """Initial state (6,) and mode: at rest against the corner, or rolling at the approach speed
+    with the tyre touching the corner (c = 0) at t = 0."""
+    if opts.approach_speed == 0:
+        q, mode = equilibrium_free(params, h, opts, T0)
+        return np.r_[q, 0.0, 0.0, 0.0], list(mode)
+    p = free_vector(params, h, opts)
+    g = free.functions()["ground_static"]
+    y = params.r - h
+    for _ in range(60):
+        res, jac = (float(a) for a in g(y, p))
+        dy = -res / jac
+        y += dy
+        if abs(dy) < 1e-15:
+            break
+    d0 = params.r - h - y
+    if d0 <= 0:
+        raise SimulationError("no static load on the lower ground at the start of the approach")
+    x0 = -math.sqrt(params.r ** 2 - y ** 2)
+    V = opts.approach_speed
+    state = np.array([x0, y, 0.0, V, 0.0, V / (params.r - d0)])
+    mon = _monitor1(state[:3], state[3:], p, [1, 1, 0, 0], T0)
+    s = float(np.sign(mon["v_s"])) if abs(mon["v_s"]) > VS_BAND else 0.0
+    return state, [1, 1, 0 if s else 1, s]
+
+
+def _monitor1(q, qd, p, mode, T) -> dict:
+    f = free.compiled("monitor")
+    out = f(q, qd, p, mode, T)
+    return {k: float(v) for k, v in zip(f.name_out(), out)}
+
+
+# ----------------------------------------------------------------------------------------------
+# integrator
+# ----------------------------------------------------------------------------------------------
+@lru_cache(maxsize=4)
+def _integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
+    S = free.symbols()
+    E = S.e
+    tau = ca.SX.sym("tau")
+    a0, a1, t0, span = (ca.SX.sym(n) for n in ("a0", "a1", "t0", "span"))
+    torque = a0 + a1 * (t0 + tau * span)
+    sub = lambda e: ca.substitute(e, S.torque, torque)
+    x = ca.vertcat(S.q, S.qd)
+    kappa, st, s = S.mode[1], S.mode[2], S.mode[3]
+    dae = {"x": x, "z": S.z, "p": ca.vertcat(S.p, S.mode, a0, a1, t0, span), "t": tau,
+           "ode": span * ca.vertcat(S.qd, S.z[:3]),
+           "alg": sub(E["residual"]),
+           "quad": span * ca.vertcat(sub(E["power_in"]), 2 * E["D"] - E["slip_power"],
+                                     kappa * (1 - st) * s * E["v_s"], kappa * (1 - st) * s * s)}
+    grid = np.linspace(0, 1, n_out + 1)[1:]
+    opts = {"reltol": rtol, "abstol": atol, "suppress_algebraic": True, "max_num_steps": 200000,
+            "disable_internal_warnings": True, **free.jit_options()}
+    with in_jit_folder():
+        F = ca.integrator("free_climb", "idas", dae, 0.0, list(grid), opts)
+    return _Integrator(F=F, tau=grid, dae=dae, opts=opts)
+
+
+# ----------------------------------------------------------------------------------------------
+# result
+# ----------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class FreeResult:
+    """One run of the free-wheel model.  ``x`` (6, n): x, y (m, wheel centre from the corner), phi
+    (rad, spin, clockwise), their rates; ``mode`` (4, n): gamma, kappa, stick, s; ``work_in`` (J)
+    work of the torque; ``dissipated`` (J) by the dampers and the corner friction;
+    ``slip_distance`` (m) and ``slip_time`` (s) accumulated at the corner; all since t = 0."""
+    verdict: str
+    params: CartParams
+    h: float
+    torque_input: TorqueInput
+    options: FreeOptions
+    events: list
+    t: np.ndarray
+    x: np.ndarray
+    mode: np.ndarray
+    work_in: np.ndarray
+    dissipated: np.ndarray
+    slip_distance: np.ndarray
+    slip_time: np.ndarray
+    torque: np.ndarray
+    stats: dict
+    invalid_reason: str = ""
+    backend: str = "casadi"
+
+    @property
+    def valid(self) -> bool:
+        return self.verdict != "invalid"
+
+    @property
+    def t_end(self) -> float:
+        return float(self.t[-1])
+
+    @property
+    def climbed(self) -> bool | None:
+        return {"climbed": True, "failed": False}.get(self.verdict)
+
+    def event_time(self, kind: str) -> float | None:
+        """Time (s) of the first event of a kind, or None."""
+        return next((ev["t"] for ev in self.events if ev["kind"] == kind), None)
+
+    @property
+    def t_liftoff(self):
+        return self.event_time("lift-off")
+
+    @property
+    def t_top(self):
+        return self.event_time("top")
+
+    @cached_property
+    def _series(self) -> dict:
+        f = free.functions()["outputs"]
+        n = self.t.size
+        p = np.tile(np.array(free_vector(self.params, self.h, self.options))[:, None], (1, n))
+        out = f.map(n)(self.x[:3], self.x[3:], p, self.mode, self.torque[None, :])
+        o = {k: np.array(v).ravel() for k, v in zip(f.name_out(), out)}
+        o.update(t=self.t, x=self.x[0], y=self.x[1], phi=self.x[2], torque=self.torque,
+                 W_torque=self.work_in, E_dissipated=self.dissipated, slip_distance=self.slip_distance,
+                 slip_time=self.slip_time, gamma=self.mode[0], kappa=self.mode[1], stick=self.mode[2],
+                 s=self.mode[3])
+        return o
+
+    def series(self) -> dict:
+        """Time series (SI units): the states, the free model's outputs (free.OUTPUTS), the modes, the
+        work, dissipation and slip accumulators."""
+        return self._series
+
+    def summary(self) -> dict:
+        """The run in one dict (SI units)."""
+        s = self.series()
+        pushing = s["F_N"] > 0
+        stick = pushing & (s["stick"] > 0)
+        need = np.abs(s["F_fric"][stick]) / s["F_N"][stick] if np.any(stick) else np.array([np.nan])
+        n_release = sum(ev["kind"] == "corner released" for ev in self.events)
+        E = s["kinetic"] + s["U_corner"] + s["U_ground"] + s["U_gravity"]
+        balance = (E - E[0]) - (self.work_in - self.dissipated)
+        return {
+            "backend": f"free-wheel model ({self.backend})", "verdict": self.verdict, "climbed": self.climbed,
+            "valid": self.valid, "invalid_reason": self.invalid_reason or None, "step_height": self.h,
+            **self.torque_input.describe(), **self.options.to_dict(), "J_w": self.params.J_w,
+            "t_liftoff": self.t_liftoff, "t_top": self.t_top, "t_end": self.t_end,
+            "slip_distance": float(self.slip_distance[-1]), "time_slipping": float(self.slip_time[-1]),
+            "corner_releases": n_release, "c_max": float(np.max(s["c"])),
+            "F_N_max": float(np.max(s["F_N"])), "mu_needed_max": float(np.nanmax(need)),
+            "energy_balance_error": float(np.max(np.abs(balance))),
+            "events": self.events, "stats": self.stats,
+        }
+
+
+# ----------------------------------------------------------------------------------------------
+# simulation
+# ----------------------------------------------------------------------------------------------
+def _conditions(mon: dict, mode, mu: float, params: CartParams, h: float, x) -> dict:
+    """Boolean arrays (over samples): which switch or end condition holds."""
+    gamma, kappa, stick, s = mode
+    out = {"ground": (mon["d"] > 0) != bool(gamma), "corner": (mon["corner"] > 0) != bool(kappa),
+           "top": x[0] >= 0, "invalid": mon["c"] >= min(h, params.r)}
+    if kappa:
+        if stick:
+            out["friction"] = np.abs(mon["F_stick"]) > mu * mon["F_N_raw"]
+        else:
+            out["friction"] = s * mon["v_s"] < 0
+    return out
+
+
+def _switch(kind: str, mode, mon: dict, mu: float):
+    """The mode after a switch of the given kind at a state with monitor values mon."""
+    gamma, kappa, stick, s = mode
+
+    def friction_rule():
+        if abs(mon["F_stick"]) <= mu * mon["F_N_raw"]:
+            return 1, 0.0
+        return 0, -float(np.sign(mon["F_stick"]))
+
+    if kind == "ground":
+        return [1 - gamma, kappa, stick, s]
+    if kind == "corner":
+        if kappa:
+            return [gamma, 0, 0, 0.0]
+        if abs(mon["v_s"]) > VS_BAND:
+            return [gamma, 1, 0, float(np.sign(mon["v_s"]))]
+        return [gamma, 1, *friction_rule()]
+    if kind == "friction":
+        if stick:
+            return [gamma, kappa, 0, -float(np.sign(mon["F_stick"]))]
+        return [gamma, kappa, *friction_rule()]
+    raise ValueError(kind)
+
+
+def _advance_robust(integ, x, z, pm, t, span):
+    """One window; where IDAS fails (a fast switch early in a long window, integrated in the old
+    mode), the window is shortened (by 10, down to 1e-9 s) so that the switch is seen first."""
+    while True:
+        try:
+            out, used = _advance(integ, x, z, pm, t, span)
+            return out, used, span
+        except SimulationError:
+            if span < 1e-8:
+                raise
+            span = span / 10
+
+
+def _scan(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, kinds):
+    """Integrate [t0, t0 + span] on the output grid; the first sample where one of ``kinds`` holds
+    (index k >= 1, the kinds holding there), with the grid (t, X, Z, quadratures)."""
+    out, _, span = _advance_robust(integ, x0, z0, p + list(mode) + [a0, a1], t0, span)
+    X = np.hstack([x0[:, None], np.array(out["xf"])])
+    Z = np.hstack([z0[:, None], np.array(out["zf"])])
+    Q = np.hstack([np.zeros((4, 1)), np.array(out["qf"])])
+    tg = np.concatenate([[t0], t0 + span * integ.tau])
+    f = free.compiled("monitor", tg.size)
+    mon = {k: np.array(v).ravel() for k, v in
+           zip(f.name_out(), f(X[:3], X[3:], np.array(p), np.array(mode, float), (a0 + a1 * tg)[None, :]))}
+    cond = _conditions(mon, mode, mu, params, h, X)
+    firsts = {kd: int(np.nonzero(cond[kd][1:])[0][0]) + 1 for kd in kinds if kd in cond and np.any(cond[kd][1:])}
+    if not firsts:
+        return None, [], tg, X, Z, Q
+    k = min(firsts.values())
+    return k, [kd for kd, j in firsts.items() if j == k], tg, X, Z, Q
+
+
+def _locate(integ, p, mode, mu, params, h, a0, a1, t0, t1, x0, z0, kinds):
+    """The first switch among ``kinds`` in (t0, t1], located by re-integrating the interval on finer
+    and finer grids (each one N_OUT times finer) until it is 1e-10 s wide; returns the time, the
+    kind (an end of the run first: invalid, then top), the state there and the quadratures."""
+    q_acc = np.zeros(4)
+    while t1 - t0 > 1e-10:
+        k, found, tg, X, Z, Q = _scan(integ, p, mode, mu, params, h, a0, a1, t0, t1 - t0, x0, z0, kinds)
+        if k is None:                       # seen on the coarse grid only: take the interval's end
+            x0, z0, q_acc, t0 = X[:, -1], Z[:, -1], q_acc + Q[:, -1], tg[-1]
+            break
+        kinds = found
+        x0, z0, q_acc = X[:, k - 1], Z[:, k - 1], q_acc + Q[:, k - 1]
+        t0, t1 = tg[k - 1], tg[k]
+    order = {"invalid": 0, "top": 1}
+    kind = min(kinds, key=lambda kd: order.get(kd, 2))
+    if t1 - t0 > 0 and t1 - t0 <= 1e-10:
+        out, _ = _advance(integ, x0, z0, p + list(mode) + [a0, a1], t0, t1 - t0)
+        return t1, kind, np.array(out["xf"])[:, -1], q_acc + np.array(out["qf"])[:, -1]
+    return t0, kind, x0, q_acc
+
+
+EVENT_NAMES = {("ground", 0): "lift-off", ("ground", 1): "touch-down", ("corner", 0): "corner released",
+               ("corner", 1): "corner contact"}
+
+
+def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, options: FreeOptions = FreeOptions(), *,
+                  t_max: float | None = None, rtol: float = RTOL, atol: float = ATOL, max_events: int = 400,
+                  stop_at_failure: bool = True) -> FreeResult:
+    """Simulate the free-wheel cart (see the module docstring for the events and verdicts)."""
+    tin = torque_input
+    if tin.kind == "callable":
+        raise InputError("the free-wheel model takes step and ramp torque inputs")
+    h = _check_case(params, h, tin, options)
+    wall0 = time.perf_counter()
+    integ = _integrator(rtol, atol)
+    p = free_vector(params, h, options)
+    P_cols = np.array(p)
+    mu = options.mu
+    monitor_n = free.compiled("monitor", N_OUT + 1)
+    accel = free.compiled("accel")
+    x, mode = start_state(params, h, options, tin.T0)
+    reach = math.hypot(params.b * (options.wheel == "rear") - params.c_x, params.c_y)   # |W - B|
+    t_const = tin.t_const
+    if t_max is None:
+        t_max = (t_const if math.isfinite(t_const) else tin.t_on) + 10.0
+    if t_max <= tin.t_start:
+        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    cols = {k: [] for k in ("t", "x", "mode", "W", "D", "SD", "ST", "T")}
+    acc = np.zeros(4)                       # work, dissipation, slip distance, slip time
+
+    def record(tt, xx, qq, torque):
+        tt = np.atleast_1d(tt)
+        cols["t"].append(tt)
+        cols["x"].append(xx)
+        cols["mode"].append(np.tile(np.array(mode, dtype=float)[:, None], (1, tt.size)))
+        for key, row in zip(("W", "D", "SD", "ST"), np.atleast_2d(qq)):
+            cols[key].append(np.broadcast_to(row, tt.shape).copy())
+        cols["T"].append(np.broadcast_to(np.asarray(torque, dtype=float), tt.shape).copy())
+
+    events: list[dict] = []
+    t = 0.0
+    if tin.t_start > 0:                       # at rest under the preload until the torque changes
+        record(0.0, x[:, None], acc[:, None], tin.T0)
+        t = tin.t_start
+    verdict, invalid_reason = "undecided", ""
+    rest_since = None
+    n_calls = n_steps = 0
+    for (ta, tb, a0, a1) in tin.segments(t_max):
+        torque_at = lambda tt: a0 + a1 * np.asarray(tt)
+        first = True
+        while t < tb - 1e-12 and verdict == "undecided":
+            if first:
+                record(t, x[:, None], acc[:, None], torque_at(t))
+                first = False
+            span = min(WINDOW, tb - t)
+            z0 = np.array(accel(x[:3], x[3:], p, mode, torque_at(t))).ravel()
+            out, used, span = _advance_robust(integ, x, z0, p + list(mode) + [a0, a1], t, span)
+            n_calls += 1
+            n_steps += int(used.stats()["nsteps"])
+            X = np.hstack([x[:, None], np.array(out["xf"])])
+            Z = np.hstack([z0[:, None], np.array(out["zf"])])
+            Qd = np.hstack([np.zeros((4, 1)), np.array(out["qf"])])
+            tg = np.concatenate([[t], t + span * integ.tau])
+            Tg = torque_at(tg)
+            mon = {k: np.array(v).ravel() for k, v in
+                   zip(monitor_n.name_out(), monitor_n(X[:3], X[3:], P_cols, np.array(mode, float), Tg[None, :]))}
+            cond = _conditions(mon, mode, mu, params, h, X)
+            hits = [(int(np.nonzero(v[1:])[0][0]) + 1, k) for k, v in cond.items() if np.any(v[1:])]
+            if not hits:
+                record(tg[1:], X[:, 1:], acc[:, None] + Qd[:, 1:], Tg[1:])
+                acc = acc + Qd[:, -1]
+                x, t = X[:, -1].copy(), tg[-1]
+                if t >= t_const - 1e-12 and not mode[1] and not options.drive_other and mon["vxB"][-1] < 0 \
+                        and mon["xB"][-1] + reach < -params.r:
+                    events.append({"t": float(t), "kind": "thrown back"})
+                    verdict = "failed"
+                elif t >= t_const - 1e-12:
+                    if np.max(mon["speed"]) < V_REST:
+                        rest_since = tg[0] if rest_since is None else rest_since
+                        if t - rest_since >= REST_DWELL - 1e-12:
+                            events.append({"t": float(t), "kind": "at rest"})
+                            verdict = "failed"
+                    else:
+                        rest_since = None
+                continue
+            k = min(j for j, _ in hits)
+            kinds = [kind for j, kind in hits if j == k]
+            te, kind, xe, qe = _locate(integ, p, mode, mu, params, h, a0, a1, tg[k - 1], tg[k], X[:, k - 1],
+                                       Z[:, k - 1], kinds)
+            n_calls += 1
+            record(tg[1:k], X[:, 1:k], acc[:, None] + Qd[:, 1:k], Tg[1:k])
+            qe = Qd[:, k - 1] + qe
+            acc = acc + qe
+            record(te, xe[:, None], acc[:, None], torque_at(te))
+            x, t = xe, te
+            first = True
+            if kind == "top":
+                events.append({"t": float(te), "kind": "top"})
+                verdict = "climbed"
+                break
+            if kind == "invalid":
+                m1 = _monitor1(xe[:3], xe[3:], p, mode, float(torque_at(te)))
+                limit = "step height" if h <= params.r else "wheel radius"
+                invalid_reason = f"the tyre compression reached the {limit} (c = {m1['c'] * 1e3:.4g} mm at t = {te:.6g} s)"
+                events.append({"t": float(te), "kind": "invalid"})
+                verdict = "invalid"
+                break
+            m1 = _monitor1(xe[:3], xe[3:], p, mode, float(torque_at(te)))
+            old = list(mode)
+            mode = _switch(kind, mode, m1, mu)
+            if kind in ("ground", "corner"):
+                events.append({"t": float(te), "kind": EVENT_NAMES[(kind, int(mode[0 if kind == "ground" else 1]))]})
+            if mode[1] and (mode[2] != old[2] or mode[3] != old[3] or kind == "corner"):
+                events.append({"t": float(te), "kind": "stick" if mode[2] else f"slip {'+' if mode[3] > 0 else '-'}"})
+            rest_since = None
+            if len(events) > max_events:
+                raise SimulationError(f"more than {max_events} switching events (chattering) by t = {te:.6g} s")
+        if verdict != "undecided":
+            break
+    if verdict == "failed" and not stop_at_failure:
+        pass
+    stats = {"idas_steps": n_steps, "idas_calls": n_calls, "wall_s": time.perf_counter() - wall0, "rtol": rtol,
+             "atol": atol}
+    cat = lambda key: np.concatenate(cols[key])
+    return FreeResult(verdict=verdict, params=params, h=h, torque_input=tin, options=options, events=events,
+                      t=cat("t"), x=np.hstack(cols["x"]), mode=np.hstack(cols["mode"]), work_in=cat("W"),
+                      dissipated=cat("D"), slip_distance=cat("SD"), slip_time=cat("ST"), torque=cat("T"),
+                      stats=stats, invalid_reason=invalid_reason)
+
+
+# ----------------------------------------------------------------------------------------------
+# rigid statics for any climbing wheel and drive
+# ----------------------------------------------------------------------------------------------
+def rigid_static_free(params: CartParams, h: float, options: FreeOptions = FreeOptions(), n: int = 401) -> dict:
+    """Rigid-wheel static torque (N m) by virtual work, T d(drive) = m g d y_B, with the wheel rolling
+    on the corner: at the base of the step and its peak along the climb (per driven axle)."""
+    h = check_step_height(params, h)
+    th0 = theta_init_rigid(params.r, h)
+    th = np.linspace(th0, HALF_PI, n)
+    f = free.functions()["static_rigid"].map(n)
+    T, al = (np.array(a).ravel() for a in f(th[None, :], np.array(free_vector(params, h, options))))
+    i = int(np.argmax(T))
+    return {"torque": float(T[0]), "torque_peak": float(T[i]), "theta_peak_deg": math.degrees(th[i]),
+            "theta_init_deg": math.degrees(th0), "step_height": h, **options.to_dict(),
+            "curve": {"th": th, "T": T, "al": al}}
+
+
+# ----------------------------------------------------------------------------------------------
+# thresholds
+# ----------------------------------------------------------------------------------------------
+SCAN_POINTS = 8
+
+
+def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOptions(), kind: str = "step",
+                    rate: float | None = None, tol: float = 1e-3, **sim_kw) -> dict:
+    """Smallest torque (to ``tol``, N m per driven axle) with which the free-wheel cart climbs.
+
+    Slip makes the verdict need not be monotonic in the torque, so the search first scans
+    SCAN_POINTS torques between the lower end (the preload T0 for a standing start, 0 for an
+    approach) and 1.05 times the rigid static peak (growing by 1.5 while nothing climbs), then
+    bisects between the last failing torque and the first climbing one.  A run that leaves the
+    model's domain or stays undecided stops the search with an error, as for the paper's model."""
+    from .thresholds import _outcome, make_input
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise InputError(f"tolerance must be > 0 N m, got {tol!r}")
+    n = 0
+
+    def make(T):
+        if options.approach_speed > 0:
+            return approach_input(params, kind, T, rate)
+        return make_input(params, kind, T, rate)
+
+    def run(T, **extra):
+        nonlocal n
+        n += 1
+        return simulate_free(params, h, make(T), options, **{**sim_kw, **extra})
+
+    def climbs(T):
+        verdict, res = _outcome(run, T)
+        if verdict == "invalid":
+            raise DomainError(f"at T = {T:.6g} N m the run leaves the model's domain, so no threshold is given: "
+                              f"{res.invalid_reason}")
+        return verdict == "climbed"
+
+    lo = 0.0 if options.approach_speed > 0 else params.T0
+    if climbs(lo):
+        if options.approach_speed > 0:
+            return {"torque": 0.0, "bracket": [0.0, 0.0], "simulations": n, "input": kind, "rate": rate,
+                    "step_height": h, "tol": tol, **options.to_dict(), "note": "climbs without torque (momentum)"}
+        raise SimulationError(f"the cart climbs already under the preload T0 = {lo} N m")
+    hi = 1.05 * rigid_static_free(params, h, options, n=101)["torque_peak"]
+    for _ in range(8):
+        grid = np.linspace(lo, hi, SCAN_POINTS + 1)[1:]
+        first = next((T for T in grid if climbs(T)), None)
+        if first is not None:
+            below = [T for T in grid if T < first]
+            lo, hi = (below[-1] if below else lo), first
+            break
+        lo, hi = hi, 1.5 * hi
+    else:
+        raise SimulationError(f"no climb found up to {hi:.4g} N m")
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if climbs(mid):
+            hi = mid
+        else:
+            lo = mid
+    return {"torque": hi, "bracket": [lo, hi], "simulations": n, "input": kind, "rate": rate, "step_height": h,
+            "tol": tol, **options.to_dict()}
