@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import casadi as ca
@@ -36,7 +36,7 @@ from .domain import HALF_PI, TORQUE_LIMIT_FACTOR, DomainError, check_step_height
 from .inputs import TorqueInput
 from .params import CartParams
 from .result import param_vector
-from .simulate import _advance, _Integrator, _hermite_root
+from .simulate import _advance, _Integrator
 
 __all__ = ["MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "REST_DWELL", "free_vector",
            "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
