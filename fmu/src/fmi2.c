@@ -242,7 +242,7 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
         return fmi2Error;
     }
     if (instance_update_discrete(INST, &changed) != ST_OK) return fmi2Error;
-    info->newDiscreteStatesNeeded = fmi2False;
+    info->newDiscreteStatesNeeded = changed ? fmi2True : fmi2False;   /* once more: a switch may call for another */
     info->terminateSimulation = fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
     info->valuesOfContinuousStatesChanged = fmi2False;

@@ -318,7 +318,7 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
         return fmi3Error;
     }
     if (instance_update_discrete(INST, &changed) != ST_OK) return fmi3Error;
-    if (discreteStatesNeedUpdate) *discreteStatesNeedUpdate = fmi3False;
+    if (discreteStatesNeedUpdate) *discreteStatesNeedUpdate = changed ? fmi3True : fmi3False;   /* once more: a switch may call for another */
     if (terminateSimulation) *terminateSimulation = fmi3False;
     if (nominalsOfContinuousStatesChanged) *nominalsOfContinuousStatesChanged = fmi3False;
     if (valuesOfContinuousStatesChanged) *valuesOfContinuousStatesChanged = fmi3False;

@@ -163,7 +163,7 @@ int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *va
     if (v->kind == V_PFLAG) { *value = inst->model.p[v->index] != 0.0; return ST_OK; }
     if (v->kind == V_MODE) {
         if (inst->mode == M_INIT && initial_state(inst, function) != ST_OK) return ST_ERROR;
-        *value = inst->model.mode;
+        *value = (inst->model.mode >> v->index) & 1;     /* a Boolean mode output is one bit of the mode */
         return ST_OK;
     }
     return instance_error(inst, function, "%s is not a Boolean", v->name);

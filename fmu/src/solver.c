@@ -73,8 +73,9 @@ void solver_hermite(const double *y0, const double *y1, const double *f0, const 
 }
 
 /* what happens at state x (time t): bit 1 a mode switch is due, bit 2 the caller's condition */
-static int happens(const Solver *s, const Model *m, double t, const double *x, int *code) {
-    int what = model_mode(m, x) != m->mode;
+static int happens(const Solver *s, const Model *m, double t, const double *x, int *code, int *next_mode) {
+    int next = model_mode(m, x), what = next != m->mode;
+    if (next_mode) *next_mode = next;
     *code = s->event ? s->event(s->ctx, m, t, x) : 0;
     return what | (*code != 0 ? 2 : 0);
 }
@@ -82,7 +83,7 @@ static int happens(const Solver *s, const Model *m, double t, const double *x, i
 int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, char *msg, int n) {
     double k1[N], y1[N], k7[N], err, t = *tp;
     long steps = 0;
-    int code;
+    int code, mode_hi = m->mode;
     *event = SOLVER_END;
     if (!(t_end >= t)) {
         snprintf(msg, n, "cannot integrate backwards (from %g s to %g s)", t, t_end);
@@ -119,17 +120,20 @@ int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, 
             continue;
         }
         s->n_steps++;
-        what = happens(s, m, last ? t_end : t + h, y1, &code);
+        what = happens(s, m, last ? t_end : t + h, y1, &code, &mode_hi);
         if (what) {
             /* an event in (t, t + h]: bisect on the interpolant for its first point, then take one
              * step exactly to it */
             double lo = 0.0, hi = 1.0, yt[N], he, te;
-            int it, what_hi = what, code_hi = code, w, c;
+            int it, what_hi = what, code_hi = code, w, c, mode_mid;
             for (it = 0; it < 60 && (hi - lo) * h > 1e-13; it++) {
                 double mid = 0.5 * (lo + hi);
                 solver_hermite(m->x, y1, k1, k7, h, mid, yt);
-                w = happens(s, m, t + mid * h, yt, &c);
-                if (w) { hi = mid; what_hi = w; code_hi = c; } else lo = mid;
+                w = happens(s, m, t + mid * h, yt, &c, &mode_mid);
+                if (w) {
+                    hi = mid; what_hi = w; code_hi = c;
+                    if (w & 1) mode_hi = mode_mid;
+                } else lo = mid;
             }
             he = hi * h;
             te = hi == 1.0 && last ? t_end : t + he;
@@ -143,8 +147,10 @@ int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, 
             t = te;
             *tp = t;
             if (what_hi & 1) {
+                /* the located point is past the switch; if the exact state there does not show it
+                 * yet, the mode the interpolant called for at that point is taken */
                 int next = model_mode(m, m->x);
-                m->mode = next != m->mode ? next : !m->mode;    /* the located point is past the switch */
+                m->mode = next != m->mode ? next : mode_hi;
                 s->n_events++;
                 *event = SOLVER_MODE_SWITCH;
                 return 0;

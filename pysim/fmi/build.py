@@ -42,7 +42,7 @@ UNITS = {   # unit -> SI base-unit exponents (FMI BaseUnit attributes)
     "N/m": {"kg": 1, "s": -2}, "N.s/m": {"kg": 1, "s": -1}, "m/s2": {"m": 1, "s": -2},
     "m/s": {"m": 1, "s": -1}, "rad": {"rad": 1}, "rad/s": {"rad": 1, "s": -1},
     "rad/s2": {"rad": 1, "s": -2}, "N": {"kg": 1, "m": 1, "s": -2}, "N.m": {"kg": 1, "m": 2, "s": -2},
-    "J": {"kg": 1, "m": 2, "s": -2}, "s/m": {"s": 1, "m": -1}, "m/s3": {"m": 1, "s": -3},
+    "J": {"kg": 1, "m": 2, "s": -2}, "W": {"kg": 1, "m": 2, "s": -3}, "s/m": {"s": 1, "m": -1}, "m/s3": {"m": 1, "s": -3},
 }
 @dataclass(frozen=True)
 class Var:
@@ -125,7 +125,7 @@ class Spec:
     p_default: Callable[[], list[float]]
     extra_defines: Callable[[], list[str]] = lambda: []
     nz: int = 0
-    indicator: str | None = None         # the output variable that is the event indicator
+    indicator: str | tuple | None = None  # the variable(s) that are the event indicators, in C order
     # the model's equations as CasADi expressions: dict(x, u, p, mode (or None), dx, y) with y the
     # outputs of kind "output" in table order; source of the Jacobian code and of the dependencies
     symbolic: Callable[[], dict] | None = None
@@ -358,7 +358,8 @@ def model_description3(spec: Spec, vars_: list[Var]) -> str:
              + (f' dependencies="{" ".join(str(vr[d]) for d in init[v.name])}"' if v.name in init else "") + "/>"
              for v in vars_ if v.initial == "calculated"]
     if spec.indicator:
-        body.append(unknown("EventIndicator", next(v for v in vars_ if v.name == spec.indicator)))
+        names = (spec.indicator,) if isinstance(spec.indicator, str) else tuple(spec.indicator)
+        body += [unknown("EventIndicator", next(v for v in vars_ if v.name == n)) for n in names]
     body.append("  </ModelStructure>")
     return head + "\n".join(body) + "\n</fmiModelDescription>\n"
 

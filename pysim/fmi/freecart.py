@@ -1,0 +1,506 @@
+"""The free-wheel cart (``pysim.climb.free``, docs/free_model.md) as an FMU "FreeWheelCart": its
+variable table and generated code, and a driver that runs it like ``freesim.simulate_free``.
+
+The generated C code (``freecart_casadi.c``) holds, from the CasADi functions of ``free``: the
+ODE right-hand side in every mode, (q', accel(...)[0:3]) plus the integrands of the torque's work,
+the dissipation and the slip accumulators; the outputs with the monitor values the switching rules
+need; the two static problems of the starts.  The mode logic (``freesim._switch``) is hand-written
+in ``fmu/src/models/freecart/freecart.c``.  The mode is one integer, bit 0 ground contact, bit 1
+corner contact, bit 2 stick, bits 3/4 slip direction +1/-1; the generated functions decode it.
+
+``simulate_free_fmu`` drives the Co-Simulation interface at a fixed communication step (1 ms) and
+locates every mode switch, the top and the domain limit to 1e-10 s by stepping again from a saved
+FMU state (bisection on the step size), or the Model Exchange interface with fmpy's CVODE (the
+switches, the top and the domain limit are event indicators).  It returns a
+``freesim.FreeResult`` whose verdict follows freesim's rules.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from ..climb import free, freesim
+from ..climb.inputs import TorqueInput
+from ..climb.params import SPECS, WILHELM2007, CartParams
+from ..core.errors import InputError, SimulationError
+from .build import Spec, Var, build as _build, generate_functions
+from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
+
+__all__ = ["MODEL_ID", "SPEC", "OUTPUTS", "STATES", "MODE_BITS", "variables", "symbolic", "generate_casadi",
+           "build", "parameter_values", "FreeCartCS", "simulate_free_fmu"]
+
+MODEL_ID = "FreeWheelCart"
+DEFAULT_H = 0.016
+DEFAULT_DT = 1e-3
+LOCATE_TOL = 1e-10               # s: the CS driver locates switches, top and domain limit to this
+_UNIT = {"kg": "kg", "kg m^2": "kg.m2", "m": "m", "N/m": "N/m", "N s/m": "N.s/m", "m/s^2": "m/s2",
+         "N m": "N.m", "s": "s"}
+TUNABLE = {"k_d", "k_dv"}
+MODE_BITS = {"ground_contact": 0, "corner_contact": 1, "sticking": 2}
+
+STATES = [
+    ("x", "m", "x of the wheel centre W (step corner at the origin, climbing towards +x; climbed at x = 0)", 0.1),
+    ("y", "m", "y of the wheel centre W (lower ground at y = -h, upper ground y = 0)", 0.1),
+    ("phi", "rad", "spin angle of the climbing wheel (clockwise positive)", 1.0),
+    ("x_dot", "m/s", "der(x)", 0.1),
+    ("y_dot", "m/s", "der(y)", 0.1),
+    ("phi_dot", "rad/s", "der(phi)", 1.0),
+    ("W_torque", "J", "work of the drive torque since t = 0", 1.0),
+    ("E_dissipated", "J", "energy dissipated by the dampers and the corner friction since t = 0", 1.0),
+    ("slip_distance", "m", "distance slipped at the corner since t = 0 (integral of |v_s| while slipping)", 1e-3),
+    ("slip_time", "s", "time spent slipping at the corner since t = 0", 0.1),
+]
+_DUNITS = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2", "J": "W", "s": "1"}
+
+# outputs of freecart_out, in this order (then the monitor values R_* of freecart.c, not exposed)
+OUTPUTS = [
+    ("th", "rad", "angle of the line corner -> wheel centre against the x axis (the paper's th)"),
+    ("c", "m", "radial tyre compression at the corner, r - |W|"),
+    ("al", "rad", "pitch angle of the cart, nose up positive"),
+    ("d", "m", "penetration of the undeformed tyre into the lower ground (event indicator)"),
+    ("F_N", "N", "normal force of the corner on the tyre (0 off the corner)"),
+    ("F_fric", "N", "friction force of the corner on the tyre along t = (-sin th, cos th)"),
+    ("v_s", "m/s", "slip velocity of the tyre's material point at the corner, |W| (th' + phi')"),
+    ("F_ground", "N", "vertical force of the lower ground on the tyre"),
+    ("H", "J", "K + U - T drive: cannot rise while T is constant"),
+    ("xB", "m", "x of the centre of mass"),
+    ("yB", "m", "y of the centre of mass"),
+    ("vxB", "m/s", "horizontal velocity of the centre of mass"),
+    ("x_o", "m", "x of the other axle"),
+    ("s", "1", "slip direction at the corner (+1, -1; 0 while sticking or off the corner)"),
+]
+# local variables after the outputs: the event indicators besides d (FMI 3.0 names each indicator)
+INDICATORS = [
+    ("z_corner", "N", "corner indicator min(k_c c, k_c c + k_d c'): contact starts where it turns positive, "
+                      "ends where it turns negative"),
+    ("z_friction", None, "friction indicator: while sticking mu F_N_raw - |F_stick| (N), while slipping s v_s "
+                         "(m/s), 1 off the corner"),
+    ("z_top", "m", "-x: the top is reached where it reaches zero"),
+    ("z_domain", "m", "min(h, r) - c: the model's domain ends where it reaches zero"),
+]
+_MONITOR = ["d", "corner", "F_N_raw", "v_s", "F_stick", "c"]
+
+
+def variables() -> list[Var]:
+    """The free-wheel cart FMU's variable table."""
+    P = WILHELM2007
+    out = [Var("time", "time", 0, "s", "simulation time", "independent", "continuous")]
+    for i, name in enumerate(free.PARAM_NAMES):
+        if name in ("T0", "t_step"):
+            continue
+        if name == "h":
+            out.append(Var(name, "param", i, "m", "step height (the lower ground is y = -h)", "parameter", "fixed",
+                           "exact", DEFAULT_H))
+        elif name == "mu":
+            out.append(Var(name, "param", i, "1", "Coulomb friction coefficient at the corner", "parameter",
+                           "fixed", "exact", freesim.MU_NO_SLIP))
+        elif name == "wheel":
+            out.append(Var(name, "param", i, "1", "the climbing wheel: 0 front (the rear axle rolls on the lower "
+                           "ground), 1 rear (the front axle rolls on the upper ground)", "parameter", "fixed",
+                           "exact", 0.0))
+        elif name in ("drive_climb", "drive_other"):
+            doc = "the torque T acts on the climbing wheel" if name == "drive_climb" else \
+                "the torque T acts on the other axle"
+            out.append(Var(name, "pflag", i, None, doc, "parameter", "fixed", "exact", name == "drive_climb"))
+        else:
+            out.append(Var(name, "param", i, _UNIT[SPECS[name].unit], SPECS[name].doc, "parameter",
+                           "tunable" if name in TUNABLE else "fixed", "exact", float(getattr(P, name))))
+    out.append(Var("V_approach", "aux", 0, "m/s", "approach speed: 0 = standing start at rest in the stick "
+                   "equilibrium under T; > 0 = rolling on the lower ground, the tyre touching the corner at t = 0",
+                   "parameter", "fixed", "exact", 0.0))
+    out.append(Var("T", "input", 0, "N.m", "drive torque between cart and each driven wheel (positive climbs)",
+                   "input", "continuous", None, P.T0))
+    for i, (name, unit, doc, nom) in enumerate(STATES):
+        caus = "output" if i in (0, 1, 2, 6, 7, 8, 9) else "local"
+        out.append(Var(name, "state", i, unit, doc, caus, "continuous", "calculated", nominal=nom))
+    for i, (name, unit, _, _) in enumerate(STATES):
+        out.append(Var(f"der({name})", "deriv", i, _DUNITS[unit], f"time derivative of {name}", "local",
+                       "continuous", "calculated", derivative_of=name))
+    for i, (name, unit, doc) in enumerate(OUTPUTS):
+        out.append(Var(name, "output", i, unit, doc, "output", "discrete" if name == "s" else "continuous",
+                       "calculated"))
+    for i, (name, unit, doc) in enumerate(INDICATORS, start=len(OUTPUTS)):
+        out.append(Var(name, "output", i, unit, doc, "local", "continuous", None))
+    for name, bit in MODE_BITS.items():
+        doc = {"ground_contact": "the tyre rests on the lower ground", "corner_contact": "the corner pushes the tyre",
+               "sticking": "the tyre sticks on the corner (no slip)"}[name]
+        out.append(Var(name, "mode", bit, None, doc, "output", "discrete", "calculated"))
+    return out
+
+
+def _p_default() -> list[float]:
+    return freesim.free_vector(WILHELM2007, DEFAULT_H, freesim.FreeOptions())
+
+
+def _extra() -> list[str]:
+    n = len(OUTPUTS) + len(INDICATORS)
+    lines = ["/* positions in the output vector of freecart_out: outputs, indicators, then the monitor values */",
+             f"#define Y_D {[o[0] for o in OUTPUTS].index('d')}", f"#define Y_Z_CORNER {len(OUTPUTS)}",
+             f"#define FREE_NRAW {n + len(_MONITOR)}"]
+    lines += [f"#define R_{k.upper()} {n + i}" for i, k in enumerate(_MONITOR)]
+    return lines
+
+
+def _decode(mode):
+    """(gamma, kappa, stick, s) from the integer mode (see freecart.c)."""
+    bit = lambda k: ca.fmod(ca.floor(mode / 2 ** k), 2)
+    return ca.vertcat(bit(0), bit(1), bit(2), bit(3) - bit(4))
+
+
+def _expressions() -> dict:
+    f = free.functions()
+    x = ca.SX.sym("x", len(STATES))
+    q, qd = x[:3], x[3:6]
+    p = ca.SX.sym("p", len(free.PARAM_NAMES))
+    mode, T = ca.SX.sym("mode"), ca.SX.sym("T")
+    mv = _decode(mode)
+    z = f["accel"](q, qd, p, mv, T)
+    o = f["outputs"](q=q, qd=qd, p=p, mode=mv, T=T)
+    mon = f["monitor"](q=q, qd=qd, p=p, mode=mv, T=T)
+    kappa, st, s = mv[1], mv[2], mv[3]
+    dx = ca.vertcat(qd, z[:3], o["power_in"], 2 * o["D"] - o["slip_power"], kappa * (1 - st) * s * o["v_s"],
+                    kappa * (1 - st) * s * s)
+    k = lambda n: p[free.PARAM_NAMES.index(n)]
+    z_fric = ca.if_else(kappa == 0, 1.0, ca.if_else(st == 1, k("mu") * mon["F_N_raw"] - ca.fabs(mon["F_stick"]),
+                                                           s * mon["v_s"]))
+    vals = {**{k_: o[k_] for k_ in o}, "vxB": mon["vxB"], "s": kappa * (1 - st) * s, "z_corner": mon["corner"],
+            "z_friction": z_fric, "z_top": -q[0], "z_domain": ca.fmin(k("h"), k("r")) - mon["c"]}
+    y = ca.vertcat(*[vals[row[0]] for row in OUTPUTS + INDICATORS])
+    extra = ca.vertcat(*[mon[k] for k in _MONITOR])
+    return {"x": x, "u": T, "p": p, "mode": mode, "dx": dx, "y": y, "extra": extra, "f": f}
+
+
+def symbolic() -> dict:
+    """The FMU's equations as CasADi expressions (source of the Jacobian code and the dependencies)."""
+    e = _expressions()
+    return {k: e[k] for k in ("x", "u", "p", "mode", "dx", "y")}
+
+
+CSE = {"cse": True}
+
+
+def generate_casadi(dest: Path) -> Path:
+    """Write freecart_casadi.c: right-hand side, outputs with monitor values, the two statics."""
+    e = _expressions()
+    x, p, mode, T, f = e["x"], e["p"], e["mode"], e["u"], e["f"]
+    ode = ca.Function("freecart_ode", [x, p, mode, T], [ca.densify(e["dx"])], ["x", "p", "mode", "T"], ["dx"], CSE)
+    outs = ca.Function("freecart_out", [x, p, mode, T], [ca.densify(ca.vertcat(e["y"], e["extra"]))],
+                       ["x", "p", "mode", "T"], ["y"], CSE)
+    xy, gamma = ca.SX.sym("xy", 2), ca.SX.sym("gamma")
+    res, jac = f["static"](xy, p, gamma, T)
+    static = ca.Function("freecart_static", [xy, p, gamma, T], [ca.densify(res), ca.densify(jac)],
+                         ["xy", "p", "gamma", "T"], ["res", "J"], CSE)
+    yv = ca.SX.sym("y")
+    gres, gjac = f["ground_static"](yv, p)
+    ground = ca.Function("freecart_ground_static", [yv, p], [gres, gjac], ["y", "p"], ["res", "J"], CSE)
+    return generate_functions(dest, "freecart_casadi", (ode, outs, static, ground))
+
+
+def _about() -> str:
+    return ("<h2>Model</h2><p>The free-wheel cart of pysim (docs/free_model.md): the centre of the climbing wheel "
+            "is free, the wheel has its own spin with inertia J_w, the corner is a unilateral radial spring-damper "
+            "with Coulomb friction (stick/slip switch), the lower ground a vertical spring-damper. The modes "
+            "(ground contact, corner contact, stick, slip direction) switch where the event indicators change sign: "
+            "the ground penetration d, min(k_c c, k_c c + k_d c'), and mu F_N - |F_stick| (stick) or s v_s (slip); "
+            "two more indicators mark the top (x = 0) and the domain limit (c = min(h, r)).</p>")
+
+
+SPEC = Spec(key="freecart", id=MODEL_ID,
+            description="Free-wheel cart climbing a step: free wheel centre and spin, unilateral corner with "
+                        "Coulomb stick/slip (CasADi model equations, pysim FMI layer)",
+            generated="freecart_casadi", variables=variables, generate=generate_casadi,
+            p_names=tuple(free.PARAM_NAMES), p_default=_p_default, extra_defines=_extra, nz=5,
+            indicator=("d", "z_corner", "z_friction", "z_top", "z_domain"),
+            symbolic=symbolic, about=_about)
+
+
+def build(out_dir: Path | None = None, only_if_changed: bool = False) -> dict:
+    """Build the FreeWheelCart FMUs (FMI 3.0 and 2.0, ME + CS) into ``out_dir`` (default fmu/build)."""
+    return _build([SPEC], out_dir, only_if_changed=only_if_changed)
+
+
+# ----------------------------------------------------------------------------------------------
+# driver
+# ----------------------------------------------------------------------------------------------
+_REAL_PARAMS = tuple(v.name for v in variables() if v.kind == "param")
+_BOOL_PARAMS = ("drive_climb", "drive_other")
+_READ = ("x", "y", "phi", "x_dot", "y_dot", "phi_dot", "W_torque", "E_dissipated", "slip_distance", "slip_time",
+         "c", "xB", "vxB", "s")
+
+
+def parameter_values(params: CartParams, h: float, options: freesim.FreeOptions) -> tuple[dict, dict]:
+    """Start values of the FMU's real and Boolean parameters for a cart, step height and options."""
+    p = dict(zip(free.PARAM_NAMES, freesim.free_vector(params, h, options)))
+    real = {k: float(p[k]) for k in _REAL_PARAMS}
+    real["V_approach"] = float(options.approach_speed)
+    return real, {k: bool(p[k]) for k in _BOOL_PARAMS}
+
+
+class FreeCartCS(CoSimFMU):
+    """The FreeWheelCart Co-Simulation FMU, initialised under the torque ``T_init``."""
+
+    def __init__(self, params: CartParams, h: float, options: freesim.FreeOptions, T_init: float, *,
+                 version: str = "3", rtol: float = DEFAULT_RTOL):
+        real, flags = parameter_values(params, h, options)
+        super().__init__(SPEC, {**real, "T": float(T_init)}, version=version, rtol=rtol, flags=flags)
+
+    def outputs(self) -> dict[str, float]:
+        """The states, the outputs the driver needs and the mode parts."""
+        out = dict(zip(_READ, self.get(_READ)))
+        bools = self.fmu.getBoolean([self.vr[k] for k in MODE_BITS])
+        out.update({k: float(bool(b)) for k, b in zip(MODE_BITS, bools)})
+        return out
+
+    def save(self):
+        """An FMU state to return to with restore()."""
+        get = self.fmu.getFMUState if self.version == "3" else self.fmu.getFMUstate
+        return get(), self.t
+
+    def restore(self, saved):
+        """Back to a state of save() (the old state stays valid)."""
+        (self.fmu.setFMUState if self.version == "3" else self.fmu.setFMUstate)(saved[0])
+        self.t = saved[1]
+
+    def free_state(self, saved):
+        """Release a state of save()."""
+        (self.fmu.freeFMUState if self.version == "3" else self.fmu.freeFMUstate)(saved[0])
+
+
+def _mode_of(out: dict) -> tuple:
+    return (out["ground_contact"], out["corner_contact"], out["sticking"], out["s"])
+
+
+def _events_between(t: float, old: tuple, new: tuple) -> list[dict]:
+    """freesim's event names for a mode change old -> new."""
+    ev = []
+    if new[0] != old[0]:
+        ev.append({"t": t, "kind": "touch-down" if new[0] else "lift-off"})
+    if new[1] != old[1]:
+        ev.append({"t": t, "kind": "corner contact" if new[1] else "corner released"})
+    if new[1] and (new[2] != old[2] or new[3] != old[3] or new[1] != old[1]):
+        ev.append({"t": t, "kind": "stick" if new[2] else f"slip {'+' if new[3] > 0 else '-'}"})
+    return ev
+
+
+class _Judge:
+    """freesim's failure rules on a sampled run: at rest (speed below V_REST for REST_DWELL) or thrown
+    back (off the corner, the other axle not driven, the centre of mass moving back so far that the
+    wheel can no longer reach the corner), both only once the torque is constant."""
+
+    def __init__(self, params: CartParams, options: freesim.FreeOptions, t_const: float):
+        self.r = params.r
+        self.reach = math.hypot(params.b * (options.wheel == "rear") - params.c_x, params.c_y)
+        self.drive_other = options.drive_other
+        self.t_const = t_const
+        self.rest_since = None
+
+    def __call__(self, t: float, out: dict) -> str | None:
+        if t < self.t_const - 1e-12:
+            return None
+        if (not out["corner_contact"] and not self.drive_other and out["vxB"] < 0
+                and out["xB"] + self.reach < -self.r):
+            return "thrown back"
+        if math.hypot(out["x_dot"], out["y_dot"]) < freesim.V_REST:
+            self.rest_since = t if self.rest_since is None else self.rest_since
+            if t - self.rest_since >= freesim.REST_DWELL - 1e-12:
+                return "at rest"
+        else:
+            self.rest_since = None
+        return None
+
+    def reset(self):
+        self.rest_since = None
+
+
+def _ends(out: dict, limit: float) -> str | None:
+    if out["c"] >= limit:
+        return "invalid"
+    if out["x"] >= 0:
+        return "top"
+    return None
+
+
+def _result(params, h, tin, options, rows, events, verdict, invalid_reason, stats, backend):
+    t = np.array([r["t"] for r in rows])
+    X = np.array([[r[k] for r in rows] for k in ("x", "y", "phi", "x_dot", "y_dot", "phi_dot")])
+    M = np.array([[r[k] for r in rows] for k in ("ground_contact", "corner_contact", "sticking", "s")])
+    col = lambda k: np.array([r[k] for r in rows])
+    return freesim.FreeResult(verdict=verdict, params=params, h=h, torque_input=tin, options=options, events=events,
+                              t=t, x=X, mode=M, work_in=col("W_torque"), dissipated=col("E_dissipated"),
+                              slip_distance=col("slip_distance"), slip_time=col("slip_time"), torque=col("T"),
+                              stats=stats, invalid_reason=invalid_reason, backend=backend)
+
+
+def _check(params, h, tin: TorqueInput, options, t_max):
+    if tin.kind not in ("step", "ramp"):
+        raise InputError("the free-wheel FMU driver takes step and ramp torque inputs")
+    h = freesim._check_case(params, h, tin, options)
+    if t_max is None:
+        t_max = (tin.t_const if math.isfinite(tin.t_const) else tin.t_on) + 10.0
+    if t_max <= tin.t_start:
+        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    return h, t_max
+
+
+def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
+    limit = min(h, params.r)
+    judge = _Judge(params, options, tin.t_const)
+    rows, events = [], []
+    verdict, invalid_reason = "undecided", ""
+    n_steps = n_located = 0
+    with FreeCartCS(params, h, options, tin.T0, version=version, rtol=rtol) as fmu:
+        def record(out, T):
+            rows.append({**out, "t": fmu.t, "T": T})
+
+        record(fmu.outputs(), tin.T0)
+        if tin.t_start > 0:                       # at rest under the preload until the torque changes
+            fmu.set({"T": tin.T0})
+            fmu.do_step(tin.t_start)
+            n_steps += 1
+            record(fmu.outputs(), tin.T0)
+        t0 = fmu.t
+        k = 0
+        while verdict == "undecided" and fmu.t < t_max - 1e-12:
+            t_next = min(t0 + (k + 1) * dt, t_max)
+            if t_next - fmu.t <= 1e-12:
+                k += 1
+                continue
+            before = rows[-1]
+            span = t_next - fmu.t
+            T = float(tin.value(fmu.t + 0.5 * span))
+            fmu.set({"T": T})
+            saved = fmu.save()
+            fmu.do_step(span)
+            n_steps += 1
+            out = fmu.outputs()
+            changed = _mode_of(out) != _mode_of(before)
+            end = _ends(out, limit)
+            if changed or end:
+                # bisection on the step size: the first point past the switch, top or domain limit
+                lo, hi = 0.0, span
+                while hi - lo > LOCATE_TOL:
+                    mid = 0.5 * (lo + hi)
+                    fmu.restore(saved)
+                    fmu.do_step(mid)
+                    n_located += 1
+                    o = fmu.outputs()
+                    if _mode_of(o) != _mode_of(before) or _ends(o, limit):
+                        hi = mid
+                    else:
+                        lo = mid
+                fmu.restore(saved)
+                fmu.do_step(hi)
+                out = fmu.outputs()
+                end = _ends(out, limit)
+                record(out, T)
+                if end == "top":
+                    events.append({"t": fmu.t, "kind": "top"})
+                    verdict = "climbed"
+                elif end == "invalid":
+                    invalid_reason = (f"the tyre compression reached the step height (c = {out['c'] * 1e3:.4g} mm "
+                                      f"at t = {fmu.t:.6g} s)")
+                    events.append({"t": fmu.t, "kind": "invalid"})
+                    verdict = "invalid"
+                else:
+                    events += _events_between(fmu.t, _mode_of(before), _mode_of(out))
+                    judge.reset()
+                fmu.free_state(saved)
+                continue
+            fmu.free_state(saved)
+            record(out, T)
+            k += 1
+            why = judge(fmu.t, out)
+            if why:
+                events.append({"t": fmu.t, "kind": why})
+                verdict = "failed"
+        messages = list(fmu.messages)
+    stats = {"fmu": fmu_file(SPEC, version), "fmi_version": version, "interface": "CoSimulation",
+             "communication_step": dt, "steps": n_steps, "locating_steps": n_located, "rtol": rtol,
+             "log_messages": messages[-5:]}
+    return rows, events, verdict, invalid_reason, stats
+
+
+def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
+    import fmpy
+    limit = min(h, params.r)
+    real, flags = parameter_values(params, h, options)
+    start = {**real, **flags, "T": tin.T0}
+    if tin.kind == "step":
+        table = [(0.0, tin.T0), (tin.t_on, tin.T0), (tin.t_on, tin.T1), (t_max + 1.0, tin.T1)]
+    else:
+        table = [(0.0, tin.T0), (tin.t_on, tin.T0), (tin.t_const, tin.T1), (t_max + 1.0, tin.T1)]
+    signal = np.array(table, dtype=[("time", np.float64), ("T", np.float64)])
+    names = list(_READ) + list(MODE_BITS) + ["T"]
+    path = fmu_file(SPEC, version)
+    md = fmpy.read_model_description(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    judge = _Judge(params, options, tin.t_const)
+
+    def finished(t, recorder):
+        fmu = recorder.fmu
+        get = fmu.getFloat64 if version == "3" else fmu.getReal
+        out = dict(zip(_READ, get([vr[k] for k in _READ])))
+        out["corner_contact"] = float(bool(fmu.getBoolean([vr["corner_contact"]])[0]))
+        return not (_ends(out, limit) or judge(t, out))
+
+    try:
+        res = fmpy.simulate_fmu(path, fmi_type="ModelExchange", start_time=0.0, stop_time=t_max,
+                                output_interval=dt, relative_tolerance=rtol, start_values=start, input=signal,
+                                output=names, step_finished=finished)
+    except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status
+        raise SimulationError(f"the model-exchange FMU failed: {str(exc).splitlines()[0]}") from None
+    rows = [{**{k: float(r[k]) for k in names}, "t": float(r["time"])} for r in res]
+    # the same rules on the recorded samples (fmpy records each event before and after the update)
+    judge.reset()
+    events, verdict, invalid_reason, keep = [], "undecided", "", len(rows)
+    for i, row in enumerate(rows):
+        if i and _mode_of(row) != _mode_of(rows[i - 1]):
+            events += _events_between(row["t"], _mode_of(rows[i - 1]), _mode_of(row))
+            judge.reset()
+        end = _ends(row, limit)
+        if end:
+            a = rows[i - 1]
+            key, level = ("x", 0.0) if end == "top" else ("c", limit)
+            w = (level - a[key]) / (row[key] - a[key]) if row[key] != a[key] else 1.0
+            te = a["t"] + w * (row["t"] - a["t"])          # the crossing (at an event row: that row)
+            events.append({"t": te, "kind": end})
+            verdict = "climbed" if end == "top" else "invalid"
+            if end == "invalid":
+                invalid_reason = f"the tyre compression reached the step height at t = {te:.6g} s"
+            keep = i + 1
+            break
+        why = judge(row["t"], row)
+        if why:
+            events.append({"t": row["t"], "kind": why})
+            verdict, keep = "failed", i + 1
+            break
+    stats = {"fmu": path, "fmi_version": version, "interface": "ModelExchange", "output_interval": dt,
+             "rtol": rtol, "samples": len(rows)}
+    return rows[:keep], events, verdict, invalid_reason, stats
+
+
+def simulate_free_fmu(params: CartParams, h: float, torque_input: TorqueInput,
+                      options: freesim.FreeOptions = freesim.FreeOptions(), version: str = "3",
+                      interface: str = "cs", t_max: float | None = None, *, rtol: float = DEFAULT_RTOL,
+                      dt: float = DEFAULT_DT) -> freesim.FreeResult:
+    """The free-wheel cart through the FreeWheelCart FMU (``interface`` "cs": Co-Simulation stepped
+    at ``dt`` with every switch located to 1e-10 s; "me": Model Exchange with fmpy's CVODE), as a
+    ``freesim.FreeResult`` with freesim's verdict rules: climbed at x >= 0, invalid at c >= min(h, r),
+    failed at rest or thrown back once the torque is constant (checked on the communication grid, so
+    the time of those two events is that of a grid point, not of freesim's 0.2 s windows)."""
+    if version not in ("2", "3"):
+        raise InputError(f"unknown FMI version {version!r} (2, 3)")
+    if interface not in ("cs", "me"):
+        raise InputError(f"unknown interface {interface!r} (cs, me)")
+    tin = torque_input
+    h, t_max = _check(params, h, tin, options, t_max)
+    wall0 = time.perf_counter()
+    run = _simulate_cs if interface == "cs" else _simulate_me
+    rows, events, verdict, invalid_reason, stats = run(params, h, tin, options, version, t_max, rtol, dt)
+    stats["wall_s"] = time.perf_counter() - wall0
+    return _result(params, h, tin, options, rows, events, verdict, invalid_reason, stats, f"fmu-{interface}")
