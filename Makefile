@@ -34,7 +34,7 @@ modelica: $(STAMP)
 	$(PYSIM) modelica check
 	$(PY) -m pytest -q tests/modelica
 
-## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs into fmu/build/, then fmpy's validator;
+## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs (cart, free-wheel cart, forklift) into fmu/build/, then fmpy's validator;
 ## and the native climb library (the same C solver and model code) into fmu/build/native/
 fmu: $(STAMP) system-packages
 	$(PYSIM) fmu build

@@ -247,7 +247,11 @@ class FreeCartCS(CoSimFMU):
     def __init__(self, params: CartParams, h: float, options: freesim.FreeOptions, T_init: float, *,
                  version: str = "3", rtol: float = DEFAULT_RTOL):
         real, flags = parameter_values(params, h, options)
-        super().__init__(SPEC, {**real, "T": float(T_init)}, version=version, rtol=rtol, flags=flags)
+        try:
+            super().__init__(SPEC, {**real, "T": float(T_init)}, version=version, rtol=rtol, flags=flags)
+        except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status; the FMU logged why
+            detail = self.messages[-1] if getattr(self, "messages", None) else str(exc)
+            raise SimulationError(f"the FreeWheelCart FMU refused the start: {detail}") from None
 
     def outputs(self) -> dict[str, float]:
         """The states, the outputs the driver needs and the mode parts."""

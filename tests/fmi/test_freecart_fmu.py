@@ -1,0 +1,212 @@
+"""The FreeWheelCart FMU (pysim.fmi.freecart) against the free-wheel model's IDAS simulation
+(pysim.climb.freesim.simulate_free): verdicts, event times and states of the paper's cart at the
+16 mm step, standing start with and without slip, and an approach that bounces off the corner.
+
+The reference is simulate_free at rtol 1e-10, atol 1e-12: at its default 1e-8 IDAS itself is
+off by up to 3.4e-7 s in the top time of case (a), while the FMU's Dormand-Prince at 1e-8 is
+within 3e-9 s of the converged answer (it and IDAS at 1e-10 agree on every switch to ~1e-10 s,
+the location tolerance of both)."""
+
+from __future__ import annotations
+
+import math
+import shutil
+
+import numpy as np
+import pytest
+
+fmpy = pytest.importorskip("fmpy")
+
+from pysim.climb import free, inputs                                 # noqa: E402
+from pysim.climb.freesim import FreeOptions, approach_input, equilibrium_free, free_vector, simulate_free  # noqa: E402
+from pysim.climb.params import WILHELM2007 as P                      # noqa: E402
+from pysim.fmi import freecart                                       # noqa: E402
+
+if shutil.which("gcc") is None:
+    print("test_freecart_fmu: skipped, gcc is needed to build the FMUs")
+pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc is needed to build the FMUs")
+
+H = 0.016
+REF_TOL = {"rtol": 1e-10, "atol": 1e-12}
+STEP = inputs.step(3.92, T0=0.73, t_on=3.0)
+CASES = {
+    "a": (STEP, FreeOptions(mu=100.0)),                                  # sticks throughout, climbs
+    "b": (STEP, FreeOptions(mu=1.2)),                                    # slips at once, climbs
+    "c": (approach_input(P, "step", 2.0), FreeOptions(mu=100.0, approach_speed=0.1)),   # thrown back
+}
+SWITCHES = ("lift-off", "touch-down", "corner contact", "corner released", "stick", "slip +", "slip -")
+
+
+@pytest.fixture(scope="module")
+def fmus():
+    return freecart.build(only_if_changed=True)["fmus"]
+
+
+_refs: dict = {}
+
+
+def reference(case):
+    if case not in _refs:
+        tin, opts = CASES[case]
+        _refs[case] = simulate_free(P, H, tin, opts, **REF_TOL)
+    return _refs[case]
+
+
+def run_fmu(case, **kw):
+    tin, opts = CASES[case]
+    return freecart.simulate_free_fmu(P, H, tin, opts, **kw)
+
+
+def reference_at(r, tq):
+    """The reference's states at times tq: cubic Hermite on its samples with the derivatives
+    (velocities, accelerations), both ends of an interval in the mode and torque of its left sample
+    (a switch is recorded twice, in the old mode at the end of one interval and in the new mode at
+    the start of the next)."""
+    n = r.t.size
+    acc = free.compiled("accel", n - 1)
+    p = np.tile(np.array(free_vector(r.params, r.h, r.options))[:, None], (1, n - 1))
+    ends = []
+    for k in (slice(0, n - 1), slice(1, n)):
+        X = r.x[:, k]
+        A = np.array(acc(X[:3], X[3:], p, r.mode[:, :-1], r.torque[None, :-1]))[:3]
+        ends.append((X, np.vstack([X[3:], A])))
+    (Y0, F0), (Y1, F1) = ends
+    out = np.empty((6, tq.size))
+    for j, t in enumerate(tq):
+        i = min(max(int(np.searchsorted(r.t, t, side="right")) - 1, 0), n - 2)
+        while r.t[i + 1] <= r.t[i]:
+            i += 1
+        h = r.t[i + 1] - r.t[i]
+        s = (t - r.t[i]) / h
+        h00, h10 = (1 + 2 * s) * (1 - s) ** 2, s * (1 - s) ** 2
+        h01, h11 = s * s * (3 - 2 * s), s * s * (s - 1)
+        out[:, j] = h00 * Y0[:, i] + h10 * h * F0[:, i] + h01 * Y1[:, i] + h11 * h * F1[:, i]
+    return out
+
+
+def state_errors(r, f) -> np.ndarray:
+    """max |FMU - reference| of each state over the FMU's samples up to the shorter run's end,
+    relative to the state's range in the reference."""
+    tq = f.t[f.t <= min(r.t[-1], f.t[-1])]
+    err = np.max(np.abs(reference_at(r, tq) - f.x[:, :tq.size]), axis=1)
+    return err / np.ptp(r.x, axis=1)
+
+
+def switches(res):
+    return [(e["kind"], e["t"]) for e in res.events if e["kind"] in SWITCHES]
+
+
+def assert_same_events(r, f, tol):
+    a, b = switches(r), switches(f)
+    assert [k for k, _ in a] == [k for k, _ in b], (a, b)
+    worst = max((abs(ta - tb) for (_, ta), (_, tb) in zip(a, b)), default=0.0)
+    assert worst < tol, (a, b)
+    return worst
+
+
+# measured (FMU-CS FMI 3.0, rtol 1e-8, 1 ms steps): switch times within 1.5e-10 s, top within 3e-9 s (a)
+# and 6e-11 s (b); states within 6.5e-8 (a), 1.8e-8 (b, c) of each state's range
+CS_STATE_TOL = 2e-7
+def test_a_no_slip_climbs_as_in_idas(fmus):
+    r, f = reference("a"), run_fmu("a")
+    assert r.verdict == f.verdict == "climbed"
+    assert [k for k, _ in switches(f)] == ["lift-off"]
+    assert assert_same_events(r, f, 1e-9) < 1e-9
+    assert abs(f.t_top - r.t_top) < 2e-8
+    assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
+    assert f.slip_distance[-1] == 0.0 and f.slip_time[-1] == 0.0
+
+
+def test_b_slips_at_once_and_climbs_as_in_idas(fmus):
+    r, f = reference("b"), run_fmu("b")
+    assert r.verdict == f.verdict == "climbed"
+    # the stick -> slip switch at the torque step, no return to stick before the top
+    assert [k for k, _ in switches(f)] == ["slip +", "lift-off"]
+    assert abs(f.event_time("slip +") - r.event_time("slip +")) < 1e-9
+    assert f.event_time("slip +") - STEP.t_on < 1e-9
+    assert assert_same_events(r, f, 1e-9) < 1e-9
+    assert abs(f.t_top - r.t_top) < 2e-8
+    assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
+    # the slip accumulators (extra states of the FMU) and the work, against IDAS's quadratures
+    assert math.isclose(f.slip_distance[-1], r.slip_distance[-1], rel_tol=1e-6)
+    assert abs(f.slip_time[-1] - r.slip_time[-1]) < 2e-8
+    assert math.isclose(f.work_in[-1], r.work_in[-1], rel_tol=1e-6)
+    assert math.isclose(f.dissipated[-1], r.dissipated[-1], rel_tol=1e-6)
+
+
+def test_c_approach_bounces_off_the_corner_and_is_thrown_back(fmus):
+    r, f = reference("c"), run_fmu("c")
+    assert r.verdict == f.verdict == "failed"
+    for res in (r, f):
+        kinds = [e["kind"] for e in res.events]
+        assert "corner released" in kinds and kinds[-1] == "thrown back", kinds
+    # the approach slips at the impact and sticks after 7.3 us (the slip -> stick switch), leaves the
+    # ground, lands, slips again and the corner lets go
+    assert [k for k, _ in switches(f)] == ["stick", "lift-off", "touch-down", "slip +", "corner released"]
+    assert abs(f.event_time("stick") - r.event_time("stick")) < 1e-11
+    assert assert_same_events(r, f, 1e-9) < 1e-9
+    # "thrown back" is checked on the 1 ms grid here, at the 0.2 s windows' ends in freesim
+    assert abs(f.events[-1]["t"] - r.events[-1]["t"]) <= 0.2 + 1e-9
+    assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
+
+
+@pytest.mark.parametrize("version, interface, tol_t, tol_x", [("2", "cs", 2e-8, CS_STATE_TOL),
+                                                                ("3", "me", 2e-6, 5e-5)])
+def test_d_fmi2_and_model_exchange_on_case_a(fmus, version, interface, tol_t, tol_x):
+    # measured: FMI 2.0 CS = FMI 3.0 CS bit for bit; ME (fmpy's CVODE, rtol 1e-8): lift-off within 4e-8 s,
+    # top within 6e-7 s, states within 1.4e-5 of their range
+    r, f = reference("a"), run_fmu("a", version=version, interface=interface)
+    assert f.verdict == "climbed" and f.backend == f"fmu-{interface}"
+    assert assert_same_events(r, f, tol_t) < tol_t
+    assert abs(f.t_top - r.t_top) < tol_t
+    assert np.all(state_errors(r, f) < tol_x), state_errors(r, f)
+    if interface == "cs":
+        f3 = run_fmu("a")
+        assert np.array_equal(f3.t, f.t) and np.array_equal(f3.x, f.x)
+
+
+def test_e_model_descriptions_validate_and_describe_the_model(fmus):
+    from fmpy.validation import validate_fmu
+    for key in ("freecart_fmi3", "freecart_fmi2"):
+        assert validate_fmu(fmus[key]) == [], key
+    md3 = fmpy.read_model_description(fmus["freecart_fmi3"])
+    md2 = fmpy.read_model_description(fmus["freecart_fmi2"])
+    assert len(md3.eventIndicators) == 5 and md2.numberOfEventIndicators == 5
+    for md in (md3, md2):
+        assert md.modelExchange is not None and md.coSimulation is not None
+        names = {v.name: v for v in md.modelVariables}
+        for p in ("m", "I", "b", "r", "c_x", "c_y", "k_c", "k_v", "k_d", "k_dv", "g", "J_w", "h", "mu", "wheel",
+                  "drive_climb", "drive_other", "V_approach"):
+            assert names[p].causality == "parameter", p
+        for out in ("th", "c", "al", "d", "F_N", "F_fric", "v_s", "H", "xB", "yB", "x_o", "ground_contact",
+                    "corner_contact", "sticking", "s", "slip_distance", "slip_time", "x", "y", "phi"):
+            assert names[out].causality == "output", out
+        assert names["T"].causality == "input"
+        assert [v.name for v in md.modelVariables if v.derivative is not None] == [
+            f"der({s[0]})" for s in freecart.STATES]
+
+
+def test_standing_start_is_freesims_equilibrium(fmus):
+    tin, opts = CASES["a"]
+    q, mode = equilibrium_free(P, H, opts, tin.T0)
+    with freecart.FreeCartCS(P, H, opts, tin.T0) as fmu:
+        out = fmu.outputs()
+    assert np.max(np.abs(np.array([out["x"], out["y"], out["phi"]]) - q)) < 1e-12
+    assert (out["ground_contact"], out["corner_contact"], out["sticking"], out["s"]) == mode
+
+
+def test_bad_parameters_are_refused(fmus):
+    from pysim.core.errors import SimulationError
+    from pysim.fmi.run import CoSimFMU
+    log: list[str] = []
+
+    class Logged(CoSimFMU):
+        def _log3(self, env, status, category, message):
+            log.append(message.decode() if isinstance(message, bytes) else str(message))
+
+    with pytest.raises(Exception):
+        Logged(freecart.SPEC, {"wheel": 0.5})
+    assert any("wheel must be 0" in m for m in log), log
+    with pytest.raises(SimulationError, match="friction factor .* > mu = 0.01"):
+        # the preload cannot hold the wheel sticking against the corner with mu = 0.01
+        freecart.FreeCartCS(P, H, FreeOptions(mu=0.01), 0.73)
