@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-__all__ = ["cart_about", "forklift_about", "draw_cart", "draw_forklift"]
+__all__ = ["cart_about", "forklift_about", "freecart_about", "draw_cart", "draw_forklift", "draw_freecart"]
 
 
 def cart_about() -> str:
@@ -141,5 +141,77 @@ def draw_forklift(path: Path) -> None:
     ax.set_title("ForkliftSlipPlant from above: drive wheels 1 (right), 2 (left), steered wheel 3", fontsize=8)
     ax.set_xlabel("x_R [m]")
     ax.set_ylabel("y_R [m]")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def freecart_about() -> str:
+    """The free-wheel cart FMU's documentation text (HTML): the model, its assumptions and the paper."""
+    return """
+<h2>Model</h2>
+<p>The free-wheel cart of the pysim project (<code>docs/free_model.md</code>): the step-climbing cart of
+A. Wilhelm, W. Melek, J. Huissoon, C. Clark, G. Hirzinger, N. Sporer, M. Fuchs, <i>Dynamics of
+step-climbing with deformable wheels and applications for mobile robotics</i> (2007), with what that
+paper names as left out: slip at the corner, leaving and hitting the corner again, approaching the step
+with speed, the rear wheel climbing, the torque on either axle. Coordinates: the centre (<code>x</code>,
+<code>y</code>) of the climbing wheel (step corner at the origin, lower ground y = -h) and its spin angle
+<code>phi</code>. The equations of motion are derived by CasADi's automatic differentiation from the
+Lagrangian (<code>pysim/climb/free.py</code>) and exported as C code; the switching rules of the modes are
+those of the reference simulation <code>pysim/climb/freesim.py</code>.</p>
+<h2>Assumptions</h2>
+<ul>
+<li>Planar motion; rigid cart body; the other axle rolls on its ground line without slipping; the climbing
+wheel has the spin inertia <code>J_w</code>.</li>
+<li>The corner is a unilateral radial spring-damper (<code>k_c</code>, <code>k_d</code>): it acts while the
+undeformed tyre overlaps it and pushes (<code>corner_contact</code>). Coulomb friction with coefficient
+<code>mu</code>: stick (<code>sticking</code>) while the needed friction is below mu F_N, else slip against
+the slip velocity <code>v_s</code> (direction <code>s</code>).</li>
+<li>The lower ground is a vertical spring-damper (<code>k_v</code>, <code>k_dv</code>) without friction
+(<code>ground_contact</code> while <code>d</code> &gt; 0).</li>
+<li>Start: at rest in the stick equilibrium under the torque at initialisation (<code>V_approach</code> = 0),
+or rolling at <code>V_approach</code> with the tyre touching the corner at t = 0.</li>
+</ul>
+<h2>Use</h2>
+<p>Connect a torque to <code>T</code> (N m). The climb is complete when <code>x</code> reaches 0 (the wheel
+centre over the corner). With the published step 0.73 &rarr; 3.92 N m at 3 s and mu = 100 the tyre leaves
+the ground at 3.0832 s and the wheel is over the corner at 3.6516 s (16 mm step); with mu = 1.2 it slips
+from 3 s on and is over the corner at 3.3226 s.</p>
+"""
+
+
+def draw_freecart(path: Path) -> None:
+    """The free-wheel cart at the base of the 16 mm step in its stick equilibrium under the preload."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from ..climb import free
+    from ..climb.freesim import FreeOptions, equilibrium_free, free_vector
+    from ..climb.params import WILHELM2007 as P
+    h = 0.016
+    opts = FreeOptions()
+    q, mode = equilibrium_free(P, h, opts, P.T0)
+    o = free.functions()["outputs"](q=q, qd=[0, 0, 0], p=free_vector(P, h, opts), mode=list(mode), T=P.T0)
+    xB, yB, x_o, y_o, al, c = (float(o[k]) for k in ("xB", "yB", "x_o", "y_o", "al", "c"))
+    x, y, r = float(q[0]), float(q[1]), P.r
+    fig, ax = plt.subplots(figsize=(6.4, 3.0))
+    ax.fill([0, 0.12, 0.12, 0, 0], [0, 0, -h - 0.03, -h - 0.03, 0], color="0.75")       # the step
+    ax.plot([-0.65, 0, 0, 0.12], [-h, -h, 0, 0], "k", lw=1.5)
+    ax.add_patch(plt.Circle((x, y), r, fill=False, lw=2, color="tab:blue"))
+    ax.plot([x, x + 0.8 * r * math.sin(-q[2])], [y, y + 0.8 * r * math.cos(q[2])], color="tab:blue", lw=1)
+    ax.add_patch(plt.Circle((x_o, y_o), r, fill=False, lw=1.5, color="0.3"))
+    ax.fill([x, x_o, xB], [y, y_o, yB], color="tab:orange", alpha=0.5)
+    ax.plot([x, x_o], [y, y_o], color="tab:orange", lw=3)
+    ax.plot([xB], [yB], "k+", ms=8)
+    ax.annotate("centre of mass", (xB, yB), (xB - 0.05, yB + 0.05), fontsize=8)
+    ax.plot([0], [0], "ro", ms=4)
+    ax.annotate("step corner: stick/slip", (0, 0), (0.01, 0.06), arrowprops={"arrowstyle": "->"}, fontsize=8)
+    ax.annotate("W = (x, y), spin phi", (x, y), (x - 0.02, y + r + 0.02), fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_xlim(x_o - r - 0.05, 0.13)
+    ax.set_ylim(-h - 0.03, max(y + r, yB) + 0.06)
+    ax.set_title(f"FreeWheelCart at rest before the step (x = {x * 1e3:.2f} mm, y = {y * 1e3:.2f} mm, "
+                 f"c = {c * 1e3:.3f} mm)", fontsize=9)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
     fig.tight_layout()
     _save(fig, path)

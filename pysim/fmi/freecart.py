@@ -28,6 +28,7 @@ from ..climb import free, freesim
 from ..climb.inputs import TorqueInput
 from ..climb.params import SPECS, WILHELM2007, CartParams
 from ..core.errors import InputError, SimulationError
+from . import docs as _docs
 from .build import Spec, Var, build as _build, generate_functions
 from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
 
@@ -201,22 +202,14 @@ def generate_casadi(dest: Path) -> Path:
     return generate_functions(dest, "freecart_casadi", (ode, outs, static, ground))
 
 
-def _about() -> str:
-    return ("<h2>Model</h2><p>The free-wheel cart of pysim (docs/free_model.md): the centre of the climbing wheel "
-            "is free, the wheel has its own spin with inertia J_w, the corner is a unilateral radial spring-damper "
-            "with Coulomb friction (stick/slip switch), the lower ground a vertical spring-damper. The modes "
-            "(ground contact, corner contact, stick, slip direction) switch where the event indicators change sign: "
-            "the ground penetration d, min(k_c c, k_c c + k_d c'), and mu F_N - |F_stick| (stick) or s v_s (slip); "
-            "two more indicators mark the top (x = 0) and the domain limit (c = min(h, r)).</p>")
-
-
 SPEC = Spec(key="freecart", id=MODEL_ID,
             description="Free-wheel cart climbing a step: free wheel centre and spin, unilateral corner with "
                         "Coulomb stick/slip (CasADi model equations, pysim FMI layer)",
             generated="freecart_casadi", variables=variables, generate=generate_casadi,
             p_names=tuple(free.PARAM_NAMES), p_default=_p_default, extra_defines=_extra, nz=5,
             indicator=("d", "z_corner", "z_friction", "z_top", "z_domain"),
-            symbolic=symbolic, about=_about)
+            symbolic=symbolic, about=lambda: _docs.freecart_about(),
+            draw=lambda path: _docs.draw_freecart(path))
 
 
 def build(out_dir: Path | None = None, only_if_changed: bool = False) -> dict:

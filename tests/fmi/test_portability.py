@@ -21,7 +21,7 @@ fmpy = pytest.importorskip("fmpy")
 
 from pysim.fmi import build as fmubuild, models as fmumodels   # noqa: E402
 
-KEYS = ("fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2")
+KEYS = ("fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2", "freecart_fmi3", "freecart_fmi2")
 
 
 @pytest.fixture(scope="module")
@@ -47,6 +47,13 @@ def _trajectory(path: str) -> np.ndarray:
     if md.modelName == "StepClimbingCart":
         sig = np.array([(0, .73), (3, .73), (3, 3.92), (4, 3.92)], dtype=[("time", float), ("T", float)])
         out, start, stop = ["th", "c", "th_dot", "F_N"], 2.9, 3.7
+    elif md.modelName == "FreeWheelCart":         # slips from the torque step on and climbs
+        sig = np.array([(0, .73), (3, .73), (3, 3.92), (4, 3.92)], dtype=[("time", float), ("T", float)])
+        out, start, stop = ["x", "y", "phi", "F_N", "slip_distance"], 2.9, 3.3
+        r = fmpy.simulate_fmu(path, fmi_type="CoSimulation", stop_time=stop, output_interval=1e-3, input=sig,
+                              output=out, relative_tolerance=1e-8, start_values={"mu": 1.2})
+        sel = r["time"] >= start
+        return np.array([r[k][sel] for k in out])
     else:
         sig = np.array([(0, -60, -45, 0), (0.5, -60, -45, 0.3), (2, -60, -45, 0.3)],
                        dtype=[("time", float), ("tau1", float), ("tau2", float), ("beta_cmd", float)])
@@ -268,7 +275,7 @@ def test_documentation_is_inside_the_fmu(fmus, key):
         png = z.read("documentation/model.png")
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
     assert "model.png" in html and "MIT" in html and "Assumptions" in html
-    assert ("Wilhelm" in html) if key.startswith("fmi") else ("Gracia" in html)
+    assert ("Gracia" in html) if key.startswith("forklift") else ("Wilhelm" in html)
     md = fmpy.read_model_description(fmus[key])
     for v in md.modelVariables:               # every variable with its unit in the table
         assert f"<code>{v.name}</code>" in html

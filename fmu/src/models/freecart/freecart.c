@@ -171,7 +171,7 @@ static int equilibrium(Model *m, char *msg, int n) {
             while (step > 1e-6) {
                 cand[0] = xy[0] + step * d[0];
                 cand[1] = xy[1] + step * d[1];
-                if (cand[0] < 0 && fabs(hypot(cand[0], cand[1]) - r) < 0.5 * r) break;
+                if (cand[0] < 0 && fabs(sqrt(cand[0] * cand[0] + cand[1] * cand[1]) - r) < 0.5 * r) break;
                 step *= 0.5;
             }
             xy[0] = cand[0];
