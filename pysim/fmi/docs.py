@@ -202,7 +202,7 @@ def draw_freecart(path: Path) -> None:
     ax.fill([x, x_o, xB], [y, y_o, yB], color="tab:orange", alpha=0.5)
     ax.plot([x, x_o], [y, y_o], color="tab:orange", lw=3)
     ax.plot([xB], [yB], "k+", ms=8)
-    ax.annotate("centre of mass", (xB, yB), (xB - 0.05, yB + 0.05), fontsize=8)
+    ax.annotate("centre of mass", (xB, yB), (xB + 0.02, yB - 0.01), fontsize=8)
     ax.plot([0], [0], "ro", ms=4)
     ax.annotate("step corner: stick/slip", (0, 0), (0.01, 0.06), arrowprops={"arrowstyle": "->"}, fontsize=8)
     ax.annotate("W = (x, y), spin phi", (x, y), (x - 0.02, y + r + 0.02), fontsize=8)

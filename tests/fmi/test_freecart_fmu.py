@@ -18,7 +18,8 @@ import pytest
 fmpy = pytest.importorskip("fmpy")
 
 from pysim.climb import free, inputs                                 # noqa: E402
-from pysim.climb.freesim import FreeOptions, approach_input, equilibrium_free, free_vector, simulate_free  # noqa: E402
+from pysim.climb.freesim import (FreeOptions, approach_input, equilibrium_free, free_vector,  # noqa: E402
+                                 rigid_static_free, simulate_free)
 from pysim.climb.params import WILHELM2007 as P                      # noqa: E402
 from pysim.fmi import freecart                                       # noqa: E402
 
@@ -163,6 +164,34 @@ def test_d_fmi2_and_model_exchange_on_case_a(fmus, version, interface, tol_t, to
     if interface == "cs":
         f3 = run_fmu("a")
         assert np.array_equal(f3.t, f.t) and np.array_equal(f3.x, f.x)
+
+
+VARIANTS = {   # the options reach the FMU: both axles driven, the rear wheel climbing, only the other axle
+    # driven with slip, an approach fast enough to climb (measured: switches within 1e-9 s, top within
+    # 2e-10 s, states within 1.4e-7 of their range)
+    "all-drive": (FreeOptions(mu=100.0, drive="all"), 3.0),
+    "rear-wheel": (FreeOptions(mu=100.0, wheel="rear", drive="rear"), None),
+    "rear-drive-slip": (FreeOptions(mu=0.8, drive="rear"), 6.0),
+    "approach-climbs": (FreeOptions(mu=100.0, approach_speed=0.3), None),
+}
+
+
+@pytest.mark.parametrize("name", VARIANTS)
+def test_wheel_drive_and_approach_options_act_as_in_idas(fmus, name):
+    opts, torque = VARIANTS[name]
+    if torque is None:
+        torque = 1.2 * rigid_static_free(P, H, opts)["torque_peak"]
+    if opts.approach_speed:
+        tin = approach_input(P, "step", torque)
+    else:
+        T0 = P.T0 if opts.wheel == "front" else 0.5 * rigid_static_free(P, H, opts)["torque"]
+        tin = inputs.step(torque, T0=T0, t_on=1.0)
+    r = simulate_free(P, H, tin, opts, **REF_TOL)
+    f = freecart.simulate_free_fmu(P, H, tin, opts)
+    assert r.verdict == f.verdict == "climbed"
+    assert assert_same_events(r, f, 5e-9) < 5e-9
+    assert abs(f.t_top - r.t_top) < 2e-8
+    assert np.all(state_errors(r, f) < 5e-7), state_errors(r, f)
 
 
 def test_e_model_descriptions_validate_and_describe_the_model(fmus):
