@@ -83,6 +83,39 @@ def _input_args(p: argparse.ArgumentParser, default_backend: str = backends.DEFA
     _backend_arg(p, default_backend)
 
 
+def _beyond_args(p, dynamic: bool = True):
+    """Options of the free-wheel model (docs/free_model.md); with none of them a run is the paper's model."""
+    g = p.add_argument_group("beyond the paper (free-wheel model; any of these selects it)")
+    g.add_argument("--wheel", choices=["front", "rear"], default="front",
+                   help="the wheel that meets the step: front, or rear with the front wheel on the upper level")
+    g.add_argument("--drive", choices=["front", "rear", "all"], default="front",
+                   help="the driven axle(s), the same torque on each: a non-driven climbing wheel is pushed by the other axle")
+    if dynamic:
+        g.add_argument("--corner-friction", type=_finite_float, default=None, metavar="MU",
+                       help="Coulomb friction coefficient at the corner: the wheel may slip (default: no slip)")
+        g.add_argument("--approach-speed", type=_finite_float, default=0.0, metavar="V",
+                       help="roll towards the step at V m/s; the tyre meets the corner at t = 0 and the torque "
+                            "input starts there (default 0: standing start against the corner)")
+        g.add_argument("--whole", action="store_true",
+                       help="the whole cart: the front wheel's climb, then the rear wheel's (the harder decides)")
+
+
+def _free_options(args):
+    """FreeOptions when a free-wheel option is given, else None (the paper's model)."""
+    from ..climb.freesim import MU_NO_SLIP, FreeOptions
+    mu = getattr(args, "corner_friction", None)
+    V = getattr(args, "approach_speed", 0.0)
+    if mu is None and not V and args.wheel == "front" and args.drive == "front" and not getattr(args, "whole", False):
+        return None
+    return FreeOptions(mu=MU_NO_SLIP if mu is None else mu, wheel=args.wheel, drive=args.drive, approach_speed=V)
+
+
+def _free_backend(args):
+    if getattr(args, "explicit_backend", False) and args.backend != "casadi":
+        raise InputError(f"the free-wheel model (--corner-friction, --approach-speed, --wheel, --drive, --whole) runs "
+                         f"on the casadi backend, not {args.backend}")
+
+
 def _parallel_args(p):
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS",
@@ -134,6 +167,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("static", help="rigid static torque to hold the cart at the base of the step")
     _common(p)
+    _beyond_args(p, dynamic=False)
 
     p = sub.add_parser("climb", help="simulate one climb from the preload equilibrium")
     _common(p)
@@ -143,11 +177,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--t-max", type=_finite_float, default=None, metavar="S",
                    help="give up (verdict undecided) at this time in s (default: constant torque + 10 s)")
     p.add_argument("--csv", metavar="FILE", help="write the time series (SI units) to a CSV file")
+    _beyond_args(p)
 
     p = sub.add_parser("min-torque", help="minimum torque that climbs (bisection on a verified bracket)")
     _common(p)
     _input_args(p, backends.THRESHOLD_DEFAULT)
     p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bracket width in N m (default 1e-3)")
+    _beyond_args(p)
 
     p = sub.add_parser("modelica", help="check the Modelica library with rumoca, or rewrite its reference trajectories")
     p.add_argument("action", choices=["check", "references", "list"],
@@ -330,6 +366,17 @@ def write_csv_atomic(path: str, columns: dict[str, np.ndarray], units: dict[str,
 def cmd_static(args):
     from ..climb.statics import rigid_static
     P = _params(args)
+    opts = _free_options(args)
+    if opts is not None:
+        from ..climb.freesim import rigid_static_free
+        res = rigid_static_free(P, args.step_height, opts)
+        res.pop("curve")
+        res["params"] = P.to_dict()
+        emit(args, res, [
+            f"rigid static torque ({opts.wheel} wheel climbs, {opts.drive} drive, per driven axle) at the base of a "
+            f"{args.step_height * 1e3:.2f} mm step: {res['torque']:.4f} N m",
+            f"peak along the climb: {res['torque_peak']:.4f} N m at th = {res['theta_peak_deg']:.3f} deg"])
+        return
     res = rigid_static(P, args.step_height)
     res["params"] = P.to_dict()
     emit(args, res, [
@@ -339,12 +386,62 @@ def cmd_static(args):
     ])
 
 
+def _free_climb(args, P, opts):
+    from ..climb.freesim import approach_input, simulate_free
+    from ..climb.thresholds import make_input
+    import dataclasses
+    _free_backend(args)
+    wheels = ("front", "rear") if args.whole else (opts.wheel,)
+    runs = {}
+    for wheel in wheels:
+        o = dataclasses.replace(opts, wheel=wheel)
+        tin = (approach_input(P, args.input, args.torque, args.rate) if o.approach_speed > 0
+               else make_input(P, args.input, args.torque, args.rate))
+        runs[wheel] = simulate_free(P, args.step_height, tin, o, t_max=args.t_max)
+    return runs
+
+
+def _free_lines(res, out: dict) -> list[str]:
+    o = res.options
+    lines = [f"free-wheel model: {o.wheel} wheel climbs, {o.drive} drive, corner friction {o.mu:g}, "
+             f"approach {o.approach_speed:g} m/s, J_w = {res.params.J_w:g} kg m^2",
+             f"verdict: {res.verdict}" + (f" ({res.invalid_reason})" if res.invalid_reason else "")]
+    if res.t_liftoff is not None:
+        lines.append(f"ground lift-off at {res.t_liftoff:.4f} s")
+    if res.t_top is not None:
+        lines.append(f"top of the step at {res.t_top:.4f} s")
+    lines.append(f"slip at the corner: {out['slip_distance'] * 1e3:.4g} mm in {out['time_slipping']:.4g} s; "
+                 f"the corner let go {out['corner_releases']} time(s)")
+    lines.append(f"peak radial compression c_max = {out['c_max'] * 1e3:.3f} mm, peak corner force {out['F_N_max']:.4g} N")
+    return lines
+
+
 def cmd_climb(args):
     from ..climb.result import SERIES_UNITS
     from ..climb.thresholds import make_input
     if args.csv is not None:
         check_output_file(args.csv, "--csv")
     P = _params(args)
+    opts = _free_options(args)
+    if opts is not None:
+        runs = _free_climb(args, P, opts)
+        outs = {w: r.summary() for w, r in runs.items()}
+        lines = [line for w, r in runs.items() for line in _free_lines(r, outs[w])]
+        if args.whole:
+            verdicts = [r.verdict for r in runs.values()]
+            whole = ("climbed" if all(v == "climbed" for v in verdicts) else
+                     next(v for v in ("invalid", "undecided", "failed") if v in verdicts))
+            out = {"verdict": whole, "front": outs["front"], "rear": outs["rear"], "whole": True}
+            lines.append(f"whole cart: {whole}")
+        else:
+            out = outs[opts.wheel]
+        if args.csv is not None:
+            from ..climb.freesim import FREE_SERIES_UNITS
+            first = next(iter(runs.values()))
+            write_csv_atomic(args.csv, {k: first.series()[k] for k in FREE_SERIES_UNITS}, FREE_SERIES_UNITS)
+            out["csv"] = args.csv
+        emit(args, out, lines)
+        return
     tin = make_input(P, args.input, args.torque, args.rate)
     res = backends.get(args.backend).simulate(P, args.step_height, tin, t_max=args.t_max)
     out = res.summary()
@@ -365,6 +462,26 @@ def cmd_climb(args):
 def cmd_min_torque(args):
     from ..climb.thresholds import min_torque
     P = _params(args)
+    opts = _free_options(args)
+    if opts is not None:
+        import dataclasses
+        from ..climb.freesim import min_torque_free
+        _free_backend(args)
+        wheels = ("front", "rear") if args.whole else (opts.wheel,)
+        res = {w: min_torque_free(P, args.step_height, dataclasses.replace(opts, wheel=w), args.input, args.rate,
+                                  tol=args.tol) for w in wheels}
+        lines = [f"minimum {args.input} torque ({w} wheel climbs, {opts.drive} drive, corner friction {opts.mu:g}, "
+                 f"approach {opts.approach_speed:g} m/s) for {args.step_height * 1e3:.2f} mm: {r['torque']:.4f} N m "
+                 f"per driven axle ({r['simulations']} simulations)" for w, r in res.items()]
+        if args.whole:
+            worst = max(res, key=lambda w: res[w]["torque"])
+            out = {"torque": res[worst]["torque"], "deciding_wheel": worst, "front": res["front"], "rear": res["rear"],
+                   "whole": True, "backend": "casadi"}
+            lines.append(f"whole cart: {out['torque']:.4f} N m (the {worst} wheel decides)")
+        else:
+            out = {**res[opts.wheel], "backend": "casadi", "model": "free-wheel"}
+        emit(args, out, lines)
+        return
     res = min_torque(P, args.step_height, args.input, args.rate, tol=args.tol,
                      backend=backends.get(args.backend))
     res["backend"] = args.backend
@@ -690,7 +807,9 @@ def main(argv=None) -> int:
     """Run one command; returns the exit status (0 ok, 1 a check found a problem, 2 bad input,
     3 no convergence, 130 interrupted)."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    raw = sys.argv[1:] if argv is None else list(argv)
+    args = parser.parse_args(raw)
+    args.explicit_backend = any(a == "--backend" or a.startswith("--backend=") for a in raw)
     try:
         status = COMMANDS[args.command](args)
     except InputError as exc:

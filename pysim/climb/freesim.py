@@ -13,7 +13,8 @@ scanned:
 
 The first one is located by integrating its grid interval again on finer grids down to 1e-10 s,
 the mode changed and the integration restarted.  ``failed``: with the torque constant, the wheel
-centre stays at rest (speed below ``V_REST`` for ``REST_DWELL``) below the top, or the cart is
+centre has come to rest below the top (speed below ``V_REST`` over a whole window, and, while
+sticking, the state next to a stable static equilibrium: positive definite stiffness), or the cart is
 thrown back: off the corner, with nothing horizontal acting on it (the lower ground carries no
 friction, the other axle is not driven), its centre of mass moving away so far that the wheel can
 no longer reach the corner.
@@ -38,17 +39,17 @@ from .params import CartParams
 from .result import param_vector
 from .simulate import _advance, _Integrator
 
-__all__ = ["MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "REST_DWELL", "free_vector",
+__all__ = ["MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
            "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
-           "approach_input", "SCAN_POINTS", "min_torque_free"]
+           "approach_input", "SCAN_POINTS", "min_torque_free", "FREE_SERIES_UNITS"]
 
 MU_NO_SLIP = 100.0       # a coefficient the paper's cart never needs (its largest need is about 7.4)
 WHEELS = ("front", "rear")
 DRIVES = ("front", "rear", "all")
-V_REST = 1e-5            # m/s: the wheel centre counts as at rest below this speed ...
-REST_DWELL = 0.2         # s: ... for this long
+V_REST = 1e-4            # m/s: the wheel centre counts as at rest below this speed over a window
 N_OUT = 200
-WINDOW = 0.2             # s
+WINDOW = 0.2             # s: integration window ...
+WINDOW_FIRST = 1e-3      # s: ... starting at this after every switch (switches come in clusters), x10 a window
 VS_BAND = 1e-9           # m/s: a slip velocity below this counts as zero when a contact starts
 RTOL, ATOL = 1e-8, 1e-10
 
@@ -201,6 +202,16 @@ def start_state(params: CartParams, h: float, opts: FreeOptions, T0: float):
     mon = _monitor1(state[:3], state[3:], p, [1, 1, 0, 0], T0)
     s = float(np.sign(mon["v_s"])) if abs(mon["v_s"]) > VS_BAND else 0.0
     return state, [1, 1, 0 if s else 1, s]
+
+
+def _resting(x, p, mode, T) -> bool:
+    """At rest for good: sticking next to a stable static equilibrium (the stiffness of the
+    effective potential in (x, y) positive definite), or spinning in place (slip) or off the corner
+    with the wheel centre at rest."""
+    if not (mode[1] and mode[2]):
+        return True
+    _, J = free.functions()["static"](x[:2], p, mode[0], T)
+    return bool(np.all(np.linalg.eigvalsh(0.5 * (np.array(J) + np.array(J).T)) > 0))
 
 
 def _monitor1(q, qd, p, mode, T) -> dict:
@@ -424,8 +435,7 @@ EVENT_NAMES = {("ground", 0): "lift-off", ("ground", 1): "touch-down", ("corner"
 
 
 def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, options: FreeOptions = FreeOptions(), *,
-                  t_max: float | None = None, rtol: float = RTOL, atol: float = ATOL, max_events: int = 400,
-                  stop_at_failure: bool = True) -> FreeResult:
+                  t_max: float | None = None, rtol: float = RTOL, atol: float = ATOL, max_events: int = 400) -> FreeResult:
     """Simulate the free-wheel cart (see the module docstring for the events and verdicts)."""
     tin = torque_input
     if tin.kind == "callable":
@@ -463,8 +473,8 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
         record(0.0, x[:, None], acc[:, None], tin.T0)
         t = tin.t_start
     verdict, invalid_reason = "undecided", ""
-    rest_since = None
     n_calls = n_steps = 0
+    win = WINDOW_FIRST
     for (ta, tb, a0, a1) in tin.segments(t_max):
         torque_at = lambda tt: a0 + a1 * np.asarray(tt)
         first = True
@@ -472,7 +482,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
             if first:
                 record(t, x[:, None], acc[:, None], torque_at(t))
                 first = False
-            span = min(WINDOW, tb - t)
+            span = min(win, tb - t)
             z0 = np.array(accel(x[:3], x[3:], p, mode, torque_at(t))).ravel()
             out, used, span = _advance_robust(integ, x, z0, p + list(mode) + [a0, a1], t, span)
             n_calls += 1
@@ -490,18 +500,14 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
                 record(tg[1:], X[:, 1:], acc[:, None] + Qd[:, 1:], Tg[1:])
                 acc = acc + Qd[:, -1]
                 x, t = X[:, -1].copy(), tg[-1]
+                win = min(WINDOW, 10 * win)
                 if t >= t_const - 1e-12 and not mode[1] and not options.drive_other and mon["vxB"][-1] < 0 \
                         and mon["xB"][-1] + reach < -params.r:
                     events.append({"t": float(t), "kind": "thrown back"})
                     verdict = "failed"
-                elif t >= t_const - 1e-12:
-                    if np.max(mon["speed"]) < V_REST:
-                        rest_since = tg[0] if rest_since is None else rest_since
-                        if t - rest_since >= REST_DWELL - 1e-12:
-                            events.append({"t": float(t), "kind": "at rest"})
-                            verdict = "failed"
-                    else:
-                        rest_since = None
+                elif t >= t_const - 1e-12 and np.max(mon["speed"]) < V_REST and _resting(x, p, mode, Tg[-1]):
+                    events.append({"t": float(t), "kind": "at rest"})
+                    verdict = "failed"
                 continue
             k = min(j for j, _ in hits)
             kinds = [kind for j, kind in hits if j == k]
@@ -514,6 +520,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
             record(te, xe[:, None], acc[:, None], torque_at(te))
             x, t = xe, te
             first = True
+            win = WINDOW_FIRST
             if kind == "top":
                 events.append({"t": float(te), "kind": "top"})
                 verdict = "climbed"
@@ -532,13 +539,10 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
                 events.append({"t": float(te), "kind": EVENT_NAMES[(kind, int(mode[0 if kind == "ground" else 1]))]})
             if mode[1] and (mode[2] != old[2] or mode[3] != old[3] or kind == "corner"):
                 events.append({"t": float(te), "kind": "stick" if mode[2] else f"slip {'+' if mode[3] > 0 else '-'}"})
-            rest_since = None
             if len(events) > max_events:
                 raise SimulationError(f"more than {max_events} switching events (chattering) by t = {te:.6g} s")
         if verdict != "undecided":
             break
-    if verdict == "failed" and not stop_at_failure:
-        pass
     stats = {"idas_steps": n_steps, "idas_calls": n_calls, "wall_s": time.perf_counter() - wall0, "rtol": rtol,
              "atol": atol}
     cat = lambda key: np.concatenate(cols[key])
@@ -627,3 +631,11 @@ def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOpt
             lo = mid
     return {"torque": hi, "bracket": [lo, hi], "simulations": n, "input": kind, "rate": rate, "step_height": h,
             "tol": tol, **options.to_dict()}
+
+
+FREE_SERIES_UNITS = {
+    "t": "s", "x": "m", "y": "m", "phi": "rad", "th": "rad", "c": "m", "al": "rad", "d": "m", "xB": "m", "yB": "m",
+    "x_o": "m", "F_N": "N", "F_fric": "N", "F_ground": "N", "v_s": "m/s", "gamma": "1", "kappa": "1", "stick": "1",
+    "s": "1", "kinetic": "J", "U_corner": "J", "U_ground": "J", "U_gravity": "J", "W_torque": "J",
+    "E_dissipated": "J", "slip_distance": "m", "slip_time": "s", "torque": "N m",
+}
