@@ -42,11 +42,12 @@ LEAD = 0.2                         # s of scene time shown before the motion sta
 _FOLLOW = 1.6                      # a view follows the motion when the union of its boxes exceeds this factor
 
 
-def check_gif_path(path) -> Path:
-    """Refuse, before any work, a target that is not a writable ``.gif`` file (InputError)."""
+def check_gif_path(path, what: str = "animation file") -> Path:
+    """Refuse, before any work, a target that is not a writable ``.gif`` file (InputError, one line
+    naming ``what``)."""
     if not str(path).lower().endswith(".gif"):
-        raise InputError(f"animation file {path} must end in .gif")
-    return check_output_file(path, "animation file")
+        raise InputError(f"{what} {path} must end in .gif")
+    return check_output_file(path, what)
 
 
 def frame_times(t0: float, t1: float, *, fps: float, speed: float, max_frames: int) -> np.ndarray:

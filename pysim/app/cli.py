@@ -143,6 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--t-max", type=_finite_float, default=None, metavar="S",
                    help="give up (verdict undecided) at this time in s (default: constant torque + 10 s)")
     p.add_argument("--csv", metavar="FILE", help="write the time series (SI units) to a CSV file")
+    p.add_argument("--animate", metavar="FILE.gif", help="write an animated GIF of the climb, to scale, in real time")
 
     p = sub.add_parser("min-torque", help="minimum torque that climbs (bisection on a verified bracket)")
     _common(p)
@@ -344,6 +345,9 @@ def cmd_climb(args):
     from ..climb.thresholds import make_input
     if args.csv is not None:
         check_output_file(args.csv, "--csv")
+    if args.animate is not None:
+        from .animate import check_gif_path
+        check_gif_path(args.animate, "--animate")
     P = _params(args)
     tin = make_input(P, args.input, args.torque, args.rate)
     res = backends.get(args.backend).simulate(P, args.step_height, tin, t_max=args.t_max)
@@ -351,6 +355,10 @@ def cmd_climb(args):
     if args.csv is not None:
         write_csv_atomic(args.csv, res.series(), SERIES_UNITS)
         out["csv"] = args.csv
+    if args.animate is not None:
+        from ..climb.scene import scene_from_result
+        from .animate import write_gif
+        out["animation"] = str(write_gif(scene_from_result(res), args.animate))
     lines = [f"verdict: {res.verdict}" + (f" ({res.invalid_reason})" if res.invalid_reason else "")]
     if res.t_liftoff is not None:
         lines.append(f"ground lift-off at {res.t_liftoff:.4f} s")
@@ -359,6 +367,8 @@ def cmd_climb(args):
     lines.append(f"peak radial compression c_max = {out['c_max'] * 1e3:.3f} mm")
     if out["mu_max"] is not None:
         lines.append(f"largest required corner friction mu_c = {out['mu_max']:.3g} (F_N min {out['F_N_min']:.3g} N)")
+    if "animation" in out:
+        lines.append(f"wrote {out['animation']}")
     emit(args, out, lines)
 
 

@@ -158,5 +158,5 @@ def resample(scene: Scene, times) -> Scene:
             values[name] = scene.slipping[idx] if t.size == 1 else scene.slipping[idx_step]
         else:
             a = getattr(scene, name)
-            values[name] = a[idx] + w * (a[nxt] - a[idx])
+            values[name] = (1.0 - w) * a[idx] + w * a[nxt]        # exact at the samples
     return Scene(**values)
