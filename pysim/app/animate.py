@@ -78,17 +78,12 @@ def default_time_range(scene: Scene) -> tuple[float, float]:
 
 
 def exaggeration(c_max: float, r: float) -> float:
-    """Factor for drawing the compression bar: 1 if c_max is at least 0.1 r, else the largest of
-    1, 2, 5, 10, 20, 50, ... that keeps the bar within 0.35 r."""
-    if c_max <= 0 or c_max >= 0.1 * r:
+    """Factor for drawing the compression bar: 1 if c_max is at least 0.1 r (or below 1e-4 r, no
+    visible compression), else the largest of 1, 2, 5, 10, 20, 50, 100 that keeps the bar within
+    0.35 r."""
+    if c_max <= 1e-4 * r or c_max >= 0.1 * r:
         return 1.0
-    factor = 1.0
-    for k in range(12):
-        for m in (1, 2, 5):
-            f = m * 10.0 ** k
-            if f * c_max <= 0.35 * r:
-                factor = f
-    return factor
+    return max(f for f in (1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0) if f == 1.0 or f * c_max <= 0.35 * r)
 
 
 def frame_size(dpi: float) -> tuple[int, int]:
@@ -220,6 +215,7 @@ def write_gif(scene: Scene, path, *, fps: float = 25, speed: float = 1.0, max_fr
     pts_y = np.column_stack([frames.yW - r, frames.yW + r, frames.yO - r, frames.yO + r, frames.yB])
     cart_lo = np.column_stack([np.minimum(pts_x.min(axis=1), 0.0), np.minimum(pts_y.min(axis=1), -h)])
     cart_hi = np.column_stack([np.maximum(pts_x.max(axis=1), 0.0), pts_y.max(axis=1)])
+    cart_hi[:, 1] += 0.35 * (cart_hi[:, 1] - cart_lo[:, 1])         # headroom for the text and the legend
     cart_x, cart_y = _views(cart_lo, cart_hi, _axes_ratio(fig, ax_cart), 0.12 * r)
     W = np.column_stack([frames.xW, frames.yW])
     zoom_x, zoom_y = _views(W - 1.15 * r, W + 1.15 * r, _axes_ratio(fig, ax_zoom), 0.05 * r)

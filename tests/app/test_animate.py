@@ -192,3 +192,48 @@ def test_the_cli_writes_the_animation_and_names_it_in_the_json(tmp_path, capsys,
     assert out["animation"] == str(target) and out["climbed"] is True
     with Image.open(target) as im:
         assert im.n_frames > 1 and im.size == frame_size(10)
+
+
+def synthetic_scene(r=0.0738, h=0.016, b=0.477, c_x=0.215, c_y=0.25) -> Scene:
+    """A free-model-like front-wheel climb: rolls in from x = -0.3 m, hits the corner, bounces off
+    and back, slips, climbs."""
+    t = np.linspace(0.0, 2.0, 401)
+    e = r - h
+    th0 = math.pi - math.asin(e / r)
+    s = np.clip((t - 0.6) / 1.2, 0, 1)                       # progress round the corner
+    th = th0 + (math.pi / 2 - th0) * s
+    c = 0.002 * np.sin(np.pi * s) * (s > 0)
+    c = np.where((t > 0.9) & (t < 1.0), -0.001, c)           # off the corner for a while
+    rho = r - c
+    xW = np.where(t < 0.6, -0.3 + (r * math.cos(th0) + 0.3) * t / 0.6, rho * np.cos(th))
+    yW = np.where(t < 0.6, e, np.maximum(rho * np.sin(th), e))
+    yO = np.full_like(t, e)
+    al = np.arcsin((yW - yO) / b)
+    u, n = np.array([np.cos(al), np.sin(al)]), np.array([-np.sin(al), np.cos(al)])
+    B = np.array([xW, yW]) - c_x * u + c_y * n
+    slipping = (t > 1.1) & (t < 1.3) & (c > 0)
+    phi = np.cumsum(np.r_[0.0, np.hypot(np.diff(xW), np.diff(yW))]) / r + np.where(slipping, 3 * (t - 1.1), 0)
+    return Scene(t=t, xW=xW, yW=yW, phi=np.maximum.accumulate(phi), al=al, xO=xW - b * np.cos(al), yO=yO,
+                 xB=B[0], yB=B[1], c=c, d=e - yW, slipping=slipping, F_N=np.where(c > 0, 6e4 * c, 0.0),
+                 torque=np.full_like(t, 3.0), r=r, h=h, b=b, wheel="front", title="synthetic")
+
+
+def test_a_scene_with_slip_an_approach_and_a_bounce_is_drawn(tmp_path):
+    sc = synthetic_scene()
+    assert animate.default_time_range(sc) == (0.0, 2.0)                     # moving from the start
+    path = tmp_path / "free.gif"
+    write_gif(sc, path, fps=5, dpi=10)
+    with Image.open(path) as im:
+        assert im.n_frames == 11
+
+
+def test_the_zoom_follows_a_wheel_that_travels_and_stays_put_for_one_that_does_not():
+    r = 0.07
+    far = np.column_stack([np.linspace(-0.5, 0.0, 20), np.full(20, r)])
+    x, y = animate._views(far - r, far + r, 1.0, 0.0)
+    assert np.all(np.diff(x[:, 0]) > 0)                                     # moves with the wheel
+    np.testing.assert_allclose(x[:, 1] - x[:, 0], 2 * r)
+    near = np.column_stack([np.linspace(-0.05, 0.0, 20), np.full(20, r)])
+    x, y = animate._views(near - r, near + r, 1.0, 0.0)
+    assert np.all(x == x[0]) and np.all(y == y[0])                           # one fixed view
+    assert x[0, 0] <= -0.05 - r + 1e-12 and x[0, 1] >= r - 1e-12 and (x[0, 1] - x[0, 0]) == pytest.approx(y[0, 1] - y[0, 0])
