@@ -177,6 +177,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--t-max", type=_finite_float, default=None, metavar="S",
                    help="give up (verdict undecided) at this time in s (default: constant torque + 10 s)")
     p.add_argument("--csv", metavar="FILE", help="write the time series (SI units) to a CSV file")
+    p.add_argument("--animate", metavar="FILE.gif", help="write an animated GIF of the climb, drawn to scale")
+    p.add_argument("--animate-speed", type=_finite_float, default=1.0, metavar="F",
+                   help="playback speed of the GIF: 1 real time, 0.25 four times slower")
     _beyond_args(p)
 
     p = sub.add_parser("min-torque", help="minimum torque that climbs (bisection on a verified bracket)")
@@ -421,6 +424,9 @@ def cmd_climb(args):
     from ..climb.thresholds import make_input
     if args.csv is not None:
         check_output_file(args.csv, "--csv")
+    if args.animate is not None:
+        from .animate import check_gif_path
+        check_gif_path(args.animate, "--animate")
     P = _params(args)
     opts = _free_options(args)
     if opts is not None:
@@ -440,6 +446,12 @@ def cmd_climb(args):
             first = next(iter(runs.values()))
             write_csv_atomic(args.csv, {k: first.series()[k] for k in FREE_SERIES_UNITS}, FREE_SERIES_UNITS)
             out["csv"] = args.csv
+        if args.animate is not None:
+            from ..climb.scene import scene_from_free
+            from .animate import write_gif
+            out["animation"] = str(write_gif(scene_from_free(next(iter(runs.values()))), args.animate,
+                                                 speed=args.animate_speed))
+            lines.append(f"wrote {args.animate}")
         emit(args, out, lines)
         return
     tin = make_input(P, args.input, args.torque, args.rate)
@@ -448,6 +460,10 @@ def cmd_climb(args):
     if args.csv is not None:
         write_csv_atomic(args.csv, res.series(), SERIES_UNITS)
         out["csv"] = args.csv
+    if args.animate is not None:
+        from ..climb.scene import scene_from_result
+        from .animate import write_gif
+        out["animation"] = str(write_gif(scene_from_result(res), args.animate, speed=args.animate_speed))
     lines = [f"verdict: {res.verdict}" + (f" ({res.invalid_reason})" if res.invalid_reason else "")]
     if res.t_liftoff is not None:
         lines.append(f"ground lift-off at {res.t_liftoff:.4f} s")
@@ -456,6 +472,8 @@ def cmd_climb(args):
     lines.append(f"peak radial compression c_max = {out['c_max'] * 1e3:.3f} mm")
     if out["mu_max"] is not None:
         lines.append(f"largest required corner friction mu_c = {out['mu_max']:.3g} (F_N min {out['F_N_min']:.3g} N)")
+    if "animation" in out:
+        lines.append(f"wrote {out['animation']}")
     emit(args, out, lines)
 
 

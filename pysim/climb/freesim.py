@@ -470,7 +470,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
     events: list[dict] = []
     t = 0.0
     if tin.t_start > 0:                       # at rest under the preload until the torque changes
-        record(0.0, x[:, None], acc[:, None], tin.T0)
+        record(np.array([0.0, tin.t_start]), np.tile(x[:, None], (1, 2)), np.zeros((4, 2)), tin.T0)
         t = tin.t_start
     verdict, invalid_reason = "undecided", ""
     n_calls = n_steps = 0
