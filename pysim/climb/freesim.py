@@ -41,7 +41,7 @@ from .simulate import _advance, _Integrator
 
 __all__ = ["MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
            "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
-           "approach_input", "SCAN_POINTS", "min_torque_free", "FREE_SERIES_UNITS"]
+           "approach_input", "SCAN_POINTS", "min_torque_free", "FREE_SERIES_UNITS", "Release"]
 
 MU_NO_SLIP = 100.0       # a coefficient the paper's cart never needs (its largest need is about 7.4)
 WHEELS = ("front", "rear")
@@ -239,7 +239,7 @@ def _integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
            "quad": span * ca.vertcat(sub(E["power_in"]), 2 * E["D"] - E["slip_power"],
                                      kappa * (1 - st) * s * E["v_s"], kappa * (1 - st) * s * s)}
     grid = np.linspace(0, 1, n_out + 1)[1:]
-    opts = {"reltol": rtol, "abstol": atol, "suppress_algebraic": True, "max_num_steps": 200000,
+    opts = {"reltol": rtol, "abstol": atol, "suppress_algebraic": True, "max_num_steps": 200000, "quad_err_con": True,
             "disable_internal_warnings": True, **free.jit_options()}
     with in_jit_folder():
         F = ca.integrator("free_climb", "idas", dae, 0.0, list(grid), opts)
@@ -254,7 +254,8 @@ class FreeResult:
     """One run of the free-wheel model.  ``x`` (6, n): x, y (m, wheel centre from the corner), phi
     (rad, spin, clockwise), their rates; ``mode`` (4, n): gamma, kappa, stick, s; ``work_in`` (J)
     work of the torque; ``dissipated`` (J) by the dampers and the corner friction;
-    ``slip_distance`` (m) and ``slip_time`` (s) accumulated at the corner; all since t = 0."""
+    ``slip_distance`` (m) and ``slip_time`` (s) accumulated at the corner; all since t = 0;
+    ``tyre_energy`` (J) the elastic energy of a tyre relaxing off the corner (``Release``)."""
     verdict: str
     params: CartParams
     h: float
@@ -270,6 +271,7 @@ class FreeResult:
     slip_time: np.ndarray
     torque: np.ndarray
     stats: dict
+    tyre_energy: np.ndarray | None = None
     invalid_reason: str = ""
     backend: str = "casadi"
 
@@ -306,7 +308,8 @@ class FreeResult:
         o = {k: np.array(v).ravel() for k, v in zip(f.name_out(), out)}
         o.update(t=self.t, x=self.x[0], y=self.x[1], phi=self.x[2], torque=self.torque,
                  W_torque=self.work_in, E_dissipated=self.dissipated, slip_distance=self.slip_distance,
-                 slip_time=self.slip_time, gamma=self.mode[0], kappa=self.mode[1], stick=self.mode[2],
+                 slip_time=self.slip_time, E_tyre=(np.zeros(n) if self.tyre_energy is None else self.tyre_energy),
+                 gamma=self.mode[0], kappa=self.mode[1], stick=self.mode[2],
                  s=self.mode[3])
         return o
 
@@ -322,7 +325,7 @@ class FreeResult:
         stick = pushing & (s["stick"] > 0)
         need = np.abs(s["F_fric"][stick]) / s["F_N"][stick] if np.any(stick) else np.array([np.nan])
         n_release = sum(ev["kind"] == "corner released" for ev in self.events)
-        E = s["kinetic"] + s["U_corner"] + s["U_ground"] + s["U_gravity"]
+        E = s["kinetic"] + s["U_corner"] + s["U_ground"] + s["U_gravity"] + s["E_tyre"]
         balance = (E - E[0]) - (self.work_in - self.dissipated)
         return {
             "backend": f"free-wheel model ({self.backend})", "verdict": self.verdict, "climbed": self.climbed,
@@ -340,10 +343,38 @@ class FreeResult:
 # ----------------------------------------------------------------------------------------------
 # simulation
 # ----------------------------------------------------------------------------------------------
-def _conditions(mon: dict, mode, mu: float, params: CartParams, h: float, x) -> dict:
-    """Boolean arrays (over samples): which switch or end condition holds."""
+@dataclass(frozen=True)
+class Release:
+    """The tyre after it let go of the corner still compressed (c0 > 0 at t0): massless, it relaxes
+    through its own damper, delta(t) = c0 exp(-(t - t0) k_c / k_d), and touches the corner again
+    where the compression c catches up with delta.  Its elastic energy 1/2 k_c delta^2 is kept as
+    ``stored`` and the rest counted as dissipated."""
+    t0: float
+    c0: float
+    tau: float              # k_d / k_c, s
+
+    def delta(self, t):
+        t = np.asarray(t, dtype=float)
+        if self.tau <= 0:
+            return np.zeros_like(t)
+        return self.c0 * np.exp(-np.maximum(t - self.t0, 0.0) / self.tau)
+
+    def stored(self, t, k_c: float):
+        return 0.5 * k_c * self.delta(t) ** 2
+
+    def dissipated(self, t, k_c: float):
+        return 0.5 * k_c * self.c0 ** 2 - self.stored(t, k_c)
+
+
+def _conditions(mon: dict, mode, mu: float, params: CartParams, h: float, x, t=None,
+                release: Release | None = None) -> dict:
+    """Boolean arrays (over samples at times t): which switch or end condition holds."""
     gamma, kappa, stick, s = mode
-    out = {"ground": (mon["d"] > 0) != bool(gamma), "corner": (mon["corner"] > 0) != bool(kappa),
+    if kappa:
+        corner = mon["corner"] <= 0
+    else:
+        corner = mon["c"] > (0.0 if release is None else release.delta(t))
+    out = {"ground": (mon["d"] > 0) != bool(gamma), "corner": corner,
            "top": x[0] >= 0, "invalid": mon["c"] >= min(h, params.r)}
     if kappa:
         if stick:
@@ -390,7 +421,7 @@ def _advance_robust(integ, x, z, pm, t, span):
             span = span / 10
 
 
-def _scan(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, kinds):
+def _scan(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, kinds, release=None):
     """Integrate [t0, t0 + span] on the output grid; the first sample where one of ``kinds`` holds
     (index k >= 1, the kinds holding there), with the grid (t, X, Z, quadratures)."""
     out, _, span = _advance_robust(integ, x0, z0, p + list(mode) + [a0, a1], t0, span)
@@ -401,7 +432,7 @@ def _scan(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, kinds):
     f = free.compiled("monitor", tg.size)
     mon = {k: np.array(v).ravel() for k, v in
            zip(f.name_out(), f(X[:3], X[3:], np.array(p), np.array(mode, float), (a0 + a1 * tg)[None, :]))}
-    cond = _conditions(mon, mode, mu, params, h, X)
+    cond = _conditions(mon, mode, mu, params, h, X, tg, release)
     firsts = {kd: int(np.nonzero(cond[kd][1:])[0][0]) + 1 for kd in kinds if kd in cond and np.any(cond[kd][1:])}
     if not firsts:
         return None, [], tg, X, Z, Q
@@ -409,13 +440,13 @@ def _scan(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, kinds):
     return k, [kd for kd, j in firsts.items() if j == k], tg, X, Z, Q
 
 
-def _locate(integ, p, mode, mu, params, h, a0, a1, t0, t1, x0, z0, kinds):
+def _locate(integ, p, mode, mu, params, h, a0, a1, t0, t1, x0, z0, kinds, release=None):
     """The first switch among ``kinds`` in (t0, t1], located by re-integrating the interval on finer
     and finer grids (each one N_OUT times finer) until it is 1e-10 s wide; returns the time, the
     kind (an end of the run first: invalid, then top), the state there and the quadratures."""
     q_acc = np.zeros(4)
     while t1 - t0 > 1e-10:
-        k, found, tg, X, Z, Q = _scan(integ, p, mode, mu, params, h, a0, a1, t0, t1 - t0, x0, z0, kinds)
+        k, found, tg, X, Z, Q = _scan(integ, p, mode, mu, params, h, a0, a1, t0, t1 - t0, x0, z0, kinds, release)
         if k is None:                       # seen on the coarse grid only: take the interval's end
             x0, z0, q_acc, t0 = X[:, -1], Z[:, -1], q_acc + Q[:, -1], tg[-1]
             break
@@ -455,7 +486,9 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
         t_max = (t_const if math.isfinite(t_const) else tin.t_on) + 10.0
     if t_max <= tin.t_start:
         raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
-    cols = {k: [] for k in ("t", "x", "mode", "W", "D", "SD", "ST", "T")}
+    cols = {k: [] for k in ("t", "x", "mode", "W", "D", "SD", "ST", "T", "E_tyre")}
+    release: Release | None = None
+    D_release = 0.0                          # J: tyre energy dissipated off the corner, completed releases
     acc = np.zeros(4)                       # work, dissipation, slip distance, slip time
 
     def record(tt, xx, qq, torque):
@@ -466,6 +499,9 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
         for key, row in zip(("W", "D", "SD", "ST"), np.atleast_2d(qq)):
             cols[key].append(np.broadcast_to(row, tt.shape).copy())
         cols["T"].append(np.broadcast_to(np.asarray(torque, dtype=float), tt.shape).copy())
+        extra = D_release + (release.dissipated(tt, params.k_c) if release is not None else 0.0)
+        cols["D"][-1] = cols["D"][-1] + extra
+        cols["E_tyre"].append(release.stored(tt, params.k_c) if release is not None else np.zeros(tt.size))
 
     events: list[dict] = []
     t = 0.0
@@ -494,7 +530,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
             Tg = torque_at(tg)
             mon = {k: np.array(v).ravel() for k, v in
                    zip(monitor_n.name_out(), monitor_n(X[:3], X[3:], P_cols, np.array(mode, float), Tg[None, :]))}
-            cond = _conditions(mon, mode, mu, params, h, X)
+            cond = _conditions(mon, mode, mu, params, h, X, tg, release)
             hits = [(int(np.nonzero(v[1:])[0][0]) + 1, k) for k, v in cond.items() if np.any(v[1:])]
             if not hits:
                 record(tg[1:], X[:, 1:], acc[:, None] + Qd[:, 1:], Tg[1:])
@@ -512,7 +548,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
             k = min(j for j, _ in hits)
             kinds = [kind for j, kind in hits if j == k]
             te, kind, xe, qe = _locate(integ, p, mode, mu, params, h, a0, a1, tg[k - 1], tg[k], X[:, k - 1],
-                                       Z[:, k - 1], kinds)
+                                       Z[:, k - 1], kinds, release)
             n_calls += 1
             record(tg[1:k], X[:, 1:k], acc[:, None] + Qd[:, 1:k], Tg[1:k])
             qe = Qd[:, k - 1] + qe
@@ -535,6 +571,12 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
             m1 = _monitor1(xe[:3], xe[3:], p, mode, float(torque_at(te)))
             old = list(mode)
             mode = _switch(kind, mode, m1, mu)
+            if kind == "corner" and mode[1]:          # contact again: the relaxing tyre meets the corner
+                if release is not None:
+                    D_release += float(release.dissipated(te, params.k_c))
+                release = None
+            elif kind == "corner":                    # let go: the tyre relaxes from its compression
+                release = Release(t0=te, c0=max(m1["c"], 0.0), tau=params.k_d / params.k_c)
             if kind in ("ground", "corner"):
                 events.append({"t": float(te), "kind": EVENT_NAMES[(kind, int(mode[0 if kind == "ground" else 1]))]})
             if mode[1] and (mode[2] != old[2] or mode[3] != old[3] or kind == "corner"):
@@ -549,6 +591,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
     return FreeResult(verdict=verdict, params=params, h=h, torque_input=tin, options=options, events=events,
                       t=cat("t"), x=np.hstack(cols["x"]), mode=np.hstack(cols["mode"]), work_in=cat("W"),
                       dissipated=cat("D"), slip_distance=cat("SD"), slip_time=cat("ST"), torque=cat("T"),
+                      tyre_energy=cat("E_tyre"),
                       stats=stats, invalid_reason=invalid_reason)
 
 
@@ -637,5 +680,5 @@ FREE_SERIES_UNITS = {
     "t": "s", "x": "m", "y": "m", "phi": "rad", "th": "rad", "c": "m", "al": "rad", "d": "m", "xB": "m", "yB": "m",
     "x_o": "m", "F_N": "N", "F_fric": "N", "F_ground": "N", "v_s": "m/s", "gamma": "1", "kappa": "1", "stick": "1",
     "s": "1", "kinetic": "J", "U_corner": "J", "U_ground": "J", "U_gravity": "J", "W_torque": "J",
-    "E_dissipated": "J", "slip_distance": "m", "slip_time": "s", "torque": "N m",
+    "E_dissipated": "J", "E_tyre": "J", "slip_distance": "m", "slip_time": "s", "torque": "N m",
 }
