@@ -39,7 +39,7 @@ from .params import CartParams
 from .result import param_vector
 from .simulate import _advance, _Integrator
 
-__all__ = ["MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
+__all__ = ["RTOL", "ATOL", "MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
            "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
            "approach_input", "SCAN_POINTS", "min_torque_free", "FREE_SERIES_UNITS", "Release"]
 
