@@ -200,6 +200,9 @@ def write(outdir: Path, results: dict) -> Path:
         if slip.get("study"):
             from ..wmr import studyreport
             parts.append(studyreport.html_section(slip["study"], outdir))
+    if results.get("beyond"):
+        from . import beyondreport
+        parts.append(beyondreport.html_section(results["beyond"], outdir))
     b = results.get("bench")
     if b:
         parts.append("<h2>5. Benchmark</h2>")

@@ -313,6 +313,8 @@ def run_all(P: CartParams, out: str) -> dict:
                      f"ramp ({RAMP_RATE} N m/s) threshold {r['ramp']:.3f} N m")
     lines.append(f"16 mm climb at 3.92 N m: lift-off {s['t_liftoff']:.3f} s, top {s['t_top']:.3f} s, "
                  f"c_max {s['c_max'] * 1e3:.3f} mm")
+    from . import beyondreport
+    results["beyond"] = beyondreport.run(P, outdir)
     slip = slip_odometry(outdir)
     results["slip_odometry"] = slip
     from . import bench, htmlreport

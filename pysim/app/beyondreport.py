@@ -1,0 +1,175 @@
+"""The report's section "Beyond the paper": figures, table and animations of the free-wheel model
+(corner slip, approach speed, rear and non-powered wheels); the numbers from ``studies.beyond``."""
+
+from __future__ import annotations
+
+import html
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..climb.freesim import FreeOptions, approach_input, simulate_free
+from ..climb.inputs import step
+from ..climb.params import CartParams
+from ..climb.scene import scene_from_free, scene_from_result
+from ..climb.simulate import simulate
+from ..studies import beyond
+
+__all__ = ["FIGURES", "ANIMATIONS", "BOUNCE_CASE", "run", "html_section"]
+
+FIGURES = {
+    "fig_beyond_mu.png": "Step-input threshold against the corner friction coefficient for both steps (free-wheel "
+                         "model), with the no-slip thresholds (the paper's model; the free model at mu = 100 with the "
+                         "wheel's spin inertia). Below the left end of each curve the corner cannot hold the cart "
+                         "at rest under the preload.",
+    "fig_beyond_approach.png": "Step-input threshold against the speed at which the cart meets the step (no slip), "
+                               "both steps; open markers: the climbing run at the threshold loses the corner after "
+                               "the impact (bounces) before it climbs.",
+}
+ANIMATIONS = {
+    "anim_climb_16mm.gif": "The paper's 16 mm climb (torque step 0.73 to 3.92 N m at 3 s), to scale, a quarter of "
+                           "real time: cart, both wheels, tyre compression (red, exaggerated as the legend says) "
+                           "and the corner contact (green: sticking).",
+    "anim_bounce.gif": "Approach at 0.2 m/s with a 4 N m torque from the impact (16 mm step): the wheel hits the "
+                       "corner, slips, leaves it (off the corner), hits it again and climbs; a tenth of real time.",
+}
+BOUNCE_CASE = {"h": 0.016, "torque": 4.0, "approach_speed": 0.2}
+
+
+def _plots(res: dict, outdir: Path):
+    from .report import _label, _plt, _save
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for (key, d), colour in zip(res["vs_mu"].items(), ("C0", "C1")):
+        mu = [r["corner_friction"] for r in d["rows"] if r["torque"] is not None]
+        T = [r["torque"] for r in d["rows"] if r["torque"] is not None]
+        ax.plot(mu, T, "o-", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm, corner friction mu")
+        ax.axhline(d["no_slip"], color=colour, ls="--", lw=1, label=f"h = {d['step_height'] * 1e3:.2f} mm, no slip (paper's model)")
+    ax.set_xscale("log")
+    _label(ax, "corner friction coefficient mu [1]", "step threshold [N m]",
+           "Threshold against corner friction (step input)", {"fontsize": 8})
+    _save(fig, outdir / "fig_beyond_mu.png")
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for (key, d), colour in zip(res["vs_approach"].items(), ("C0", "C1")):
+        V = np.array([r["approach_speed"] for r in d["rows"] if r["torque"] is not None])
+        T = np.array([r["torque"] for r in d["rows"] if r["torque"] is not None])
+        b = np.array([bool(r.get("bounces")) for r in d["rows"] if r["torque"] is not None])
+        ax.plot(V, T, "-", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm")
+        ax.plot(V[~b], T[~b], "o", color=colour)
+        if b.any():
+            ax.plot(V[b], T[b], "o", mfc="white", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm: bounces off the corner")
+    _label(ax, "approach speed V [m/s]", "step threshold [N m]", "Threshold against approach speed (no slip)",
+           {"fontsize": 8})
+    _save(fig, outdir / "fig_beyond_approach.png")
+
+
+def _animations(P: CartParams, outdir: Path) -> dict:
+    from .animate import write_gif
+    paper = simulate(P, 0.016, step(3.92, T0=P.T0, t_on=P.t_step))
+    write_gif(scene_from_result(paper), outdir / "anim_climb_16mm.gif", speed=0.25, dpi=80)
+    c = BOUNCE_CASE
+    run = simulate_free(P, c["h"], approach_input(P, "step", c["torque"]), FreeOptions(approach_speed=c["approach_speed"]))
+    write_gif(scene_from_free(run), outdir / "anim_bounce.gif", speed=0.1, dpi=80)
+    return {"anim_climb_16mm.gif": paper.summary(), "anim_bounce.gif": {**c, **run.summary()}}
+
+
+def run(P: CartParams, outdir: Path) -> dict:
+    """Compute the section's numbers (with a progress bar on a terminal), draw its figures and
+    animations into outdir; returns the results."""
+    res = beyond.run(P, _progress_bar(2 * (len(beyond.MU_GRID) + 1) + 2 * len(beyond.V_GRID) + 2 * len(beyond.CASES)))
+    _plots(res, outdir)
+    res["animations"] = _animations(P, outdir)
+    return res
+
+
+def _cell(d: dict) -> str:
+    if d["torque"] is None:
+        return "no threshold"
+    note = " (bounces)" if d.get("bounces") else ""
+    return f"{d['torque']:.3f}{note}"
+
+
+def _findings(res: dict) -> str:
+    """What the runs show, in sentences drawn from the numbers (nothing here is fixed text about results)."""
+    H = beyond.HEIGHTS
+    out = []
+    for h in H:
+        d = res["vs_mu"][f"{h:g}"]
+        held = [r for r in d["rows"] if r["torque"] is not None]
+        lost = [r["corner_friction"] for r in d["rows"] if r["torque"] is None]
+        ref = d["no_slip_free"]           # the same model and wheel inertia, never slipping
+        below = [r for r in held if r["torque"] < ref - 1e-3]
+        txt = f"At {h * 1e3:.2f} mm"
+        if lost:
+            txt += (f" the corner cannot hold the cart at rest for mu &le; {max(lost):g} (with a frictionless lower "
+                    "ground and a free rear axle the corner's force must be vertical, which needs mu &ge; |cot th| at "
+                    "the contact angle)")
+        if below:
+            lo = min(below, key=lambda r: r["torque"])
+            txt += (f"{',' if lost else ''} slip lowers the step threshold below the no-slip {ref:.3f} N m for "
+                    f"{len(below)} of the {len(held)} coefficients that hold (lowest {lo['torque']:.3f} N m at "
+                    f"mu = {lo['corner_friction']:g}): the friction caps the push of the torque step")
+        elif held:
+            txt += f"{',' if lost else ''} slip never lowers the step threshold below the no-slip {ref:.3f} N m"
+        out.append(txt + ".")
+    for h in H:
+        rows = [r for r in res["vs_approach"][f"{h:g}"]["rows"] if r["torque"] is not None]
+        T = [r["torque"] for r in rows]
+        falls = all(b <= a + 1e-3 for a, b in zip(T, T[1:]))
+        bounce = [r["approach_speed"] for r in rows if r.get("bounces")]
+        out.append(f"Approaching the {h * 1e3:.2f} mm step at {rows[-1]['approach_speed']:g} m/s "
+                   f"{'lowers' if T[-1] < T[0] else 'raises'} the threshold from {T[0]:.3f} to {T[-1]:.3f} N m"
+                   f"{' steadily' if falls else ' (not monotonically)'}"
+                   + (f"; at {', '.join(f'{v:g}' for v in bounce)} m/s the climbing run bounces off the corner first."
+                      if bounce else "; no climbing run at the threshold bounces off the corner."))
+    cases = {r["case"]: r for r in res["cases"]}
+    front = cases["no slip (the paper's model + wheel inertia)"]
+    for name in ("rear wheel climbs (front drive)", "front wheel not powered (rear drive)", "both axles driven"):
+        r = cases[name]
+        t0, t1 = front[f"step_{H[1]:g}"]["torque"], r[f"step_{H[1]:g}"]["torque"]
+        if t0 is not None and t1 is not None:
+            out.append(f"{name[0].upper() + name[1:]}: {t1:.3f} N m at {H[1] * 1e3:.2f} mm, "
+                       f"{100 * (t1 / t0 - 1):+.0f} % against the front-wheel climb.")
+    whole = cases["whole cart (front, then rear wheel; front drive)"][f"step_{H[1]:g}"]
+    if whole["torque"] is not None:
+        out.append(f"The whole cart climbs the {H[1] * 1e3:.2f} mm step with {whole['torque']:.3f} N m: its "
+                   f"{whole['deciding_wheel']} wheel decides.")
+    return "<p>What the runs show. " + " ".join(out) + "</p>"
+
+
+def html_section(res: dict, outdir: Path) -> str:
+    """The section as HTML."""
+    from .htmlreport import _figure, _table
+    H = beyond.HEIGHTS
+    rows = [[r["case"], r[f"static_{H[0]:g}"], _cell(r[f"step_{H[0]:g}"]), r[f"static_{H[1]:g}"], _cell(r[f"step_{H[1]:g}"])]
+            for r in res["cases"]]
+    parts = ["<h2>6. Beyond the paper: corner slip, approach speed, rear and non-powered wheels</h2>",
+             "<p>The free-wheel model frees the climbing wheel from the corner: the wheel centre moves in the plane, "
+             "the wheel has its own spin (inertia J_w = " + f"{res['J_w']:g}" + " kg m<sup>2</sup>, an assumption: the "
+             "paper's wheel is massless), the corner pushes only while it is pressed (the tyre can leave it and hit it "
+             "again) and carries Coulomb friction with a stick/slip switch. The lower ground carries no friction, as "
+             "in the paper. With a coefficient the climb never needs, the model is the paper's (tests: same events to "
+             "1e-6 s, same threshold to 1e-3 N m with a massless wheel).</p>",
+             _table(["case", f"rigid static {H[0] * 1e3:.2f} mm [N m]", f"step threshold {H[0] * 1e3:.2f} mm [N m]",
+                     f"rigid static {H[1] * 1e3:.2f} mm [N m]", f"step threshold {H[1] * 1e3:.2f} mm [N m]"], rows,
+                    "Each effect on the paper's cart (step input 0.73 N m to T at 3 s; with an approach the torque "
+                    "acts from the impact). Torques per driven axle. No threshold: the corner cannot hold the cart "
+                    "at rest under the preload (its friction would have to exceed the coefficient)."),
+             _findings(res)]
+    for name, cap in FIGURES.items():
+        if (outdir / name).exists():
+            parts.append(_figure(name, cap))
+    for name, cap in ANIMATIONS.items():
+        if (outdir / name).exists():
+            parts.append(_figure(name, html.escape(cap)))
+    return "\n".join(parts)
+
+
+def _progress_bar(total: int):
+    try:
+        from tqdm import tqdm
+        bar = tqdm(total=total, desc="beyond the paper", file=sys.stderr, disable=not sys.stderr.isatty())
+        return lambda: bar.update(1)
+    except ImportError:
+        return None

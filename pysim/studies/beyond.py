@@ -1,0 +1,113 @@
+"""Beyond the paper: what corner slip, the approach speed, the rear wheel and the driven axles do
+to the thresholds of the paper's cart (the free-wheel model, docs/free_model.md).
+
+Every number comes from a run of ``pysim.climb.freesim``; a case that has no threshold (the corner
+cannot hold the cart at rest under the preload, or the run leaves the model's domain) is recorded
+with its reason instead of a number.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable
+
+from ..climb.domain import DomainError
+from ..climb.freesim import FreeOptions, min_torque_free, rigid_static_free
+from ..climb.params import CartParams
+from ..climb.statics import rigid_static
+from ..climb.thresholds import min_torque
+from ..core.errors import SimulationError
+
+__all__ = ["HEIGHTS", "MU_GRID", "V_GRID", "TABLE_MU", "TABLE_V", "CASES", "threshold", "vs_mu", "vs_approach", "cases",
+           "run"]
+
+HEIGHTS = (0.00842, 0.016)                       # m, the paper's steps
+MU_GRID = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0)
+V_GRID = (0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3)  # m/s
+TABLE_MU = (0.5, 0.8, 1.2)
+TABLE_V = (0.05, 0.1, 0.2)
+
+
+def threshold(P: CartParams, h: float, opts: FreeOptions, kind: str = "step", rate: float | None = None,
+              tol: float = 1e-3) -> dict:
+    """The free model's threshold as a dict: torque (N m per driven axle) or None with the reason;
+    whether the corner let go (bounce) in the climbing run at the threshold."""
+    try:
+        res = min_torque_free(P, h, opts, kind, rate, tol=tol)
+    except (DomainError, SimulationError) as exc:
+        return {"torque": None, "reason": str(exc), **opts.to_dict(), "step_height": h}
+    from ..climb.freesim import approach_input, simulate_free
+    from ..climb.thresholds import make_input
+    T = res["torque"]
+    tin = approach_input(P, kind, T, rate) if opts.approach_speed > 0 else make_input(P, kind, T, rate)
+    run = simulate_free(P, h, tin, opts)
+    s = run.summary()
+    return {**res, "bounces": s["corner_releases"], "slip_distance": s["slip_distance"],
+            "time_slipping": s["time_slipping"], "t_top": s["t_top"]}
+
+
+def vs_mu(P: CartParams, progress: Callable | None = None) -> dict:
+    """Step thresholds against the corner friction coefficient for both steps, with the no-slip
+    model (the paper's) beside them."""
+    out = {}
+    for h in HEIGHTS:
+        rows = []
+        for mu in MU_GRID:
+            rows.append(threshold(P, h, FreeOptions(mu=mu)))
+            progress and progress()
+        out[f"{h:g}"] = {"step_height": h, "rows": rows, "no_slip": min_torque(P, h)["torque"],
+                         "no_slip_free": threshold(P, h, FreeOptions())["torque"]}
+        progress and progress()
+    return out
+
+
+def vs_approach(P: CartParams, progress: Callable | None = None) -> dict:
+    """Step thresholds against the approach speed (no slip: mu = MU_NO_SLIP) for both steps."""
+    out = {}
+    for h in HEIGHTS:
+        rows = []
+        for V in V_GRID:
+            rows.append(threshold(P, h, FreeOptions(approach_speed=V)))
+            progress and progress()
+        out[f"{h:g}"] = {"step_height": h, "rows": rows}
+    return out
+
+
+CASES = {
+    "no slip (the paper's model + wheel inertia)": FreeOptions(),
+    **{f"corner friction {mu:g}": FreeOptions(mu=mu) for mu in TABLE_MU},
+    **{f"approach {V:g} m/s": FreeOptions(approach_speed=V) for V in TABLE_V},
+    "rear wheel climbs (front drive)": FreeOptions(wheel="rear"),
+    "rear wheel climbs (rear drive)": FreeOptions(wheel="rear", drive="rear"),
+    "front wheel not powered (rear drive)": FreeOptions(drive="rear"),
+    "both axles driven": FreeOptions(drive="all"),
+}
+
+
+def cases(P: CartParams, progress: Callable | None = None) -> list[dict]:
+    """The short table of the report: rigid static torque and step threshold of each case for both
+    steps, and the whole cart (the harder of its front and rear wheels, front drive)."""
+    rows = []
+    for name, opts in CASES.items():
+        row = {"case": name, **opts.to_dict()}
+        for h in HEIGHTS:
+            row[f"static_{h:g}"] = rigid_static_free(P, h, opts)["torque"]
+            row[f"step_{h:g}"] = threshold(P, h, opts)
+            progress and progress()
+        rows.append(row)
+    whole = {"case": "whole cart (front, then rear wheel; front drive)", **FreeOptions().to_dict()}
+    for h in HEIGHTS:
+        front = next(r for r in rows if r["case"].startswith("no slip"))[f"step_{h:g}"]
+        rear = next(r for r in rows if r["case"] == "rear wheel climbs (front drive)")[f"step_{h:g}"]
+        worst = max((front, rear), key=lambda r: -1 if r["torque"] is None else r["torque"])
+        whole[f"static_{h:g}"] = max(rigid_static_free(P, h, dataclasses.replace(FreeOptions(), wheel=w))["torque"]
+                                     for w in ("front", "rear"))
+        whole[f"step_{h:g}"] = {**worst, "deciding_wheel": worst["wheel"]}
+    rows.append(whole)
+    return rows
+
+
+def run(P: CartParams, progress: Callable | None = None) -> dict:
+    """Everything of the report's section: thresholds against mu and against V, the case table."""
+    return {"J_w": P.J_w, "rigid_static_paper": {f"{h:g}": rigid_static(P, h)["torque"] for h in HEIGHTS},
+            "vs_mu": vs_mu(P, progress), "vs_approach": vs_approach(P, progress), "cases": cases(P, progress)}
