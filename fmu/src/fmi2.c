@@ -235,17 +235,17 @@ fmi2Status fmi2EnterEventMode(fmi2Component c) {
 }
 
 fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
-    int changed = 0;
+    int changed = 0, states_changed = 0;
     CHECK_INSTANCE();
     if (!info) {
         instance_error(INST, "fmi2NewDiscreteStates", "NULL event info");
         return fmi2Error;
     }
-    if (instance_update_discrete(INST, &changed) != ST_OK) return fmi2Error;
+    if (instance_update_discrete(INST, &changed, &states_changed) != ST_OK) return fmi2Error;
     info->newDiscreteStatesNeeded = changed ? fmi2True : fmi2False;   /* once more: a switch may call for another */
     info->terminateSimulation = fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
-    info->valuesOfContinuousStatesChanged = fmi2False;
+    info->valuesOfContinuousStatesChanged = states_changed ? fmi2True : fmi2False;
     info->nextEventTimeDefined = fmi2False;
     info->nextEventTime = 0.0;
     return fmi2OK;

@@ -311,17 +311,17 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
                                     fmi3Boolean *terminateSimulation, fmi3Boolean *nominalsOfContinuousStatesChanged,
                                     fmi3Boolean *valuesOfContinuousStatesChanged, fmi3Boolean *nextEventTimeDefined,
                                     fmi3Float64 *nextEventTime) {
-    int changed = 0;
+    int changed = 0, states_changed = 0;
     CHECK_INSTANCE();
     if (INST->co_simulation) {
         instance_error(INST, "UpdateDiscreteStates", "not used in Co-Simulation without event mode");
         return fmi3Error;
     }
-    if (instance_update_discrete(INST, &changed) != ST_OK) return fmi3Error;
+    if (instance_update_discrete(INST, &changed, &states_changed) != ST_OK) return fmi3Error;
     if (discreteStatesNeedUpdate) *discreteStatesNeedUpdate = changed ? fmi3True : fmi3False;   /* once more: a switch may call for another */
     if (terminateSimulation) *terminateSimulation = fmi3False;
     if (nominalsOfContinuousStatesChanged) *nominalsOfContinuousStatesChanged = fmi3False;
-    if (valuesOfContinuousStatesChanged) *valuesOfContinuousStatesChanged = fmi3False;
+    if (valuesOfContinuousStatesChanged) *valuesOfContinuousStatesChanged = states_changed ? fmi3True : fmi3False;
     if (nextEventTimeDefined) *nextEventTimeDefined = fmi3False;
     if (nextEventTime) *nextEventTime = 0.0;
     return fmi3OK;

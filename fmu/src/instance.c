@@ -265,13 +265,16 @@ int instance_get_indicators(Instance *inst, double *z, size_t nz) {
     return ST_OK;
 }
 
-int instance_update_discrete(Instance *inst, int *values_changed) {
-    int mode;
+int instance_update_discrete(Instance *inst, int *values_changed, int *states_changed) {
+    int mode, old;
     if (require_me(inst, "UpdateDiscreteStates", MASK(M_EVENT)) != ST_OK) return ST_ERROR;
     mode = model_mode(&inst->model, inst->model.x);
-    *values_changed = mode != inst->model.mode;
-    if (*values_changed) instance_debug(inst, "t = %.12g s: mode %d -> %d", inst->time, inst->model.mode, mode);
+    old = inst->model.mode;
+    *values_changed = mode != old;
+    *states_changed = 0;
+    if (*values_changed) instance_debug(inst, "t = %.12g s: mode %d -> %d", inst->time, old, mode);
     inst->model.mode = mode;
+    if (*values_changed) *states_changed = model_switched(&inst->model, old);
     return ST_OK;
 }
 

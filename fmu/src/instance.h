@@ -55,7 +55,8 @@ int instance_set_states(Instance *inst, const double *x, size_t nx);
 int instance_get_states(Instance *inst, const char *function, double *x, size_t nx);
 int instance_get_derivatives(Instance *inst, double *dx, size_t nx);
 int instance_get_indicators(Instance *inst, double *z, size_t nz);
-int instance_update_discrete(Instance *inst, int *values_changed);
+/* the mode the state calls for (and the states that jump with it: *states_changed) */
+int instance_update_discrete(Instance *inst, int *values_changed, int *states_changed);
 int instance_enter_event_mode(Instance *inst, const char *function);
 int instance_enter_continuous_mode(Instance *inst);
 int instance_completed_step(Instance *inst);

@@ -31,6 +31,8 @@ int model_outputs(const Model *m, double *y);
 void model_indicators(const Model *m, const double *x, double *z);
 /* the mode the state calls for */
 int model_mode(const Model *m, const double *x);
+/* after a switch from old_mode to m->mode: reset the states that jump there; 1 if any changed */
+int model_switched(Model *m, int old_mode);
 /* parameter sanity: 0 or -1 with a message */
 int model_check_parameters(const Model *m, char *msg, int msg_len);
 /* the initial state (and mode) from parameters and inputs: 0 or -1 with a message */

@@ -149,8 +149,9 @@ int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, 
             if (what_hi & 1) {
                 /* the located point is past the switch; if the exact state there does not show it
                  * yet, the mode the interpolant called for at that point is taken */
-                int next = model_mode(m, m->x);
+                int next = model_mode(m, m->x), old = m->mode;
                 m->mode = next != m->mode ? next : mode_hi;
+                model_switched(m, old);
                 s->n_events++;
                 *event = SOLVER_MODE_SWITCH;
                 return 0;

@@ -55,6 +55,9 @@ STATES = [
     ("E_dissipated", "J", "energy dissipated by the dampers and the corner friction since t = 0", 1.0),
     ("slip_distance", "m", "distance slipped at the corner since t = 0 (integral of |v_s| while slipping)", 1e-3),
     ("slip_time", "s", "time spent slipping at the corner since t = 0", 0.1),
+    ("c_tyre", "m", "the tyre's own compression at the corner: c while the corner pushes; off the corner it "
+                    "relaxes through its damper, der(c_tyre) = -c_tyre k_c / k_d, and the corner touches again "
+                    "where c catches up with it (freesim.Release)", 1e-3),
 ]
 _DUNITS = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2", "J": "W", "s": "1"}
 
@@ -73,12 +76,13 @@ OUTPUTS = [
     ("yB", "m", "y of the centre of mass"),
     ("vxB", "m/s", "horizontal velocity of the centre of mass"),
     ("x_o", "m", "x of the other axle"),
+    ("E_tyre", "J", "elastic energy of the tyre relaxing off the corner, 1/2 k_c c_tyre^2 (0 on the corner)"),
     ("s", "1", "slip direction at the corner (+1, -1; 0 while sticking or off the corner)"),
 ]
 # local variables after the outputs: the event indicators besides d (FMI 3.0 names each indicator)
 INDICATORS = [
-    ("z_corner", "N", "corner indicator min(k_c c, k_c c + k_d c'): contact starts where it turns positive, "
-                      "ends where it turns negative"),
+    ("z_corner", "m", "corner indicator: on the corner min(k_c c, k_c c + k_d c') / k_c (contact ends where it "
+                      "turns negative), off it c - c_tyre (contact starts where it turns positive)"),
     ("z_friction", None, "friction indicator: while sticking mu F_N_raw - |F_stick| (N), while slipping s v_s "
                          "(m/s), 1 off the corner"),
     ("z_top", "m", "-x: the top is reached where it reaches zero"),
@@ -117,7 +121,7 @@ def variables() -> list[Var]:
     out.append(Var("T", "input", 0, "N.m", "drive torque between cart and each driven wheel (positive climbs)",
                    "input", "continuous", None, P.T0))
     for i, (name, unit, doc, nom) in enumerate(STATES):
-        caus = "output" if i in (0, 1, 2, 6, 7, 8, 9) else "local"
+        caus = "output" if i in (0, 1, 2, 6, 7, 8, 9, 10) else "local"
         out.append(Var(name, "state", i, unit, doc, caus, "continuous", "calculated", nominal=nom))
     for i, (name, unit, _, _) in enumerate(STATES):
         out.append(Var(f"der({name})", "deriv", i, _DUNITS[unit], f"time derivative of {name}", "local",
@@ -164,12 +168,22 @@ def _expressions() -> dict:
     o = f["outputs"](q=q, qd=qd, p=p, mode=mv, T=T)
     mon = f["monitor"](q=q, qd=qd, p=p, mode=mv, T=T)
     kappa, st, s = mv[1], mv[2], mv[3]
-    dx = ca.vertcat(qd, z[:3], o["power_in"], 2 * o["D"] - o["slip_power"], kappa * (1 - st) * s * o["v_s"],
-                    kappa * (1 - st) * s * s)
     k = lambda n: p[free.PARAM_NAMES.index(n)]
+    # the tyre off the corner (freesim.Release): massless, it relaxes through its damper from the
+    # compression it had when the corner let go; on the corner c_tyre follows c
+    c_tyre, k_c, k_d = x[10], k("k_c"), k("k_d")
+    damped = k_d > 0
+    k_d_safe = ca.if_else(damped, k_d, 1.0)
+    relax = ca.if_else(damped, -c_tyre * k_c / k_d_safe, 0.0)
+    heat = ca.if_else(damped, k_c ** 2 * c_tyre ** 2 / k_d_safe, 0.0)       # = -d/dt (1/2 k_c c_tyre^2)
+    dx = ca.vertcat(qd, z[:3], o["power_in"], 2 * o["D"] - o["slip_power"] + (1 - kappa) * heat,
+                    kappa * (1 - st) * s * o["v_s"], kappa * (1 - st) * s * s,
+                    kappa * o["c_d"] + (1 - kappa) * relax)
     z_fric = ca.if_else(kappa == 0, 1.0, ca.if_else(st == 1, k("mu") * mon["F_N_raw"] - ca.fabs(mon["F_stick"]),
                                                            s * mon["v_s"]))
-    vals = {**{k_: o[k_] for k_ in o}, "vxB": mon["vxB"], "s": kappa * (1 - st) * s, "z_corner": mon["corner"],
+    z_corner = ca.if_else(kappa == 1, mon["corner"] / k_c, mon["c"] - c_tyre)
+    vals = {**{k_: o[k_] for k_ in o}, "vxB": mon["vxB"], "s": kappa * (1 - st) * s, "z_corner": z_corner,
+            "E_tyre": (1 - kappa) * 0.5 * k_c * c_tyre ** 2,
             "z_friction": z_fric, "z_top": -q[0], "z_domain": ca.fmin(k("h"), k("r")) - mon["c"]}
     y = ca.vertcat(*[vals[row[0]] for row in OUTPUTS + INDICATORS])
     extra = ca.vertcat(*[mon[k] for k in _MONITOR])
@@ -223,6 +237,7 @@ def build(out_dir: Path | None = None, only_if_changed: bool = False) -> dict:
 _REAL_PARAMS = tuple(v.name for v in variables() if v.kind == "param")
 _BOOL_PARAMS = ("drive_climb", "drive_other")
 _READ = ("x", "y", "phi", "x_dot", "y_dot", "phi_dot", "W_torque", "E_dissipated", "slip_distance", "slip_time",
+         "c_tyre", "E_tyre",
          "c", "xB", "vxB", "s")
 
 
@@ -284,34 +299,57 @@ def _events_between(t: float, old: tuple, new: tuple) -> list[dict]:
     return ev
 
 
-class _Judge:
-    """freesim's failure rules on a sampled run: at rest (speed below V_REST for REST_DWELL) or thrown
-    back (off the corner, the other axle not driven, the centre of mass moving back so far that the
-    wheel can no longer reach the corner), both only once the torque is constant."""
+class _Windows:
+    """freesim's failure rules and where it applies them: the ends of its integration windows, which
+    start at WINDOW_FIRST after every switch (and at the start), grow tenfold up to WINDOW, and are
+    cut at the ends of the torque input's segments.  At a window end, once the torque is constant:
+    thrown back (off the corner, the other axle not driven, the centre of mass moving back so far that
+    the wheel can no longer reach the corner), or at rest (the wheel centre's speed below V_REST over
+    the window's samples, and ``freesim._resting``)."""
 
-    def __init__(self, params: CartParams, options: freesim.FreeOptions, t_const: float):
+    def __init__(self, params: CartParams, h: float, options: freesim.FreeOptions, tin: TorqueInput,
+                 t_max: float, t0: float):
         self.r = params.r
         self.reach = math.hypot(params.b * (options.wheel == "rear") - params.c_x, params.c_y)
         self.drive_other = options.drive_other
-        self.t_const = t_const
-        self.rest_since = None
+        self.p = freesim.free_vector(params, h, options)
+        self.t_const = tin.t_const
+        self.bounds = [tb for _, tb, _, _ in tin.segments(t_max)]
+        self.win = freesim.WINDOW_FIRST
+        self.open(t0)
 
-    def __call__(self, t: float, out: dict) -> str | None:
-        if t < self.t_const - 1e-12:
+    def _segment_end(self, t: float) -> float:
+        return next((tb for tb in self.bounds if tb > t + 1e-12), self.bounds[-1] if self.bounds else t)
+
+    def open(self, t: float):
+        """A window from t (after a switch: call restart first)."""
+        self.start = t
+        self.end = min(t + self.win, self._segment_end(t))
+        self.speed = 0.0
+
+    def restart(self, t: float):
+        """A switch at t: the next window is WINDOW_FIRST long."""
+        self.win = freesim.WINDOW_FIRST
+        self.open(t)
+
+    def sample(self, t: float, out: dict) -> str | None:
+        """Feed a sample (in time order); at a window end, the failure it proves, if any."""
+        self.speed = max(self.speed, math.hypot(out["x_dot"], out["y_dot"]))
+        if t < self.end - 1e-12:
             return None
-        if (not out["corner_contact"] and not self.drive_other and out["vxB"] < 0
-                and out["xB"] + self.reach < -self.r):
-            return "thrown back"
-        if math.hypot(out["x_dot"], out["y_dot"]) < freesim.V_REST:
-            self.rest_since = t if self.rest_since is None else self.rest_since
-            if t - self.rest_since >= freesim.REST_DWELL - 1e-12:
-                return "at rest"
-        else:
-            self.rest_since = None
-        return None
-
-    def reset(self):
-        self.rest_since = None
+        why = None
+        if t >= self.t_const - 1e-12:
+            mode = _mode_of(out)
+            if (not mode[1] and not self.drive_other and out["vxB"] < 0 and out["xB"] + self.reach < -self.r):
+                why = "thrown back"
+            elif self.speed < freesim.V_REST and freesim._resting(
+                    np.array([out[k] for k in ("x", "y", "phi", "x_dot", "y_dot", "phi_dot")]), self.p, mode,
+                    out["T"]):
+                why = "at rest"
+        self.win = min(freesim.WINDOW, 10 * self.win)
+        self.open(t)
+        self.speed = math.hypot(out["x_dot"], out["y_dot"])          # the window's first sample
+        return why
 
 
 def _ends(out: dict, limit: float) -> str | None:
@@ -330,7 +368,7 @@ def _result(params, h, tin, options, rows, events, verdict, invalid_reason, stat
     return freesim.FreeResult(verdict=verdict, params=params, h=h, torque_input=tin, options=options, events=events,
                               t=t, x=X, mode=M, work_in=col("W_torque"), dissipated=col("E_dissipated"),
                               slip_distance=col("slip_distance"), slip_time=col("slip_time"), torque=col("T"),
-                              stats=stats, invalid_reason=invalid_reason, backend=backend)
+                              tyre_energy=col("E_tyre"), stats=stats, invalid_reason=invalid_reason, backend=backend)
 
 
 def _check(params, h, tin: TorqueInput, options, t_max):
@@ -344,15 +382,20 @@ def _check(params, h, tin: TorqueInput, options, t_max):
     return h, t_max
 
 
+def _invalid_reason(out: dict, t: float) -> str:
+    return f"the tyre compression reached the step height (c = {out['c'] * 1e3:.4g} mm at t = {t:.6g} s)"
+
+
 def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
     limit = min(h, params.r)
-    judge = _Judge(params, options, tin.t_const)
     rows, events = [], []
     verdict, invalid_reason = "undecided", ""
     n_steps = n_located = 0
     with FreeCartCS(params, h, options, tin.T0, version=version, rtol=rtol) as fmu:
         def record(out, T):
-            rows.append({**out, "t": fmu.t, "T": T})
+            out = {**out, "t": fmu.t, "T": T}
+            rows.append(out)
+            return out
 
         record(fmu.outputs(), tin.T0)
         if tin.t_start > 0:                       # at rest under the preload until the torque changes
@@ -361,12 +404,13 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
             n_steps += 1
             record(fmu.outputs(), tin.T0)
         t0 = fmu.t
-        k = 0
+        windows = _Windows(params, h, options, tin, t_max, t0)
+        windows.speed = math.hypot(rows[-1]["x_dot"], rows[-1]["y_dot"])
+        k = 1
         while verdict == "undecided" and fmu.t < t_max - 1e-12:
-            t_next = min(t0 + (k + 1) * dt, t_max)
-            if t_next - fmu.t <= 1e-12:
+            while t0 + k * dt <= fmu.t + 1e-12:
                 k += 1
-                continue
+            t_next = min(t0 + k * dt, windows.end, t_max)      # the grid, freesim's window ends, the end
             before = rows[-1]
             span = t_next - fmu.t
             T = float(tin.value(fmu.t + 0.5 * span))
@@ -375,9 +419,7 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
             fmu.do_step(span)
             n_steps += 1
             out = fmu.outputs()
-            changed = _mode_of(out) != _mode_of(before)
-            end = _ends(out, limit)
-            if changed or end:
+            if _mode_of(out) != _mode_of(before) or _ends(out, limit):
                 # bisection on the step size: the first point past the switch, top or domain limit
                 lo, hi = 0.0, span
                 while hi - lo > LOCATE_TOL:
@@ -392,26 +434,24 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
                         lo = mid
                 fmu.restore(saved)
                 fmu.do_step(hi)
-                out = fmu.outputs()
+                out = record(fmu.outputs(), T)
                 end = _ends(out, limit)
-                record(out, T)
                 if end == "top":
                     events.append({"t": fmu.t, "kind": "top"})
                     verdict = "climbed"
                 elif end == "invalid":
-                    invalid_reason = (f"the tyre compression reached the step height (c = {out['c'] * 1e3:.4g} mm "
-                                      f"at t = {fmu.t:.6g} s)")
+                    invalid_reason = _invalid_reason(out, fmu.t)
                     events.append({"t": fmu.t, "kind": "invalid"})
                     verdict = "invalid"
                 else:
                     events += _events_between(fmu.t, _mode_of(before), _mode_of(out))
-                    judge.reset()
+                    windows.restart(fmu.t)
+                    windows.speed = math.hypot(out["x_dot"], out["y_dot"])
                 fmu.free_state(saved)
                 continue
             fmu.free_state(saved)
-            record(out, T)
-            k += 1
-            why = judge(fmu.t, out)
+            out = record(out, T)
+            why = windows.sample(fmu.t, out)
             if why:
                 events.append({"t": fmu.t, "kind": why})
                 verdict = "failed"
@@ -420,6 +460,40 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
              "communication_step": dt, "steps": n_steps, "locating_steps": n_located, "rtol": rtol,
              "log_messages": messages[-5:]}
     return rows, events, verdict, invalid_reason, stats
+
+
+def _judge_rows(rows, params, h, options, tin, t_max, limit):
+    """Events and verdict of ME samples (fmpy records every event before and after the update): the
+    window ends are taken at the first sample at or after them."""
+    events, verdict, invalid_reason, keep = [], "undecided", "", len(rows)
+    t_first = tin.t_start
+    i0 = next((i for i, r in enumerate(rows) if r["t"] >= t_first - 1e-12), 0)
+    windows = _Windows(params, h, options, tin, t_max, rows[i0]["t"])
+    windows.speed = math.hypot(rows[i0]["x_dot"], rows[i0]["y_dot"])
+    for i in range(i0 + 1, len(rows)):
+        row, prev = rows[i], rows[i - 1]
+        end = _ends(row, limit)
+        if end:
+            key, level = ("x", 0.0) if end == "top" else ("c", limit)
+            w = (level - prev[key]) / (row[key] - prev[key]) if row[key] != prev[key] else 1.0
+            te = prev["t"] + w * (row["t"] - prev["t"])          # the crossing (at an event row: that row)
+            events.append({"t": te, "kind": end})
+            verdict = "climbed" if end == "top" else "invalid"
+            if end == "invalid":
+                invalid_reason = _invalid_reason(row, te)
+            keep = i + 1
+            break
+        if _mode_of(row) != _mode_of(prev):
+            events += _events_between(row["t"], _mode_of(prev), _mode_of(row))
+            windows.restart(row["t"])
+            windows.speed = math.hypot(row["x_dot"], row["y_dot"])
+            continue
+        why = windows.sample(row["t"], row)
+        if why:
+            events.append({"t": row["t"], "kind": why})
+            verdict, keep = "failed", i + 1
+            break
+    return rows[:keep], events, verdict, invalid_reason
 
 
 def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
@@ -436,14 +510,21 @@ def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
     path = fmu_file(SPEC, version)
     md = fmpy.read_model_description(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    judge = _Judge(params, options, tin.t_const)
+    live: list[dict] = []
 
     def finished(t, recorder):
+        """Stop once the recorded samples decide the run (judged again on all of them below)."""
         fmu = recorder.fmu
         get = fmu.getFloat64 if version == "3" else fmu.getReal
         out = dict(zip(_READ, get([vr[k] for k in _READ])))
-        out["corner_contact"] = float(bool(fmu.getBoolean([vr["corner_contact"]])[0]))
-        return not (_ends(out, limit) or judge(t, out))
+        out.update({k: float(bool(b)) for k, b in zip(MODE_BITS, fmu.getBoolean([vr[k] for k in MODE_BITS]))})
+        out.update(t=t, T=float(tin.value(t)))
+        live.append(out)
+        if _ends(out, limit):
+            return False
+        if len(live) % 50 == 0 and t >= tin.t_const:
+            return _judge_rows(live, params, h, options, tin, t_max, limit)[2] == "undecided"
+        return True
 
     try:
         res = fmpy.simulate_fmu(path, fmi_type="ModelExchange", start_time=0.0, stop_time=t_max,
@@ -452,33 +533,10 @@ def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
     except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status
         raise SimulationError(f"the model-exchange FMU failed: {str(exc).splitlines()[0]}") from None
     rows = [{**{k: float(r[k]) for k in names}, "t": float(r["time"])} for r in res]
-    # the same rules on the recorded samples (fmpy records each event before and after the update)
-    judge.reset()
-    events, verdict, invalid_reason, keep = [], "undecided", "", len(rows)
-    for i, row in enumerate(rows):
-        if i and _mode_of(row) != _mode_of(rows[i - 1]):
-            events += _events_between(row["t"], _mode_of(rows[i - 1]), _mode_of(row))
-            judge.reset()
-        end = _ends(row, limit)
-        if end:
-            a = rows[i - 1]
-            key, level = ("x", 0.0) if end == "top" else ("c", limit)
-            w = (level - a[key]) / (row[key] - a[key]) if row[key] != a[key] else 1.0
-            te = a["t"] + w * (row["t"] - a["t"])          # the crossing (at an event row: that row)
-            events.append({"t": te, "kind": end})
-            verdict = "climbed" if end == "top" else "invalid"
-            if end == "invalid":
-                invalid_reason = f"the tyre compression reached the step height at t = {te:.6g} s"
-            keep = i + 1
-            break
-        why = judge(row["t"], row)
-        if why:
-            events.append({"t": row["t"], "kind": why})
-            verdict, keep = "failed", i + 1
-            break
+    rows, events, verdict, invalid_reason = _judge_rows(rows, params, h, options, tin, t_max, limit)
     stats = {"fmu": path, "fmi_version": version, "interface": "ModelExchange", "output_interval": dt,
              "rtol": rtol, "samples": len(rows)}
-    return rows[:keep], events, verdict, invalid_reason, stats
+    return rows, events, verdict, invalid_reason, stats
 
 
 def simulate_free_fmu(params: CartParams, h: float, torque_input: TorqueInput,
@@ -488,8 +546,8 @@ def simulate_free_fmu(params: CartParams, h: float, torque_input: TorqueInput,
     """The free-wheel cart through the FreeWheelCart FMU (``interface`` "cs": Co-Simulation stepped
     at ``dt`` with every switch located to 1e-10 s; "me": Model Exchange with fmpy's CVODE), as a
     ``freesim.FreeResult`` with freesim's verdict rules: climbed at x >= 0, invalid at c >= min(h, r),
-    failed at rest or thrown back once the torque is constant (checked on the communication grid, so
-    the time of those two events is that of a grid point, not of freesim's 0.2 s windows)."""
+    failed at rest or thrown back once the torque is constant, judged where freesim judges them, at
+    the ends of its integration windows (CS: communication points; ME: the first sample after)."""
     if version not in ("2", "3"):
         raise InputError(f"unknown FMI version {version!r} (2, 3)")
     if interface not in ("cs", "me"):

@@ -105,8 +105,8 @@ def assert_same_events(r, f, tol):
     return worst
 
 
-# measured (FMU-CS FMI 3.0, rtol 1e-8, 1 ms steps): switch times within 1.5e-10 s, top within 3e-9 s (a)
-# and 6e-11 s (b); states within 6.5e-8 (a), 1.8e-8 (b, c) of each state's range
+# measured (FMU-CS FMI 3.0, rtol 1e-8, 1 ms steps): switch times within 3.1e-10 s, top within 2.2e-9 s (a)
+# and 3e-10 s (b); states within 3e-8 (a), 1.8e-8 (b), 7e-9 (c) of each state's range
 CS_STATE_TOL = 2e-7
 def test_a_no_slip_climbs_as_in_idas(fmus):
     r, f = reference("a"), run_fmu("a")
@@ -146,16 +146,21 @@ def test_c_approach_bounces_off_the_corner_and_is_thrown_back(fmus):
     assert [k for k, _ in switches(f)] == ["stick", "lift-off", "touch-down", "slip +", "corner released"]
     assert abs(f.event_time("stick") - r.event_time("stick")) < 1e-11
     assert assert_same_events(r, f, 1e-9) < 1e-9
-    # "thrown back" is checked on the 1 ms grid here, at the 0.2 s windows' ends in freesim
-    assert abs(f.events[-1]["t"] - r.events[-1]["t"]) <= 0.2 + 1e-9
+    # "thrown back" is judged at the ends of freesim's windows, which the driver steps to (measured 4e-11 s)
+    assert abs(f.events[-1]["t"] - r.events[-1]["t"]) < 1e-9
     assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
+    # the tyre let go still compressed relaxes through its damper (freesim.Release): its stored energy and
+    # what it dissipates, and the energy balance of the whole run (measured 1.2e-9 J)
+    assert math.isclose(np.max(f.tyre_energy), np.max(r.tyre_energy), rel_tol=1e-6)
+    assert math.isclose(f.dissipated[-1], r.dissipated[-1], rel_tol=1e-6)
+    assert f.summary()["energy_balance_error"] < 1e-8
 
 
 @pytest.mark.parametrize("version, interface, tol_t, tol_x", [("2", "cs", 2e-8, CS_STATE_TOL),
                                                                 ("3", "me", 2e-6, 5e-5)])
 def test_d_fmi2_and_model_exchange_on_case_a(fmus, version, interface, tol_t, tol_x):
-    # measured: FMI 2.0 CS = FMI 3.0 CS bit for bit; ME (fmpy's CVODE, rtol 1e-8): lift-off within 4e-8 s,
-    # top within 6e-7 s, states within 1.4e-5 of their range
+    # measured: FMI 2.0 CS = FMI 3.0 CS bit for bit; ME (fmpy's CVODE, rtol 1e-8): lift-off within 2e-8 s,
+    # top within 5.5e-7 s, states within 1.2e-5 of their range
     r, f = reference("a"), run_fmu("a", version=version, interface=interface)
     assert f.verdict == "climbed" and f.backend == f"fmu-{interface}"
     assert assert_same_events(r, f, tol_t) < tol_t
@@ -167,8 +172,9 @@ def test_d_fmi2_and_model_exchange_on_case_a(fmus, version, interface, tol_t, to
 
 
 VARIANTS = {   # the options reach the FMU: both axles driven, the rear wheel climbing, only the other axle
-    # driven with slip, an approach fast enough to climb (measured: switches within 1e-9 s, top within
-    # 2e-10 s, states within 1.4e-7 of their range)
+    # driven with slip, an approach fast enough to climb.  The FMU at rtol 1e-10 here: with both axles
+    # driven the wheel leaves the corner and hits it again, and at rtol 1e-8 that impact comes 4.4e-9 s
+    # early, which puts phi' 1.3e-6 of its range off for a millisecond (1e-10: 2.5e-10 s, 7e-8)
     "all-drive": (FreeOptions(mu=100.0, drive="all"), 3.0),
     "rear-wheel": (FreeOptions(mu=100.0, wheel="rear", drive="rear"), None),
     "rear-drive-slip": (FreeOptions(mu=0.8, drive="rear"), 6.0),
@@ -187,9 +193,9 @@ def test_wheel_drive_and_approach_options_act_as_in_idas(fmus, name):
         T0 = P.T0 if opts.wheel == "front" else 0.5 * rigid_static_free(P, H, opts)["torque"]
         tin = inputs.step(torque, T0=T0, t_on=1.0)
     r = simulate_free(P, H, tin, opts, **REF_TOL)
-    f = freecart.simulate_free_fmu(P, H, tin, opts)
+    f = freecart.simulate_free_fmu(P, H, tin, opts, rtol=1e-10)
     assert r.verdict == f.verdict == "climbed"
-    assert assert_same_events(r, f, 5e-9) < 5e-9
+    assert assert_same_events(r, f, 2e-9) < 2e-9
     assert abs(f.t_top - r.t_top) < 2e-8
     assert np.all(state_errors(r, f) < 5e-7), state_errors(r, f)
 

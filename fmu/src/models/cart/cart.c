@@ -69,6 +69,8 @@ int model_mode(const Model *m, const double *x) {
     }
 }
 
+int model_switched(Model *m, int old_mode) { (void)m; (void)old_mode; return 0; }
+
 int model_check_parameters(const Model *m, char *msg, int n) {
     const double *p = m->p;
     const char *bad = NULL;

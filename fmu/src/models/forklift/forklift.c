@@ -36,6 +36,8 @@ void model_indicators(const Model *m, const double *x, double *z) { (void)m; (vo
 
 int model_mode(const Model *m, const double *x) { (void)x; return m->mode; }
 
+int model_switched(Model *m, int old_mode) { (void)m; (void)old_mode; return 0; }
+
 int model_check_parameters(const Model *m, char *msg, int n) {
     const double *p = m->p;
     int i;

@@ -6,7 +6,8 @@
  * event indicators, the parameter checks and the two starts (at rest in the stick equilibrium
  * under T, or rolling at the approach speed with the tyre touching the corner).
  *
- * Model fields: x = (x, y, phi, x', y', phi', W_torque, E_dissipated, slip_distance, slip_time),
+ * Model fields: x = (x, y, phi, x', y', phi', W_torque, E_dissipated, slip_distance, slip_time,
+ * c_tyre: the tyre's own compression, = c on the corner, relaxing off it as freesim.Release),
  * u[0] = drive torque T (N m), aux[0] = V_approach (m/s).  The mode is one integer:
  * bit 0 gamma (ground contact), bit 1 kappa (corner contact), bit 2 stick, bit 3 slip direction
  * s = +1, bit 4 s = -1 (the generated functions decode it the same way). */
@@ -105,9 +106,10 @@ int model_mode(const Model *m, const double *x) {
     double s = mode_s(mode);
     if (raw_values(m, x, mode, raw) != 0) return mode;
     if ((raw[R_D] > 0) != gamma) return encode(!gamma, kappa, stick, s);
-    /* the corner: released when the indicator turns negative (freesim: not > 0; the two differ only
-     * at an exact zero, which is where the approach start touches the corner) */
-    if (kappa ? raw[R_CORNER] < 0 : raw[R_CORNER] > 0) {
+    /* the corner: released when min(k_c c, F_N_raw) turns negative (freesim: <= 0; the two differ only
+     * at an exact zero, which is where the approach start touches the corner); touched again when c
+     * exceeds the relaxing tyre's compression c_tyre (z_corner = c - c_tyre off the corner) */
+    if (kappa ? raw[Y_Z_CORNER] < 0 : raw[Y_Z_CORNER] > 0) {
         if (kappa) return encode(gamma, 0, 0, 0);
         if (fabs(raw[R_V_S]) > VS_BAND) return encode(gamma, 1, 0, sign(raw[R_V_S]));
         return friction_rule(m, gamma, raw);
@@ -118,6 +120,17 @@ int model_mode(const Model *m, const double *x) {
         if (!stick && s * raw[R_V_S] < 0) return friction_rule(m, gamma, raw);
     }
     return mode;
+}
+
+/* freesim.Release: when the corner lets go, the tyre keeps the compression it has there (if any) and
+ * relaxes from it; when the corner touches again, the tyre's compression is the corner's */
+int model_switched(Model *m, int old_mode) {
+    double raw[FREE_NRAW], c;
+    if (mode_kappa(old_mode) == mode_kappa(m->mode)) return 0;
+    if (raw_values(m, m->x, m->mode, raw) != 0) return 0;
+    c = raw[R_C];
+    m->x[10] = mode_kappa(m->mode) ? c : fmax(c, 0.0);
+    return 1;
 }
 
 int model_check_parameters(const Model *m, char *msg, int n) {
@@ -190,6 +203,7 @@ static int equilibrium(Model *m, char *msg, int n) {
                      "factor %.3g > mu = %g", m->u[0], fabs(raw[R_F_STICK]) / raw[R_F_N_RAW], m->p[P_mu]);
             return -1;
         }
+        x[10] = raw[R_C];                                 /* the tyre's compression is the corner's */
         memcpy(m->x, x, sizeof x);
         m->mode = mode;
         return 0;
@@ -228,6 +242,7 @@ static int approach(Model *m, char *msg, int n) {
         return -1;
     }
     s = fabs(raw[R_V_S]) > VS_BAND ? sign(raw[R_V_S]) : 0.0;
+    x[10] = raw[R_C];                                     /* 0: touching */
     memcpy(m->x, x, sizeof x);
     m->mode = encode(1, 1, s == 0.0, s);
     return 0;
