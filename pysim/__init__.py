@@ -18,10 +18,10 @@ Subpackages: ``core`` (errors, files, JSON), ``climb`` (the step-climbing model 
 """
 
 from .core.version import __version__  # noqa: E402
-from .api import (ESTIMATORS, WILHELM2007, CartParams, ClimbResult, Geometry, Log, Mobility, PathError,  # noqa: E402
-                  Robot, StaticTorque, Threshold, climb, estimate, load_cart, load_robot, min_torque, mobility,
-                  read_log, static_torque)
+from .api import (ESTIMATORS, WILHELM2007, CartParams, ClimbResult, FreeOptions, FreeResult, Geometry, Log,  # noqa: E402
+                  Mobility, PathError, Robot, StaticTorque, Threshold, climb, climb_free, estimate, load_cart,
+                  load_robot, min_torque, min_torque_free, mobility, read_log, static_torque)
 
 __all__ = ["__version__", "WILHELM2007", "CartParams", "ClimbResult", "StaticTorque", "Threshold", "Mobility",
            "Robot", "Geometry", "Log", "PathError", "ESTIMATORS", "load_cart", "static_torque", "climb",
-           "min_torque", "load_robot", "mobility", "read_log", "estimate"]
+           "min_torque", "FreeOptions", "FreeResult", "climb_free", "min_torque_free", "load_robot", "mobility", "read_log", "estimate"]

@@ -16,8 +16,10 @@ from pathlib import Path
 from . import backends as _backends
 from .climb import params as _params
 from .climb import statics as _statics
+from .climb import freesim as _freesim
 from .climb import thresholds as _thresholds
 from .climb.backend import Backend
+from .climb.freesim import FreeOptions, FreeResult
 from .climb.params import WILHELM2007, CartParams
 from .climb.result import ClimbResult
 from .core.errors import InputError
@@ -33,7 +35,7 @@ from .wmr.robot import Robot
 
 __all__ = ["WILHELM2007", "CartParams", "ClimbResult", "StaticTorque", "Threshold", "Mobility", "Robot",
            "Geometry", "Log", "PathError", "ESTIMATORS", "load_cart", "static_torque", "climb", "min_torque",
-           "load_robot", "mobility", "read_log", "estimate"]
+           "FreeOptions", "FreeResult", "climb_free", "min_torque_free", "load_robot", "mobility", "read_log", "estimate"]
 
 ESTIMATORS = ("wls", "ls", "kf1", "kf2", "dm")
 
@@ -135,6 +137,32 @@ def min_torque(cart: CartParams, h: float, input: str = "step", *, rate: float |
     return Threshold(torque=res["torque"], bracket=tuple(res["bracket"]), simulations=res["simulations"],
                      input=res["input"], rate=res["rate"], step_height=res["step_height"], tol=res["tol"],
                      backend=b.name)
+
+
+def climb_free(cart: CartParams, h: float, torque: float, input: str = "step", *, rate: float | None = None,
+               corner_friction: float = _freesim.MU_NO_SLIP, approach_speed: float = 0.0, wheel: str = "front",
+               drive: str = "front", t_max: float | None = None) -> FreeResult:
+    """One climb with the free-wheel model (docs/free_model.md): Coulomb friction at the corner
+    (``corner_friction``, 1), a corner the tyre may leave and hit again, an approach at
+    ``approach_speed`` (m/s; the torque input then starts at the impact), the ``wheel`` that meets the
+    step (front or rear) and the driven axles (``drive``: front, rear or all).  The result has the
+    verdict, events, ``series()`` and ``summary()`` with the slip distance (m) and time (s)."""
+    opts = FreeOptions(mu=corner_friction, wheel=wheel, drive=drive, approach_speed=approach_speed)
+    tin = (_freesim.approach_input(cart, input, torque, rate) if approach_speed > 0
+           else _thresholds.make_input(cart, input, torque, rate))
+    return _freesim.simulate_free(cart, h, tin, opts, t_max=t_max)
+
+
+def min_torque_free(cart: CartParams, h: float, input: str = "step", *, rate: float | None = None,
+                    corner_friction: float = _freesim.MU_NO_SLIP, approach_speed: float = 0.0, wheel: str = "front",
+                    drive: str = "front", tol: float = _thresholds.DEFAULT_TOL) -> Threshold:
+    """The smallest torque (N m per driven axle, to ``tol``) with which the free-wheel model climbs
+    (options as ``climb_free``)."""
+    opts = FreeOptions(mu=corner_friction, wheel=wheel, drive=drive, approach_speed=approach_speed)
+    res = _freesim.min_torque_free(cart, h, opts, input, rate, tol=tol)
+    return Threshold(torque=res["torque"], bracket=tuple(res["bracket"]), simulations=res["simulations"],
+                     input=res["input"], rate=res["rate"], step_height=res["step_height"], tol=res["tol"],
+                     backend="casadi (free-wheel model)")
 
 
 def load_robot(path: str | Path) -> Robot:

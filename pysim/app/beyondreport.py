@@ -1,13 +1,12 @@
-"""The report's section "Beyond the paper": figures, table and animations of the free-wheel model
-(corner slip, approach speed, rear and non-powered wheels); the numbers from ``studies.beyond``."""
+"""The report's section "Beyond the paper" (corner slip, approach speed, rear and non-powered
+wheels): its numbers (``studies.beyond``), animations and findings; ``report.plot_beyond`` draws its
+figures and ``htmlreport`` writes it."""
 
 from __future__ import annotations
 
-import html
 import sys
 from pathlib import Path
 
-import numpy as np
 
 from ..climb.freesim import FreeOptions, approach_input, simulate_free
 from ..climb.inputs import step
@@ -16,7 +15,7 @@ from ..climb.scene import scene_from_free, scene_from_result
 from ..climb.simulate import simulate
 from ..studies import beyond
 
-__all__ = ["FIGURES", "ANIMATIONS", "BOUNCE_CASE", "run", "html_section"]
+__all__ = ["FIGURES", "ANIMATIONS", "BOUNCE_CASE", "run", "findings", "cell"]
 
 FIGURES = {
     "fig_beyond_mu.png": "Step-input threshold against the corner friction coefficient for both steps (free-wheel "
@@ -37,33 +36,6 @@ ANIMATIONS = {
 BOUNCE_CASE = {"h": 0.016, "torque": 4.0, "approach_speed": 0.2}
 
 
-def _plots(res: dict, outdir: Path):
-    from .report import _label, _plt, _save
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 4.2))
-    for (key, d), colour in zip(res["vs_mu"].items(), ("C0", "C1")):
-        mu = [r["corner_friction"] for r in d["rows"] if r["torque"] is not None]
-        T = [r["torque"] for r in d["rows"] if r["torque"] is not None]
-        ax.plot(mu, T, "o-", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm, corner friction mu")
-        ax.axhline(d["no_slip"], color=colour, ls="--", lw=1, label=f"h = {d['step_height'] * 1e3:.2f} mm, no slip (paper's model)")
-    ax.set_xscale("log")
-    _label(ax, "corner friction coefficient mu [1]", "step threshold [N m]",
-           "Threshold against corner friction (step input)", {"fontsize": 8})
-    _save(fig, outdir / "fig_beyond_mu.png")
-    fig, ax = plt.subplots(figsize=(7, 4.2))
-    for (key, d), colour in zip(res["vs_approach"].items(), ("C0", "C1")):
-        V = np.array([r["approach_speed"] for r in d["rows"] if r["torque"] is not None])
-        T = np.array([r["torque"] for r in d["rows"] if r["torque"] is not None])
-        b = np.array([bool(r.get("bounces")) for r in d["rows"] if r["torque"] is not None])
-        ax.plot(V, T, "-", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm")
-        ax.plot(V[~b], T[~b], "o", color=colour)
-        if b.any():
-            ax.plot(V[b], T[b], "o", mfc="white", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm: bounces off the corner")
-    _label(ax, "approach speed V [m/s]", "step threshold [N m]", "Threshold against approach speed (no slip)",
-           {"fontsize": 8})
-    _save(fig, outdir / "fig_beyond_approach.png")
-
-
 def _animations(P: CartParams, outdir: Path) -> dict:
     from .animate import write_gif
     paper = simulate(P, 0.016, step(3.92, T0=P.T0, t_on=P.t_step))
@@ -78,19 +50,19 @@ def run(P: CartParams, outdir: Path) -> dict:
     """Compute the section's numbers (with a progress bar on a terminal), draw its figures and
     animations into outdir; returns the results."""
     res = beyond.run(P, _progress_bar(2 * (len(beyond.MU_GRID) + 1) + 2 * len(beyond.V_GRID) + 2 * len(beyond.CASES)))
-    _plots(res, outdir)
     res["animations"] = _animations(P, outdir)
     return res
 
 
-def _cell(d: dict) -> str:
+def cell(d: dict) -> str:
+    """A threshold cell of the case table: the torque (N m), or why there is none."""
     if d["torque"] is None:
         return "no threshold"
     note = " (bounces)" if d.get("bounces") else ""
     return f"{d['torque']:.3f}{note}"
 
 
-def _findings(res: dict) -> str:
+def findings(res: dict) -> str:
     """What the runs show, in sentences drawn from the numbers (nothing here is fixed text about results)."""
     H = beyond.HEIGHTS
     out = []
@@ -136,34 +108,6 @@ def _findings(res: dict) -> str:
         out.append(f"The whole cart climbs the {H[1] * 1e3:.2f} mm step with {whole['torque']:.3f} N m: its "
                    f"{whole['deciding_wheel']} wheel decides.")
     return "<p>What the runs show. " + " ".join(out) + "</p>"
-
-
-def html_section(res: dict, outdir: Path) -> str:
-    """The section as HTML."""
-    from .htmlreport import _figure, _table
-    H = beyond.HEIGHTS
-    rows = [[r["case"], r[f"static_{H[0]:g}"], _cell(r[f"step_{H[0]:g}"]), r[f"static_{H[1]:g}"], _cell(r[f"step_{H[1]:g}"])]
-            for r in res["cases"]]
-    parts = ["<h2>6. Beyond the paper: corner slip, approach speed, rear and non-powered wheels</h2>",
-             "<p>The free-wheel model frees the climbing wheel from the corner: the wheel centre moves in the plane, "
-             "the wheel has its own spin (inertia J_w = " + f"{res['J_w']:g}" + " kg m<sup>2</sup>, an assumption: the "
-             "paper's wheel is massless), the corner pushes only while it is pressed (the tyre can leave it and hit it "
-             "again) and carries Coulomb friction with a stick/slip switch. The lower ground carries no friction, as "
-             "in the paper. With a coefficient the climb never needs, the model is the paper's (tests: same events to "
-             "1e-6 s, same threshold to 1e-3 N m with a massless wheel).</p>",
-             _table(["case", f"rigid static {H[0] * 1e3:.2f} mm [N m]", f"step threshold {H[0] * 1e3:.2f} mm [N m]",
-                     f"rigid static {H[1] * 1e3:.2f} mm [N m]", f"step threshold {H[1] * 1e3:.2f} mm [N m]"], rows,
-                    "Each effect on the paper's cart (step input 0.73 N m to T at 3 s; with an approach the torque "
-                    "acts from the impact). Torques per driven axle. No threshold: the corner cannot hold the cart "
-                    "at rest under the preload (its friction would have to exceed the coefficient)."),
-             _findings(res)]
-    for name, cap in FIGURES.items():
-        if (outdir / name).exists():
-            parts.append(_figure(name, cap))
-    for name, cap in ANIMATIONS.items():
-        if (outdir / name).exists():
-            parts.append(_figure(name, html.escape(cap)))
-    return "\n".join(parts)
 
 
 def _progress_bar(total: int):

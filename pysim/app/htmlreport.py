@@ -18,7 +18,7 @@ import numpy as np
 
 from ..core.version import __version__
 
-__all__ = ["FIGURES", "equivalence", "mobility_table", "write", "referenced_images"]
+__all__ = ["FIGURES", "equivalence", "mobility_table", "write", "beyond_section", "referenced_images"]
 
 
 def _fmt(v, nd=4):
@@ -201,8 +201,7 @@ def write(outdir: Path, results: dict) -> Path:
             from ..wmr import studyreport
             parts.append(studyreport.html_section(slip["study"], outdir))
     if results.get("beyond"):
-        from . import beyondreport
-        parts.append(beyondreport.html_section(results["beyond"], outdir))
+        parts.append(beyond_section(results["beyond"], outdir))
     b = results.get("bench")
     if b:
         parts.append("<h2>5. Benchmark</h2>")
@@ -237,6 +236,35 @@ def write(outdir: Path, results: dict) -> Path:
     tmp.write_text(page)
     tmp.replace(path)
     return path
+
+
+def beyond_section(res: dict, outdir: Path) -> str:
+    """The report's section 'Beyond the paper' as HTML."""
+    from . import beyondreport
+    from ..studies import beyond
+    H = beyond.HEIGHTS
+    rows = [[r["case"], r[f"static_{H[0]:g}"], beyondreport.cell(r[f"step_{H[0]:g}"]), r[f"static_{H[1]:g}"], beyondreport.cell(r[f"step_{H[1]:g}"])]
+            for r in res["cases"]]
+    parts = ["<h2>6. Beyond the paper: corner slip, approach speed, rear and non-powered wheels</h2>",
+             "<p>The free-wheel model frees the climbing wheel from the corner: the wheel centre moves in the plane, "
+             "the wheel has its own spin (inertia J_w = " + f"{res['J_w']:g}" + " kg m<sup>2</sup>, an assumption: the "
+             "paper's wheel is massless), the corner pushes only while it is pressed (the tyre can leave it and hit it "
+             "again) and carries Coulomb friction with a stick/slip switch. The lower ground carries no friction, as "
+             "in the paper. With a coefficient the climb never needs, the model is the paper's (tests: same events to "
+             "1e-6 s, same threshold to 1e-3 N m with a massless wheel).</p>",
+             _table(["case", f"rigid static {H[0] * 1e3:.2f} mm [N m]", f"step threshold {H[0] * 1e3:.2f} mm [N m]",
+                     f"rigid static {H[1] * 1e3:.2f} mm [N m]", f"step threshold {H[1] * 1e3:.2f} mm [N m]"], rows,
+                    "Each effect on the paper's cart (step input 0.73 N m to T at 3 s; with an approach the torque "
+                    "acts from the impact). Torques per driven axle. No threshold: the corner cannot hold the cart "
+                    "at rest under the preload (its friction would have to exceed the coefficient)."),
+             beyondreport.findings(res)]
+    for name, cap in beyondreport.FIGURES.items():
+        if (outdir / name).exists():
+            parts.append(_figure(name, cap))
+    for name, cap in beyondreport.ANIMATIONS.items():
+        if (outdir / name).exists():
+            parts.append(_figure(name, html.escape(cap)))
+    return "\n".join(parts)
 
 
 def referenced_images(path: Path) -> list[str]:

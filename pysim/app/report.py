@@ -24,7 +24,7 @@ from ..climb.simulate import simulate
 from ..climb.statics import nondimensional_static, quasi_static_threshold, rigid_static
 from ..climb.thresholds import make_input, min_torque
 
-__all__ = ["RAMP_RATE", "FIG7_K", "FIG7_H_OVER_R", "STIFF", "PUBLISHED", "table2", "fig7", "plot_all",
+__all__ = ["plot_beyond", "RAMP_RATE", "FIG7_K", "FIG7_H_OVER_R", "STIFF", "PUBLISHED", "table2", "fig7", "plot_all",
            "slip_odometry", "run_all"]
 
 RAMP_RATE = 0.5            # N m/s, Table II ramp input
@@ -205,6 +205,33 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     _save(fig, outdir / "fig7_nondimensional.png")
 
 
+def plot_beyond(res: dict, outdir: Path):
+    """The figures of the report's section 'Beyond the paper' (threshold against mu and against V)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for (key, d), colour in zip(res["vs_mu"].items(), ("C0", "C1")):
+        mu = [r["corner_friction"] for r in d["rows"] if r["torque"] is not None]
+        T = [r["torque"] for r in d["rows"] if r["torque"] is not None]
+        ax.plot(mu, T, "o-", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm, corner friction mu")
+        ax.axhline(d["no_slip"], color=colour, ls="--", lw=1, label=f"h = {d['step_height'] * 1e3:.2f} mm, no slip (paper's model)")
+    ax.set_xscale("log")
+    _label(ax, "corner friction coefficient mu [1]", "step threshold [N m]",
+           "Threshold against corner friction (step input)", {"fontsize": 8})
+    _save(fig, outdir / "fig_beyond_mu.png")
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for (key, d), colour in zip(res["vs_approach"].items(), ("C0", "C1")):
+        V = np.array([r["approach_speed"] for r in d["rows"] if r["torque"] is not None])
+        T = np.array([r["torque"] for r in d["rows"] if r["torque"] is not None])
+        b = np.array([bool(r.get("bounces")) for r in d["rows"] if r["torque"] is not None])
+        ax.plot(V, T, "-", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm")
+        ax.plot(V[~b], T[~b], "o", color=colour)
+        if b.any():
+            ax.plot(V[b], T[b], "o", mfc="white", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm: bounces off the corner")
+    _label(ax, "approach speed V [m/s]", "step threshold [N m]", "Threshold against approach speed (no slip)",
+           {"fontsize": 8})
+    _save(fig, outdir / "fig_beyond_approach.png")
+
+
 def slip_odometry(outdir: Path) -> dict:
     """The slip-odometry benchmark (Gracia & Tornero, Sec. 4) and its figures: estimated paths of
     all estimators against the truth (rectangle, figure eight, three turns; test experiments of
@@ -315,6 +342,7 @@ def run_all(P: CartParams, out: str) -> dict:
                  f"c_max {s['c_max'] * 1e3:.3f} mm")
     from . import beyondreport
     results["beyond"] = beyondreport.run(P, outdir)
+    plot_beyond(results["beyond"], outdir)
     slip = slip_odometry(outdir)
     results["slip_odometry"] = slip
     from . import bench, htmlreport

@@ -70,6 +70,8 @@ def variables() -> list[Var]:
     for i, name in enumerate(model.PARAM_NAMES):
         if name in ("T0", "t_step"):
             continue                 # the torque profile is the input's business, not the model's
+        if name == "J_w":
+            continue                 # the paper's model has a massless wheel (the free-wheel FMU has J_w)
         if name == "h":
             unit, doc, start = "m", "step height (the lower ground is y = -h)", DEFAULT_H
         else:

@@ -24,7 +24,7 @@ def _readme_examples() -> list[str]:
 
 def test_the_readme_python_api_examples_run_as_doctests(monkeypatch):
     blocks = _readme_examples()
-    assert len(blocks) == 2
+    assert len(blocks) == 3
     monkeypatch.chdir(ROOT)
     parser, runner = doctest.DocTestParser(), doctest.DocTestRunner(optionflags=doctest.ELLIPSIS)
     for i, block in enumerate(blocks):
