@@ -427,6 +427,12 @@ def cmd_climb(args):
     if args.animate is not None:
         from .animate import check_gif_path
         check_gif_path(args.animate, "--animate")
+        if not args.animate_speed > 0:
+            raise InputError(f"--animate-speed must be > 0, got {args.animate_speed:g}")
+    if args.whole and args.wheel != "front":
+        raise InputError("--whole climbs both wheels, one after the other: leave out --wheel")
+    if args.whole and (args.csv is not None or args.animate is not None):
+        raise InputError("--whole makes two runs: --csv and --animate take one (use --wheel front or rear)")
     P = _params(args)
     opts = _free_options(args)
     if opts is not None:
@@ -485,6 +491,8 @@ def cmd_min_torque(args):
         import dataclasses
         from ..climb.freesim import min_torque_free
         _free_backend(args)
+        if args.whole and args.wheel != "front":
+            raise InputError("--whole climbs both wheels, one after the other: leave out --wheel")
         wheels = ("front", "rear") if args.whole else (opts.wheel,)
         res = {w: min_torque_free(P, args.step_height, dataclasses.replace(opts, wheel=w), args.input, args.rate,
                                   tol=args.tol) for w in wheels}
