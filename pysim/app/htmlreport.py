@@ -156,7 +156,9 @@ def write(outdir: Path, results: dict) -> Path:
                      "threshold because the runs leave the model's domain (the wheel is thrown off the corner, or "
                      "the tyre is compressed by the whole step); they are gaps in the figure, not guesses: "
                      + "; ".join(f"K = {f['K']:g}, h/r = {f['h_over_r']:g}" for f in results["fig7"]["failed"])
-                     + ".</p>")
+                     + ". The free-wheel model (section 6), whose tyre may leave the corner and hit it again, gives "
+                     + f"{sum(f.get('free_model_nd') is not None for f in results['fig7']['failed'])} of them a "
+                     "threshold (crosses in the figure; no slip, massless wheel as in the paper's model).</p>")
     for name in ("fig2_static_map.png", "fig4_energy.png", "fig5_compression.png", "fig6_vertical_forces.png",
                  "fig_friction.png", "fig7_nondimensional.png"):
         if (outdir / name).exists():

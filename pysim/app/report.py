@@ -130,10 +130,22 @@ def fig7(P: CartParams) -> dict:
         try:
             T = min_torque(cart, x * P.r, "step", tol=1e-3)["torque"] / mgb
         except (SimulationError, InputError) as exc:        # no threshold there: shown as a gap, with the reason
-            out["failed"].append({"K": K, "h_over_r": x, "reason": str(exc)})
+            out["failed"].append({"K": K, "h_over_r": x, "reason": str(exc), **_free_fill(cart, x * P.r, mgb)})
             T = math.nan
         out["dynamic"][str(K)].append(T)
     return out
+
+
+def _free_fill(cart: CartParams, h: float, mgb: float) -> dict:
+    """A gap of Fig. 7 with the free-wheel model: the wheel may leave the corner and hit it again
+    (no slip, mu = MU_NO_SLIP, and a massless wheel, J_w = 1e-6 kg m^2, to stay the paper's model
+    otherwise)."""
+    from ..climb.freesim import FreeOptions, min_torque_free
+    try:
+        T = min_torque_free(cart.replace(J_w=1e-6), h, FreeOptions(), "step", tol=1e-3)["torque"]
+        return {"free_model_nd": T / mgb, "free_model_torque": T}
+    except (SimulationError, InputError) as exc:
+        return {"free_model_nd": None, "free_model_reason": str(exc)}
 
 
 def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
@@ -198,8 +210,13 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     # Fig. 7
     fig, ax = plt.subplots(figsize=(7, 4.5))
     ax.plot(f7["h_over_r"], f7["static"], "k-", lw=2, label="rigid static")
-    for K, vals in f7["dynamic"].items():
-        ax.plot(f7["h_over_r"], vals, "o-", label=f"dynamic, step input, K = {float(K):g}")
+    for i, (K, vals) in enumerate(f7["dynamic"].items()):
+        ax.plot(f7["h_over_r"], vals, "o-", color=f"C{i}", label=f"dynamic, step input, K = {float(K):g}")
+        fill = [(g["h_over_r"], g["free_model_nd"]) for g in f7["failed"]
+                if g["K"] == float(K) and g.get("free_model_nd") is not None]
+        if fill:
+            ax.plot(*zip(*fill), "x", color=f"C{i}", ms=9, mew=2,
+                    label=f"K = {float(K):g}: the wheel leaves the corner (free-wheel model)")
     _label(ax, "step height / wheel radius h/r [-]", "threshold torque T/(m g b) [-]",
            "Fig. 7: non-dimensional static and dynamic thresholds (K = k_c b/(m g))", legend={"fontsize": 8})
     _save(fig, outdir / "fig7_nondimensional.png")
