@@ -24,7 +24,7 @@ from ..climb.simulate import simulate
 from ..climb.statics import nondimensional_static, quasi_static_threshold, rigid_static
 from ..climb.thresholds import make_input, min_torque
 
-__all__ = ["RAMP_RATE", "FIG7_K", "FIG7_H_OVER_R", "STIFF", "PUBLISHED", "table2", "fig7", "plot_all",
+__all__ = ["plot_beyond", "RAMP_RATE", "FIG7_K", "FIG7_H_OVER_R", "STIFF", "PUBLISHED", "table2", "fig7", "plot_all",
            "slip_odometry", "run_all"]
 
 RAMP_RATE = 0.5            # N m/s, Table II ramp input
@@ -130,10 +130,22 @@ def fig7(P: CartParams) -> dict:
         try:
             T = min_torque(cart, x * P.r, "step", tol=1e-3)["torque"] / mgb
         except (SimulationError, InputError) as exc:        # no threshold there: shown as a gap, with the reason
-            out["failed"].append({"K": K, "h_over_r": x, "reason": str(exc)})
+            out["failed"].append({"K": K, "h_over_r": x, "reason": str(exc), **_free_fill(cart, x * P.r, mgb)})
             T = math.nan
         out["dynamic"][str(K)].append(T)
     return out
+
+
+def _free_fill(cart: CartParams, h: float, mgb: float) -> dict:
+    """A gap of Fig. 7 with the free-wheel model: the wheel may leave the corner and hit it again
+    (no slip, mu = MU_NO_SLIP, and a massless wheel, J_w = 1e-6 kg m^2, to stay the paper's model
+    otherwise)."""
+    from ..climb.freesim import FreeOptions, min_torque_free
+    try:
+        T = min_torque_free(cart.replace(J_w=1e-6), h, FreeOptions(), "step", tol=1e-3)["torque"]
+        return {"free_model_nd": T / mgb, "free_model_torque": T}
+    except (SimulationError, InputError) as exc:
+        return {"free_model_nd": None, "free_model_reason": str(exc)}
 
 
 def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
@@ -198,11 +210,43 @@ def plot_all(P: CartParams, outdir: Path, climb, rigid, f7):
     # Fig. 7
     fig, ax = plt.subplots(figsize=(7, 4.5))
     ax.plot(f7["h_over_r"], f7["static"], "k-", lw=2, label="rigid static")
-    for K, vals in f7["dynamic"].items():
-        ax.plot(f7["h_over_r"], vals, "o-", label=f"dynamic, step input, K = {float(K):g}")
+    for i, (K, vals) in enumerate(f7["dynamic"].items()):
+        ax.plot(f7["h_over_r"], vals, "o-", color=f"C{i}", label=f"dynamic, step input, K = {float(K):g}")
+        fill = [(g["h_over_r"], g["free_model_nd"]) for g in f7["failed"]
+                if g["K"] == float(K) and g.get("free_model_nd") is not None]
+        if fill:
+            ax.plot(*zip(*fill), "x", color=f"C{i}", ms=9, mew=2,
+                    label=f"K = {float(K):g}: the wheel leaves the corner (free-wheel model)")
     _label(ax, "step height / wheel radius h/r [-]", "threshold torque T/(m g b) [-]",
            "Fig. 7: non-dimensional static and dynamic thresholds (K = k_c b/(m g))", legend={"fontsize": 8})
     _save(fig, outdir / "fig7_nondimensional.png")
+
+
+def plot_beyond(res: dict, outdir: Path):
+    """The figures of the report's section 'Beyond the paper' (threshold against mu and against V)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for (key, d), colour in zip(res["vs_mu"].items(), ("C0", "C1")):
+        mu = [r["corner_friction"] for r in d["rows"] if r["torque"] is not None]
+        T = [r["torque"] for r in d["rows"] if r["torque"] is not None]
+        ax.plot(mu, T, "o-", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm, corner friction mu")
+        ax.axhline(d["no_slip"], color=colour, ls="--", lw=1, label=f"h = {d['step_height'] * 1e3:.2f} mm, no slip (paper's model)")
+    ax.set_xscale("log")
+    _label(ax, "corner friction coefficient mu [1]", "step threshold [N m]",
+           "Threshold against corner friction (step input)", {"fontsize": 8})
+    _save(fig, outdir / "fig_beyond_mu.png")
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for (key, d), colour in zip(res["vs_approach"].items(), ("C0", "C1")):
+        V = np.array([r["approach_speed"] for r in d["rows"] if r["torque"] is not None])
+        T = np.array([r["torque"] for r in d["rows"] if r["torque"] is not None])
+        b = np.array([bool(r.get("bounces")) for r in d["rows"] if r["torque"] is not None])
+        ax.plot(V, T, "-", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm")
+        ax.plot(V[~b], T[~b], "o", color=colour)
+        if b.any():
+            ax.plot(V[b], T[b], "o", mfc="white", color=colour, label=f"h = {d['step_height'] * 1e3:.2f} mm: bounces off the corner")
+    _label(ax, "approach speed V [m/s]", "step threshold [N m]", "Threshold against approach speed (no slip)",
+           {"fontsize": 8})
+    _save(fig, outdir / "fig_beyond_approach.png")
 
 
 def slip_odometry(outdir: Path) -> dict:
@@ -315,6 +359,7 @@ def run_all(P: CartParams, out: str) -> dict:
                  f"c_max {s['c_max'] * 1e3:.3f} mm")
     from . import beyondreport
     results["beyond"] = beyondreport.run(P, outdir)
+    plot_beyond(results["beyond"], outdir)
     slip = slip_odometry(outdir)
     results["slip_odometry"] = slip
     from . import bench, htmlreport
