@@ -1,0 +1,184 @@
+within WheelGround.Vehicles;
+model FreeWheelCart "Step-climbing cart whose front wheel may slip on the corner, leave it and arrive with speed (free-wheel model)"
+  import SI = WheelGround.Units.SI;
+  // the cart of PartialStepClimbingCart (Wilhelm et al. 2007, Table I, same readings)
+  parameter SI.Mass m = 20.64 "cart mass (Table I)";
+  parameter SI.MomentOfInertia I = 1.24 "pitch inertia about the centre of mass (Table I)";
+  parameter SI.Length b = 0.477 "wheelbase, front to rear wheel centre (Table I)";
+  parameter SI.Length r = 0.0738 "undeformed front wheel radius (Table I)";
+  parameter SI.Length c_x = 0.215 "centre of mass behind the front wheel centre, along the body (Table I)";
+  parameter SI.Length c_y = 0.25 "centre of mass above the front wheel centre, normal to the body (Table I)";
+  parameter SI.Acceleration g = 9.81 "gravitational acceleration";
+  parameter Real K(unit = "1") = 146 "non-dimensional corner stiffness k_c b / (m g) of the experiment";
+  parameter SI.TranslationalSpringConstant k_c = K * m * g / b "radial tyre stiffness at the corner";
+  parameter SI.TranslationalSpringConstant k_v = 63742.8 "vertical tyre stiffness (calibrated on the 16 mm step threshold)";
+  parameter SI.TranslationalDampingConstant k_d = 200 "radial tyre damping (Table I)";
+  parameter SI.TranslationalDampingConstant k_dv = 200 "vertical tyre damping (Table I)";
+  parameter SI.Length h = 0.016 "step height";
+  // the free wheel
+  parameter Real mu(unit = "1", min = 0) = 1 "Coulomb friction coefficient between tyre and corner";
+  parameter SI.MomentOfInertia J_w = 2e-3 "spin inertia of the front wheel with what turns with it";
+  // the drive torque
+  parameter SI.Torque T0 = 0.73 "torque before t_on (the preload of a standing start)";
+  parameter SI.Torque T1 = 3.92 "torque from t_on on";
+  parameter SI.Time t_on = 3 "time of the torque step";
+  // the start
+  parameter Boolean approach = false "false: standing on the corner at (th_start, c_start), sticking; true: rolling on the lower ground at V_approach, the tyre touching the corner at t = 0"
+    annotation (Evaluate = true, Dialog(tab = "Initialization"));
+  parameter SI.Velocity V_approach = 0.1 "speed of the approach (approach = true)"
+    annotation (Dialog(tab = "Initialization"));
+  parameter SI.Angle th_start = 2.27046436562 "standing start: wheel angle (default: static equilibrium under T0 at h = 16 mm)"
+    annotation (Dialog(tab = "Initialization"));
+  parameter SI.Length c_start = 1.90110155729e-4 "standing start: tyre compression (default: static equilibrium under T0 at h = 16 mm)"
+    annotation (Dialog(tab = "Initialization"));
+  final parameter SI.Length e = r - h "height of the rear wheel centre above the step corner";
+  final parameter SI.Length d_guess = m * g * (b - c_x) / (k_v * b - m * g * c_y / b) "static ground penetration with the cart level";
+  final parameter SI.Length d_start = m * g * (b - c_x) / (k_v * b - m * g * c_y / (b * sqrt(1 - (d_guess / b) ^ 2))) "approach: static penetration of the front tyre into the lower ground";
+  final parameter SI.Position y_start = if approach then e - d_start else (r - c_start) * sin(th_start) "wheel centre above the corner at the start";
+  final parameter SI.Position x_start = if approach then -sqrt(r ^ 2 - y_start ^ 2) else (r - c_start) * cos(th_start) "wheel centre ahead of the corner at the start";
+  final parameter SI.Velocity v_start = if approach then V_approach else 0 "speed of the cart at the start";
+  final parameter SI.AngularVelocity w_start = if approach then V_approach / (r - d_start) else 0 "spin rate of the front wheel at the start (rolling on the lower ground)";
+  final parameter SI.Angle al_start = asin((y_start - e) / b) "cart pitch at the start";
+  final parameter SI.Position x_rear_start = x_start - b * cos(al_start) "rear axle x at the start";
+
+  WheelGround.Parts.Fixed corner(r = {0, 0}) "the step corner, origin of the world frame"
+    annotation (Placement(transformation(extent = {{-190, 30}, {-170, 50}})));
+  WheelGround.Tyres.FrictionCorner tyre(r = r, k = k_c, d = k_d, mu = mu,
+    mode_start = if approach then tyre.Free else tyre.Stuck) "front tyre on the corner: unilateral spring-damper, Coulomb friction"
+    annotation (Placement(transformation(extent = {{-150, 30}, {-130, 50}})));
+  WheelGround.Parts.FreeWheel wheel(J = J_w, phi(start = 0), w(start = w_start)) "front wheel: spin angle and inertia"
+    annotation (Placement(transformation(extent = {{-100, -80}, {-80, -60}})));
+  WheelGround.Tyres.GroundContact ground(r = r, y_ground = -h, k = k_v, d = k_dv) "front tyre on the lower ground"
+    annotation (Placement(transformation(extent = {{-100, -30}, {-80, -10}})));
+  WheelGround.Joints.Revolute axle(phi(start = al_start)) "front axle: wheel against cart"
+    annotation (Placement(transformation(extent = {{-90, 30}, {-70, 50}})));
+  WheelGround.Sources.TorqueStep motor(T0 = T0, T1 = T1, t_on = t_on) "motor between wheel and cart"
+    annotation (Placement(transformation(extent = {{-90, 70}, {-70, 90}})));
+  WheelGround.Parts.FixedTranslation toCM(r = {-c_x, c_y}) "front axle to the centre of mass"
+    annotation (Placement(transformation(extent = {{-30, 30}, {-10, 50}})));
+  WheelGround.Parts.Body body(m = m, I = I, g = g) "the cart"
+    annotation (Placement(transformation(extent = {{20, 30}, {40, 50}})));
+  WheelGround.Parts.FixedTranslation toRear(r = {-b, 0}) "front axle to rear axle"
+    annotation (Placement(transformation(extent = {{-30, -30}, {-10, -10}})));
+  WheelGround.Joints.Revolute rearAxle(phi(start = -al_start)) "rear axle: cart against the rear wheel carriage"
+    annotation (Placement(transformation(extent = {{20, -30}, {40, -10}})));
+  WheelGround.Joints.Prismatic rail(n = {1, 0}, s(start = x_rear_start), v(start = v_start)) "rigid rear wheel rolling on the lower ground"
+    annotation (Placement(transformation(extent = {{100, -30}, {80, -10}})));
+  WheelGround.Parts.Fixed railOrigin(r = {0, e}) "line of the rear wheel centre"
+    annotation (Placement(transformation(extent = {{150, -30}, {130, -10}})));
+
+  SI.Position x "wheel centre relative to the corner, x (climbed when it passes 0)";
+  SI.Position y "wheel centre relative to the corner, y";
+  SI.Angle phi "spin angle of the front wheel, clockwise positive";
+  SI.Angle th "angle corner -> wheel centre against the x axis";
+  SI.Length c "tyre compression at the corner (r - distance corner -> centre)";
+  SI.Angle al "pitch of the cart, nose up positive";
+  SI.Length d "penetration of the front tyre into the lower ground";
+  SI.Force F_N "normal force of the corner on the tyre";
+  SI.Force F "friction force of the corner on the tyre, along t = (-sin th, cos th)";
+  SI.Velocity v_s "slip velocity of the tyre at the corner";
+  SI.Torque T "drive torque (the cart receives +T, the wheel -T, counter-clockwise)";
+  SI.Energy E "kinetic and potential energy: K + U of docs/free_model.md";
+  SI.Energy W_torque(start = 0, fixed = true) "work done by the drive torque since the start";
+  SI.Energy E_dissipated(start = 0, fixed = true) "energy dissipated by the dampers and by friction since the start";
+equation
+  connect(corner.frame, tyre.frame_a)
+    annotation (Line(points = {{-170, 40}, {-150, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(tyre.frame_b, axle.frame_a)
+    annotation (Line(points = {{-130, 40}, {-90, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(tyre.frame_b, ground.frame_a)
+    annotation (Line(points = {{-130, 40}, {-120, 40}, {-120, -20}, {-110, -20}, {-100, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(tyre.frame_b, wheel.frame_a)
+    annotation (Line(points = {{-130, 40}, {-120, 40}, {-120, -70}, {-110, -70}, {-100, -70}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(tyre.frame_b, motor.frame_a)
+    annotation (Line(points = {{-130, 40}, {-120, 40}, {-120, 80}, {-100, 80}, {-90, 80}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(axle.frame_b, motor.frame_b)
+    annotation (Line(points = {{-70, 40}, {-60, 40}, {-60, 80}, {-70, 80}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(axle.frame_b, toCM.frame_a)
+    annotation (Line(points = {{-70, 40}, {-30, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toCM.frame_b, body.frame_a)
+    annotation (Line(points = {{-10, 40}, {20, 40}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(axle.frame_b, toRear.frame_a)
+    annotation (Line(points = {{-70, 40}, {-60, 40}, {-60, -20}, {-40, -20}, {-30, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(toRear.frame_b, rearAxle.frame_a)
+    annotation (Line(points = {{-10, -20}, {20, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(rearAxle.frame_b, rail.frame_b)
+    annotation (Line(points = {{40, -20}, {80, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  connect(railOrigin.frame, rail.frame_a)
+    annotation (Line(points = {{130, -20}, {100, -20}}, color = {95, 95, 95}, thickness = 0.5));
+  x = tyre.x;
+  y = tyre.y;
+  phi = wheel.phi;
+  th = tyre.th;
+  c = tyre.c;
+  al = body.phi;
+  d = ground.delta;
+  F_N = tyre.F_N;
+  F = tyre.F;
+  v_s = tyre.v_s;
+  T = motor.tau;
+  E = body.E_kin + wheel.E_kin + body.E_pot + tyre.E_spring + ground.E_spring;
+  der(W_torque) = motor.power;
+  der(E_dissipated) = tyre.P_damper + tyre.P_friction + ground.P_damper;
+  when x > 0 then
+    terminate("climbed: the wheel centre is above the step corner");
+  end when;
+initial equation
+  rail.s = x_rear_start;
+  rearAxle.phi = -al_start;
+  wheel.phi = 0;
+  rail.v = v_start;
+  rearAxle.w = 0;
+  wheel.w = w_start;
+  annotation (
+    Icon(coordinateSystem(preserveAspectRatio = true, extent = {{-100, -100}, {100, 100}}), graphics = {
+      Polygon(points = {{-100, -60}, {40, -60}, {40, -40}, {100, -40}, {100, -90}, {-100, -90}, {-100, -60}},
+        lineColor = {0, 0, 0}, fillColor = {175, 175, 175}, fillPattern = FillPattern.Backward),
+      Polygon(points = {{-80, -20}, {24, -12}, {30, 40}, {-76, 30}, {-80, -20}}, lineColor = {0, 0, 0},
+        fillColor = {255, 170, 85}, fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{-90, -20}, {-50, -60}}, lineColor = {0, 0, 0}, fillColor = {64, 64, 64},
+        fillPattern = FillPattern.Solid),
+      Ellipse(extent = {{4, -2}, {48, -46}}, lineColor = {0, 0, 0}, fillColor = {128, 128, 128},
+        fillPattern = FillPattern.Solid),
+      Line(points = {{50, -10}, {58, -2}, {66, -10}, {74, -2}}, color = {0, 0, 0}, thickness = 0.5),
+      Text(extent = {{-60, 20}, {0, 0}}, textString = "mu", textColor = {0, 0, 127}),
+      Text(extent = {{-150, 60}, {150, 100}}, textString = "%name", textColor = {0, 0, 255})}),
+    Diagram(coordinateSystem(preserveAspectRatio = true, extent = {{-200, -100}, {200, 100}}), graphics = {
+      Text(extent = {{-196, 98}, {-100, 90}}, textString = "step corner = world origin", textColor = {64, 64, 64}),
+      Text(extent = {{60, -50}, {196, -58}}, textString = "rear axle slides on y = r - h", textColor = {64, 64, 64})}),
+    Documentation(info = "<html>
+<p>The cart of <a href=\"modelica://WheelGround.Vehicles.PartialStepClimbingCart\">PartialStepClimbingCart</a>
+with the free-wheel model of the project (docs/free_model.md): the front wheel is no longer tied
+to the corner. Its centre moves with the cart body, it has its own spin angle <code>phi</code>
+(clockwise positive) and spin inertia <code>J_w</code>
+(<a href=\"modelica://WheelGround.Parts.FreeWheel\">Parts.FreeWheel</a>), and the corner acts on it
+through a unilateral radial spring-damper with Coulomb friction and a stick/slip switch
+(<a href=\"modelica://WheelGround.Tyres.FrictionCorner\">Tyres.FrictionCorner</a>, coefficient
+<code>mu</code>). The tyre may therefore slip on the corner, leave it and hit it again. The rear
+wheel is rigid and rolls on the lower ground (its carriage slides on <code>y = r - h</code>), the
+front tyre presses on the lower ground through
+<a href=\"modelica://WheelGround.Tyres.GroundContact\">Tyres.GroundContact</a>, which carries no
+tangential force. There is no closed kinematic loop: the rear axle position, the pitch and the
+spin angle are the three degrees of freedom.</p>
+<p>The drive torque acts between the cart and the front wheel and steps from <code>T0</code> to
+<code>T1</code> at <code>t_on</code>.</p>
+<p>The start (<code>approach</code>):</p>
+<ul>
+<li><code>approach = false</code>: standing on the corner at rest at <code>(th_start, c_start)</code>,
+the tyre sticking. The defaults are the static equilibrium under the preload <code>T0</code> on the
+16 mm step, the same as the paper's cart: with the wheel sticking the free-wheel cart has the same
+equilibria. For other parameters set them to the equilibrium (<code>pysim</code> does).</li>
+<li><code>approach = true</code>: rolling on the lower ground with the speed <code>V_approach</code>
+towards the step, the front tyre pressed into the ground by its static load and turning with
+<code>V_approach / (r - d)</code>, its undeformed outline touching the corner at <code>t = 0</code>
+(<code>c = 0</code>). Nothing acts horizontally before the contact, so an earlier start would only
+shift the time.</li>
+</ul>
+<p>The run terminates when the wheel centre passes over the corner (<code>x &gt; 0</code>).
+<code>W_torque</code> is the work of the torque, <code>E</code> the kinetic and potential energy,
+<code>E_dissipated</code> the energy taken by the dampers and by friction; with
+<code>tyre.E_switched</code> (the spring energy that appears or vanishes when the tyre lands on or
+lifts off the corner while overlapping it) they balance:
+<code>E - E(0) = W_torque - E_dissipated + tyre.E_switched</code>.</p>
+</html>"));
+end FreeWheelCart;

@@ -1,0 +1,168 @@
+"""The free-wheel cart of the Modelica library (``WheelGround.Vehicles.FreeWheelCart``) run by rumoca.
+
+The model is the free-wheel model of docs/free_model.md written as acausal components: the climbing
+wheel's centre moves with the cart, the wheel has its own spin angle and inertia
+(``Parts.FreeWheel``), and the corner acts through a unilateral spring-damper with Coulomb friction
+and a stick/slip switch (``Tyres.FrictionCorner``).  This module sets the Modelica parameters from a
+pysim parameter set and run options, simulates, and returns the trajectory with a verdict.
+
+What it shares with the CasADi toolchain is the standing start only: the static equilibrium under
+the preload (``climb.simulate.equilibrium``), which with the tyre sticking is the same for the
+free-wheel cart as for the paper's cart.  The approach start (speed ``V``) is computed in the
+Modelica source.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..core.errors import InputError
+from ..climb.domain import check_case, check_start
+from ..climb.inputs import TorqueInput
+from ..climb.params import CartParams
+from ..climb.simulate import equilibrium
+from . import backend as B
+
+__all__ = ["FREE_MODEL", "FREE_COLUMNS", "VERDICTS", "FreeRun", "free_parameters", "simulate_free"]
+
+FREE_MODEL = f"{B.PACKAGE}.Vehicles.FreeWheelCart"
+VERDICTS = ("climbed", "failed", "invalid", "undecided")
+
+# series name -> Modelica variable
+FREE_COLUMNS = {
+    "x": "x", "y": "y", "phi": "phi", "th": "th", "c": "c", "al": "al", "d": "d",
+    "x_dot": "tyre.vx", "y_dot": "tyre.vy", "phi_dot": "wheel.w", "c_dot": "tyre.c_dot",
+    "F_N": "F_N", "F": "F", "v_s": "v_s", "mode": "tyre.mode", "corner_contact": "tyre.contact",
+    "ground_contact": "ground.contact", "F_ground": "ground.F_ground", "torque": "T",
+    "x_B_dot": "body.vx", "E": "E", "E_kin": "body.E_kin", "E_spin": "wheel.E_kin", "E_gravity": "body.E_pot",
+    "E_corner": "tyre.E_spring", "E_ground": "ground.E_spring", "E_switched": "tyre.E_switched",
+    "W_torque": "W_torque", "E_dissipated": "E_dissipated", "P_friction": "tyre.P_friction",
+    "P_corner_damper": "tyre.P_damper", "P_ground_damper": "ground.P_damper",
+}
+
+# a wheel centre slower than this (m/s) counts as at rest for the failure verdict
+REST_SPEED = 1e-6
+
+
+@dataclass
+class FreeRun:
+    """A run of the Modelica free-wheel cart: times, series (see FREE_COLUMNS) and the verdict."""
+    t: np.ndarray
+    series: dict[str, np.ndarray]
+    verdict: str
+    reason: str
+    termination: str | None
+    options: dict = field(default_factory=dict)
+    stats: dict = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.series[key]
+
+    @property
+    def t_end(self) -> float:
+        """The last time of the run (s)."""
+        return float(self.t[-1])
+
+    @property
+    def t_top(self) -> float | None:
+        """Time at which the wheel centre passed over the corner (x = 0), or None."""
+        return self.t_end if self.verdict == "climbed" else None
+
+    def slip_fraction(self) -> float:
+        """Share of the time in contact with the corner that the tyre slipped on it."""
+        contact = self.series["corner_contact"] > 0.5
+        slipping = contact & (np.abs(self.series["mode"]) == 1)
+        return float(np.count_nonzero(slipping) / max(np.count_nonzero(contact), 1))
+
+
+def free_parameters(params: CartParams, h: float, torque_input: TorqueInput, *, mu: float, J_w: float,
+                    V: float = 0.0) -> dict[str, float]:
+    """Values of FreeWheelCart's run-time parameters for a pysim parameter set and run options.
+
+    ``V = 0``: standing start in the static equilibrium under the preload (computed here, as for
+    the paper's cart); ``V > 0``: the approach start (computed by the model; ``approach = true``
+    is a structural modifier, see ``simulate_free``)."""
+    tin = torque_input
+    out = {"m": params.m, "I": params.I, "b": params.b, "r": params.r, "c_x": params.c_x, "c_y": params.c_y,
+           "g": params.g, "K": params.K, "k_v": params.k_v, "k_d": params.k_d, "k_dv": params.k_dv, "h": h,
+           "T0": tin.T0, "T1": tin.T1, "t_on": tin.t_on, "mu": float(mu), "J_w": float(J_w)}
+    if V > 0:
+        out["V_approach"] = float(V)
+    else:
+        q0, _ = equilibrium(params, h, tin.T0)
+        out["th_start"], out["c_start"] = float(q0[0]), float(q0[1])
+    return out
+
+
+def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: dict, termination) -> tuple[str, str]:
+    if termination and str(termination).startswith("climbed"):
+        return "climbed", "the wheel centre passed over the corner"
+    bad = np.nonzero(s["c"] >= min(h, params.r))[0]
+    if bad.size:
+        return "invalid", f"the compression reached {min(h, params.r) * 1e3:.3g} mm at t = {t[bad[0]]:.4g} s"
+    const = t >= tin.t_const
+    if np.any(const):
+        i = int(np.nonzero(const)[0][0])
+        # off the corner and moving away with a constant torque: nothing acts horizontally on the cart
+        # (the lower ground and the rear rail carry no tangential force), so it never returns
+        away = (s["corner_contact"][i:] < 0.5) & (s["c"][i:] < 0) & (s["x_B_dot"][i:] < 0)
+        if away.size and away[-1]:
+            return "failed", "the tyre left the corner and the cart rolls away from the step"
+        speed = np.hypot(s["x_dot"], s["y_dot"])
+        tail = const & (t >= t[-1] - 0.5)
+        if t[-1] - tin.t_const >= 0.5 and np.all(speed[tail] < REST_SPEED):
+            return "failed", "the wheel centre came to rest below the top with the torque constant"
+    return "undecided", "no verdict by the end time"
+
+
+def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu: float, J_w: float | None = None,
+                  V: float = 0.0, t_max: float | None = None, rtol: float = B.DEFAULT_RTOL,
+                  dt: float = B.DEFAULT_DT_OUT) -> FreeRun:
+    """Simulate the Modelica free-wheel cart (front wheel climbing, driven); returns a ``FreeRun``.
+
+    ``torque_input``: a step T0 -> T1 at t_on (``climb.inputs.step``).  ``mu``: Coulomb friction
+    coefficient at the corner.  ``J_w``: spin inertia of the wheel (default: ``params.J_w`` where
+    the parameter set has one).  ``V``: approach speed (0: standing start in the preload
+    equilibrium, sticking; > 0: rolling on the lower ground, the tyre touching the corner at t = 0).
+    ``t_max``: end time (default: 3 s after the torque becomes constant).
+
+    Series (``FREE_COLUMNS``): x, y the wheel centre relative to the corner, phi its spin angle
+    (clockwise positive), th = atan2(y, x), c = r - |W|, F_N and F the normal and friction forces
+    of the corner on the tyre (F along t = (-sin th, cos th)), v_s the slip velocity, mode the
+    friction mode (0 stick, +-1 slip, 2 off the corner), energies and powers."""
+    tin = torque_input
+    if tin.kind != "step":
+        raise InputError("the Modelica free-wheel cart takes a torque step (climb.inputs.step) only")
+    if J_w is None:
+        J_w = float(getattr(params, "J_w", 0.0) or 0.0)
+    if not (J_w > 0 and math.isfinite(J_w)):
+        raise InputError(f"the free wheel needs a positive spin inertia J_w (got {J_w!r})")
+    if not (mu >= 0 and math.isfinite(mu)):
+        raise InputError(f"the friction coefficient mu must be >= 0 (got {mu!r})")
+    if not (V >= 0 and math.isfinite(V)):
+        raise InputError(f"the approach speed V must be >= 0 (got {V!r})")
+    h = check_case(params, h, tin)
+    if V == 0:
+        check_start(params, h, equilibrium(params, h, tin.T0)[0])
+    if t_max is None:
+        t_max = tin.t_const + 3.0
+    if t_max <= 0:
+        raise InputError(f"t_max = {t_max} s must be positive")
+    wall0 = time.perf_counter()
+    values = free_parameters(params, h, tin, mu=mu, J_w=J_w, V=V)
+    modifiers = (("approach", "true"),) if V > 0 else ()
+    res = B.run(FREE_MODEL, t_max, params=values, dt=dt, rtol=rtol, modifiers=modifiers)
+    t = np.asarray(res.time, dtype=float)
+    series = {k: np.asarray(res[v], dtype=float) for k, v in FREE_COLUMNS.items()}
+    verdict, reason = _verdict(params, h, tin, t, series, res.termination)
+    stats = {"model": FREE_MODEL, "rumoca": B._rumoca().version(), "termination": res.termination,
+             "output_points": int(t.size), "wall_s": time.perf_counter() - wall0, "rtol": rtol,
+             "rumoca_seconds": float((res.metrics or {}).get("simulate_seconds") or math.nan)}
+    options = {"h": h, "mu": float(mu), "J_w": float(J_w), "V": float(V), "T0": tin.T0, "T1": tin.T1,
+               "t_on": tin.t_on, "t_max": float(t_max)}
+    return FreeRun(t=t, series=series, verdict=verdict, reason=reason, termination=res.termination,
+                   options=options, stats=stats)
