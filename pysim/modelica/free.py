@@ -21,13 +21,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.errors import InputError
-from ..climb.domain import check_case, check_start
+from ..climb.domain import DomainError, check_case, check_start
 from ..climb.inputs import TorqueInput
 from ..climb.params import CartParams
 from ..climb.simulate import equilibrium
 from . import backend as B
 
-__all__ = ["FREE_MODEL", "FREE_COLUMNS", "VERDICTS", "FreeRun", "free_parameters", "simulate_free"]
+__all__ = ["FREE_MODEL", "FREE_COLUMNS", "VERDICTS", "REST_SPEED", "FreeRun", "free_parameters",
+           "standing_friction_need", "simulate_free"]
 
 FREE_MODEL = f"{B.PACKAGE}.Vehicles.FreeWheelCart"
 VERDICTS = ("climbed", "failed", "invalid", "undecided")
@@ -98,6 +99,16 @@ def free_parameters(params: CartParams, h: float, torque_input: TorqueInput, *, 
     return out
 
 
+def standing_friction_need(params: CartParams, h: float, T0: float) -> float:
+    """Friction factor |F| / F_N the tyre needs to rest against the corner under the preload T0.
+
+    At rest the wheel's spin balances the drive torque against the friction moment, T0 = rho |F|,
+    and the corner's normal force is the spring force k_c c (the damper is idle), so the need is
+    T0 / ((r - c) k_c c) at the equilibrium compression c."""
+    c0 = float(equilibrium(params, h, T0)[0][1])
+    return abs(T0) / ((params.r - c0) * params.k_c * c0)
+
+
 def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: dict, termination) -> tuple[str, str]:
     if termination and str(termination).startswith("climbed"):
         return "climbed", "the wheel centre passed over the corner"
@@ -147,7 +158,12 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu
         raise InputError(f"the approach speed V must be >= 0 (got {V!r})")
     h = check_case(params, h, tin)
     if V == 0:
-        check_start(params, h, equilibrium(params, h, tin.T0)[0])
+        q0 = equilibrium(params, h, tin.T0)[0]
+        check_start(params, h, q0)
+        need = standing_friction_need(params, h, tin.T0)
+        if need > mu:
+            raise DomainError(f"the wheel cannot rest against the corner under the preload T0 = {tin.T0:g} N m: it "
+                              f"would need a friction factor {need:.3g} > mu = {mu:g}")
     if t_max is None:
         t_max = tin.t_const + 3.0
     if t_max <= 0:
