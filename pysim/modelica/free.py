@@ -40,7 +40,7 @@ FREE_COLUMNS = {
     "F_N": "F_N", "F": "F", "v_s": "v_s", "mode": "tyre.mode", "corner_contact": "tyre.contact",
     "ground_contact": "ground.contact", "F_ground": "ground.F_ground", "torque": "T",
     "x_B_dot": "body.vx", "E": "E", "E_kin": "body.E_kin", "E_spin": "wheel.E_kin", "E_gravity": "body.E_pot",
-    "E_corner": "tyre.E_spring", "E_ground": "ground.E_spring", "E_switched": "tyre.E_switched",
+    "E_corner": "tyre.E_spring", "E_ground": "ground.E_spring", "delta": "tyre.delta",
     "W_torque": "W_torque", "E_dissipated": "E_dissipated", "P_friction": "tyre.P_friction",
     "P_corner_damper": "tyre.P_damper", "P_ground_damper": "ground.P_damper",
 }

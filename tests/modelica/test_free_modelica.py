@@ -148,25 +148,41 @@ def test_weak_approach_bounces_off_and_is_failed(runs):
 @pytest.mark.parametrize("key", ["slip", "approach", "bounce", "stick_1e-6"])
 def test_energy_balance(runs, key):
     """Work of the torque = change of K + U + energy dissipated by the dampers and by corner friction
-    (- the spring energy dropped at lift-offs with the tyre still overlapping the corner).
-    Tolerance 1e-6 of the largest work or energy change, as for the paper's cart.  Measured:
-    slip 5.6e-9 (W = 242 J, 223 J dissipated, almost all by friction), approach 4.7e-8, bounce 3.2e-11
-    (with 7.2e-4 J of spring energy dropped at the lift-off, which the balance must count), stick
-    1.3e-8."""
+    (U includes the tyre's elastic energy while it relaxes off the corner).  Tolerance 1e-6 of the
+    largest work or energy change, as for the paper's cart.  Measured:
+    slip 5.6e-9 (W = 242 J, 223 J dissipated, almost all by friction), approach 4.7e-8, bounce 8.8e-11
+    (the tyre lets go still compressed, 0.15 mm, 7.2e-4 J), stick 1.3e-8."""
     s = runs[key].series
     E = s["E_kin"] + s["E_spin"] + s["E_gravity"] + s["E_corner"] + s["E_ground"]
     assert np.allclose(E, s["E"], rtol=0, atol=1e-12)
     W, D = s["W_torque"], s["E_dissipated"]
-    err = E - E[0] - (W - D + s["E_switched"])
+    err = E - E[0] - (W - D)
     assert np.max(np.abs(W)) > 0.1 and np.max(D) > 1e-3           # not vacuous
     scale = max(np.max(np.abs(W)), np.max(np.abs(E - E[0])))
     assert np.max(np.abs(err)) < 1e-6 * scale
-    if key == "bounce":                  # the lift-off term is needed here
-        assert np.max(np.abs(s["E_switched"])) > 1e-6 * scale
     if key != "stick_1e-6":
         # the friction heat is a real part of it: leaving it out breaks the balance
         heat = np.concatenate([[0], np.cumsum(0.5 * (s["P_friction"][1:] + s["P_friction"][:-1]) * np.diff(runs[key].t))])
         assert np.max(heat) > 100 * np.max(np.abs(err))
+
+
+def test_the_tyre_relaxes_off_the_corner(runs):
+    """The bouncing cart lets go of the corner with the tyre still compressed (the damper unloads it
+    first); off the corner the tyre's deformation decays as exp(-k_c t / k_d) and its energy stays
+    in the balance."""
+    run = runs["bounce"]
+    s = run.series
+    touched = np.nonzero(s["mode"] != 2)[0][0]                     # the approach starts off the corner
+    off = np.nonzero((s["mode"] == 2) & (np.arange(run.t.size) > touched))[0]
+    i0 = off[0]
+    assert s["c"][i0] > 1e-5                                       # still compressed at the lift-off
+    tau = P.k_d / P.k_c
+    t_rel = run.t[i0]
+    sel = off[(run.t[off] > t_rel) & (run.t[off] < t_rel + 5 * tau)]
+    assert sel.size > 3
+    expected = s["delta"][i0] * np.exp(-(run.t[sel] - t_rel) / tau)
+    assert np.allclose(s["delta"][sel], expected, rtol=1e-9, atol=1e-15)
+    assert np.all(s["E_corner"][sel] > 0) and np.all(s["F_N"][sel] == 0)
 
 
 # --- start states and input checks -------------------------------------------------------------
@@ -252,7 +268,10 @@ def _compare_casadi(mo: F.FreeRun, ca_res, *, x_tol: float, phi_tol: float, t_to
     t = ca_res.t[ca_res.t <= t1]
     sel = ca_res.t <= t1
     for i, key, tol in ((0, "x", x_tol), (1, "y", x_tol), (2, "phi", phi_tol)):
-        assert np.max(np.abs(np.interp(t, mo.t, mo.series[key]) - ca_res.x[i, sel])) < tol, key
+        # the spin angle from its start value (CasADi starts a standing wheel at phi = -th)
+        mo_v = np.interp(t, mo.t, mo.series[key]) - (mo.series[key][0] if key == "phi" else 0.0)
+        ca_v = ca_res.x[i, sel] - (ca_res.x[i, 0] if key == "phi" else 0.0)
+        assert np.max(np.abs(mo_v - ca_v)) < tol, key
 
 
 @pytest.mark.parametrize("case", ["slip", "approach", "no-slip"])

@@ -32,14 +32,16 @@ model FrictionCorner "Unilateral radial spring-damper and Coulomb friction with 
   SI.Force F_N "normal force of the corner on the tyre, along corner -> centre";
   SI.Force F "friction force of the corner on the tyre, along t";
   Real sa(unit = "1") "path parameter: -F / unitForce in stick, a_s / unitAcceleration off the corner, shifted by +-mu F_N / unitForce in slip (continuous at the switch)";
-  Boolean contact "the corner pushes the tyre: c > 0 and k c + d c_dot > 0";
+  Boolean contact(start = mode_start <> Free, fixed = true) "the corner pushes the tyre (from a touch, c > delta, until c > 0 and k c + d c_dot > 0 fail)";
   Boolean startForward(start = false, fixed = true) "stick ends, slip with v_s > 0 begins";
   Boolean startBackward(start = false, fixed = true) "stick ends, slip with v_s < 0 begins";
   Boolean locked(start = mode_start == Stuck, fixed = true) "the tyre sticks on the corner";
   Integer mode(start = mode_start, fixed = true) "Free, Forward, Stuck or Backward";
-  SI.Energy E_spring "elastic energy of the radial spring while in contact";
-  SI.Energy E_switched(start = 0, fixed = true) "energy given to the spring at re-contacts minus taken from it at lift-offs (the spring's energy jumps there)";
-  SI.Power P_damper "power dissipated by the radial damper";
+  SI.Length delta "deformation of the tyre surface: c in contact, relaxing through the damper off the corner";
+  discrete SI.Time t_release(start = 0, fixed = true) "time of the last lift-off";
+  discrete SI.Length c_release(start = 0, fixed = true) "compression at the last lift-off (0 if none)";
+  SI.Energy E_spring "elastic energy of the tyre: 1/2 k delta^2";
+  SI.Power P_damper "power dissipated by the radial damper (in contact and while the tyre relaxes off the corner)";
   SI.Power P_friction "power dissipated by friction at the corner (>= 0)";
 equation
   x = frame_b.x - frame_a.x;
@@ -58,7 +60,16 @@ equation
   v_s = (x * vy - y * vx) / rho + rho * w;
   // der(v_s), written out so that only first derivatives of velocities appear
   a_s = (x * ay - y * ax) / rho + (x * vy - y * vx) * c_dot / rho ^ 2 - c_dot * w + rho * z;
-  contact = c > 0 and k * c + d * c_dot > 0;
+  // unilateral: the contact ends when the corner would pull (or the overlap ends); off the corner the
+  // massless tyre relaxes through its damper, k delta + d der(delta) = 0, and the contact starts again
+  // where the compression catches up with it
+  contact = if pre(contact) then c > 0 and k * c + d * c_dot > 0 else c > delta;
+  when not contact then
+    t_release = time;
+    c_release = max(c, 0);
+  end when;
+  // (without damping, d = 0, the tyre lets go only uncompressed: c_release = 0)
+  delta = if contact then c else c_release * exp(-(time - t_release) * k / max(d, 1e-12 * k));
   F_N = if contact then k * c + d * c_dot else 0;
   // stick/slip switch after the friction elements of the Modelica Standard Library
   startForward = if initial() then mode_start == Forward else pre(mode) == Stuck and (pre(locked) or pre(startForward)) and sa > mu * F_N / unitForce;
@@ -72,11 +83,8 @@ equation
     else if (pre(mode) == Forward or pre(mode) == Free or startForward) and v_s > 0 then Forward
     else if (pre(mode) == Backward or pre(mode) == Free or startBackward) and v_s < 0 then Backward
     else Stuck;
-  E_spring = if contact then 0.5 * k * c ^ 2 else 0;
-  when change(contact) and not initial() then
-    E_switched = pre(E_switched) + (if contact then 0.5 * k * c ^ 2 else -0.5 * k * c ^ 2);
-  end when;
-  P_damper = if contact then d * c_dot ^ 2 else 0;
+  E_spring = 0.5 * k * delta ^ 2;
+  P_damper = if contact then d * c_dot ^ 2 else (k * delta) ^ 2 / max(d, 1e-12 * k);
   P_friction = -F * v_s;
   // forces on the wheel: F_N along corner -> centre, F along t at the corner point (moment -rho F about the centre)
   frame_b.fx = -(F_N * x - F * y) / rho;
@@ -112,9 +120,11 @@ corner: it may slip on it, leave it and hit it again.</p>
 <li><b>Normal force.</b> With <code>rho</code> the distance corner -&gt; centre and
 <code>c = r - rho</code> the overlap of the undeformed tyre, the corner pushes the tyre along
 corner -&gt; centre with <code>F_N = k c + d der(c)</code> while <code>c &gt; 0</code> and that
-force is positive (<code>contact</code>). When the push would turn into a pull the tyre lifts off;
-nothing acts until both conditions hold again, and the re-contact is an impact through the same
-spring-damper.</li>
+force is positive (<code>contact</code>). When the push would turn into a pull the tyre lets go
+of the corner, possibly still compressed. Being massless, its surface then relaxes through its own
+damper, <code>k delta + d der(delta) = 0</code> from <code>delta = c</code> at the lift-off, and no
+force acts until the compression <code>c</code> catches up with <code>delta</code>: the re-contact,
+an impact through the same spring-damper, with a continuous spring force.</li>
 <li><b>Friction.</b> The tyre's material point at the corner slides along
 <code>t = (-sin th, cos th)</code> with <code>v_s = rho (der(th) + w)</code>, <code>w</code> the
 clockwise spin rate of the wheel frame. Coulomb friction with coefficient <code>mu</code> and a
@@ -131,11 +141,10 @@ coefficient the needed force never reaches, the tyre rolls on the corner exactly
 along <code>t</code> at the corner point, which is the same force at the centre plus the moment
 <code>-rho F</code> (counter-clockwise). The corner receives the opposite force and no
 moment.</li>
-<li><b>Energy.</b> <code>E_spring</code> is the spring's energy while in contact,
-<code>P_damper</code> and <code>P_friction</code> the powers dissipated by the damper and by
-sliding. At a lift-off with <code>c &gt; 0</code> (the damper unloads the tyre) the spring's
-energy drops out of the model, and at a re-contact with <code>c &gt; 0</code> it appears;
-<code>E_switched</code> sums these jumps so that an energy balance can account for them.</li>
+<li><b>Energy.</b> <code>E_spring = 1/2 k delta^2</code> is the tyre's elastic energy, also while
+it relaxes off the corner; <code>P_damper</code> and <code>P_friction</code> are the powers
+dissipated by the damper (in contact <code>d der(c)^2</code>, off the corner
+<code>(k delta)^2 / d</code>) and by sliding. The energy is continuous at every switch.</li>
 </ul>
 <p><code>mode_start</code> is the mode at the start: <code>Stuck</code> for a wheel standing on the
 corner, <code>Free</code> for a wheel that arrives at the corner (<code>c = 0</code> at the start).</p>

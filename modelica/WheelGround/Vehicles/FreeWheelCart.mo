@@ -176,9 +176,8 @@ shift the time.</li>
 </ul>
 <p>The run terminates when the wheel centre passes over the corner (<code>x &gt; 0</code>).
 <code>W_torque</code> is the work of the torque, <code>E</code> the kinetic and potential energy,
-<code>E_dissipated</code> the energy taken by the dampers and by friction; with
-<code>tyre.E_switched</code> (the spring energy that appears or vanishes when the tyre lands on or
-lifts off the corner while overlapping it) they balance:
-<code>E - E(0) = W_torque - E_dissipated + tyre.E_switched</code>.</p>
+<code>E_dissipated</code> the energy taken by the dampers and by friction (the tyre's elastic
+energy counts in <code>E</code> also while it relaxes off the corner); they balance:
+<code>E - E(0) = W_torque - E_dissipated</code>.</p>
 </html>"));
 end FreeWheelCart;
