@@ -27,7 +27,7 @@ from ..climb.params import CartParams
 from ..climb.simulate import equilibrium
 from . import backend as B
 
-__all__ = ["FREE_MODEL", "FREE_COLUMNS", "VERDICTS", "REST_SPEED", "FreeRun", "free_parameters",
+__all__ = ["FREE_MODEL", "FREE_COLUMNS", "VERDICTS", "REST_SPEED", "REST_WINDOW", "FreeRun", "free_parameters",
            "standing_friction_need", "simulate_free"]
 
 FREE_MODEL = f"{B.PACKAGE}.Vehicles.FreeWheelCart"
@@ -39,14 +39,16 @@ FREE_COLUMNS = {
     "x_dot": "tyre.vx", "y_dot": "tyre.vy", "phi_dot": "wheel.w", "c_dot": "tyre.c_dot",
     "F_N": "F_N", "F": "F", "v_s": "v_s", "mode": "tyre.mode", "corner_contact": "tyre.contact",
     "ground_contact": "ground.contact", "F_ground": "ground.F_ground", "torque": "T",
-    "x_B_dot": "body.vx", "E": "E", "E_kin": "body.E_kin", "E_spin": "wheel.E_kin", "E_gravity": "body.E_pot",
+    "x_B": "body.x", "x_B_dot": "body.vx", "E": "E", "E_kin": "body.E_kin", "E_spin": "wheel.E_kin", "E_gravity": "body.E_pot",
     "E_corner": "tyre.E_spring", "E_ground": "ground.E_spring", "delta": "tyre.delta",
     "W_torque": "W_torque", "E_dissipated": "E_dissipated", "P_friction": "tyre.P_friction",
     "P_corner_damper": "tyre.P_damper", "P_ground_damper": "ground.P_damper",
 }
 
-# a wheel centre slower than this (m/s) counts as at rest for the failure verdict
-REST_SPEED = 1e-6
+# a wheel centre slower than REST_SPEED (m/s) over REST_WINDOW (s) counts as at rest (the CasADi
+# free model's V_REST over one of its 0.2 s windows)
+REST_SPEED = 1e-4
+REST_WINDOW = 0.2
 
 
 @dataclass
@@ -109,25 +111,35 @@ def standing_friction_need(params: CartParams, h: float, T0: float) -> float:
     return abs(T0) / ((params.r - c0) * params.k_c * c0)
 
 
-def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: dict, termination) -> tuple[str, str]:
+def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: dict, termination):
+    """(verdict, reason, number of samples to keep): the rules of docs/free_model.md, decided on the
+    samples as the CasADi free model decides them on its grid."""
+    n = t.size
     if termination and str(termination).startswith("climbed"):
-        return "climbed", "the wheel centre passed over the corner"
+        return "climbed", "the wheel centre passed over the corner", n
     bad = np.nonzero(s["c"] >= min(h, params.r))[0]
     if bad.size:
-        return "invalid", f"the compression reached {min(h, params.r) * 1e3:.3g} mm at t = {t[bad[0]]:.4g} s"
-    const = t >= tin.t_const
-    if np.any(const):
-        i = int(np.nonzero(const)[0][0])
-        # off the corner and moving away with a constant torque: nothing acts horizontally on the cart
-        # (the lower ground and the rear rail carry no tangential force), so it never returns
-        away = (s["corner_contact"][i:] < 0.5) & (s["c"][i:] < 0) & (s["x_B_dot"][i:] < 0)
-        if away.size and away[-1]:
-            return "failed", "the tyre left the corner and the cart rolls away from the step"
-        speed = np.hypot(s["x_dot"], s["y_dot"])
-        tail = const & (t >= t[-1] - 0.5)
-        if t[-1] - tin.t_const >= 0.5 and np.all(speed[tail] < REST_SPEED):
-            return "failed", "the wheel centre came to rest below the top with the torque constant"
-    return "undecided", "no verdict by the end time"
+        return "invalid", f"the compression reached {min(h, params.r) * 1e3:.3g} mm at t = {t[bad[0]]:.4g} s", bad[0] + 1
+    const = t >= tin.t_const - 1e-12
+    # thrown back: off the corner with the torque constant, nothing horizontal acts on the cart (the
+    # lower ground and the rear rail carry no tangential force), its centre of mass moves away and
+    # is so far that the wheel (at |W - B| from it) can no longer reach the corner
+    reach = math.hypot(params.c_x, params.c_y)
+    away = const & (s["mode"] == 2) & (s["x_B_dot"] < 0) & (s["x_B"] + reach < -params.r)
+    first_away = int(np.nonzero(away)[0][0]) if np.any(away) else n
+    # at rest: the wheel centre slower than REST_SPEED over a whole window with the torque constant
+    speed = np.hypot(s["x_dot"], s["y_dot"])
+    first_rest = n
+    for k in np.nonzero(const & (t >= tin.t_const + REST_WINDOW))[0]:
+        win = const & (t >= t[k] - REST_WINDOW) & (t <= t[k])
+        if np.all(speed[win] < REST_SPEED):
+            first_rest = int(k)
+            break
+    if first_away < n or first_rest < n:
+        if first_away <= first_rest:
+            return "failed", "thrown back: the tyre left the corner and the cart rolls away out of reach", first_away + 1
+        return "failed", "the wheel centre came to rest below the top with the torque constant", first_rest + 1
+    return "undecided", "no verdict by the end time", n
 
 
 def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu: float, J_w: float | None = None,
@@ -139,7 +151,8 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu
     coefficient at the corner.  ``J_w``: spin inertia of the wheel (default: ``params.J_w`` where
     the parameter set has one).  ``V``: approach speed (0: standing start in the preload
     equilibrium, sticking; > 0: rolling on the lower ground, the tyre touching the corner at t = 0).
-    ``t_max``: end time (default: 3 s after the torque becomes constant).
+    ``t_max``: end time (default: 3 s after the torque becomes constant); a run with a verdict ends
+    where it was decided (climbed: the top; failed: thrown back or at rest; invalid: the domain).
 
     Series (``FREE_COLUMNS``): x, y the wheel centre relative to the corner, phi its spin angle
     (clockwise positive), th = atan2(y, x), c = r - |W|, F_N and F the normal and friction forces
@@ -174,7 +187,9 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu
     res = B.run(FREE_MODEL, t_max, params=values, dt=dt, rtol=rtol, modifiers=modifiers)
     t = np.asarray(res.time, dtype=float)
     series = {k: np.asarray(res[v], dtype=float) for k, v in FREE_COLUMNS.items()}
-    verdict, reason = _verdict(params, h, tin, t, series, res.termination)
+    verdict, reason, keep = _verdict(params, h, tin, t, series, res.termination)
+    t = t[:keep]
+    series = {k: v[:keep] for k, v in series.items()}
     stats = {"model": FREE_MODEL, "rumoca": B._rumoca().version(), "termination": res.termination,
              "output_points": int(t.size), "wall_s": time.perf_counter() - wall0, "rtol": rtol,
              "rumoca_seconds": float((res.metrics or {}).get("simulate_seconds") or math.nan)}

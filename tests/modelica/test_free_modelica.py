@@ -44,7 +44,7 @@ def runs():
         "stick_1e-8": F.simulate_free(P, 0.016, STEP, mu=100, J_w=1e-8),
         "slip": F.simulate_free(P, 0.016, STEP, mu=1.0, J_w=J_W),
         "approach": F.simulate_free(P, 0.016, approach, mu=1.0, J_w=J_W, V=0.1),
-        "bounce": F.simulate_free(P, 0.016, bounce, mu=1.0, J_w=J_W, V=0.1, t_max=1.0),
+        "bounce": F.simulate_free(P, 0.016, bounce, mu=1.0, J_w=J_W, V=0.1, t_max=2.0),
     }
 
 
@@ -136,12 +136,14 @@ def test_approach_impact_slips_then_sticks(runs):
 
 
 def test_weak_approach_bounces_off_and_is_failed(runs):
-    """With only the preload 0.73 N m the arriving cart bounces off the corner (the tyre leaves it)
-    and rolls back: with nothing horizontal acting on it, that is a failure."""
+    """With only the preload 0.73 N m the arriving cart bounces off the corner (the tyre leaves it at
+    0.111 s) and rolls back: with nothing horizontal acting on it, it is thrown back once its centre
+    of mass is out of the wheel's reach (1.815 s, measured); the run ends there."""
     run = runs["bounce"]
     s = run.series
-    assert np.any(s["mode"] == 2) and s["c"][-1] < -0.01
-    assert run.verdict == "failed"
+    assert s["mode"][-1] == 2 and s["c"][-1] < -0.05 and s["x_B_dot"][-1] < 0
+    assert run.verdict == "failed" and "thrown back" in run.reason
+    assert 1.5 < run.t_end < 2.0
 
 
 # --- (b) energy balance ------------------------------------------------------------------------
@@ -274,23 +276,33 @@ def _compare_casadi(mo: F.FreeRun, ca_res, *, x_tol: float, phi_tol: float, t_to
         assert np.max(np.abs(mo_v - ca_v)) < tol, key
 
 
-@pytest.mark.parametrize("case", ["slip", "approach", "no-slip"])
+@pytest.mark.parametrize("case", ["slip", "approach", "no-slip", "release"])
 def test_modelica_matches_casadi_free_model(case):
-    """Modelica (rumoca) against the CasADi/IDAS free-wheel model, J_w = 2e-3 kg m^2:
+    """Modelica (rumoca) against the CasADi/IDAS free-wheel model (pysim.climb.freesim), J_w = 2e-3
+    kg m^2, 16 mm step:
 
-    * slip: standing start, mu = 1, T 0.73 -> 3.92 N m at 3 s;
-    * approach: V = 0.1 m/s, mu = 1, 3.92 N m from the impact;
-    * no-slip: mu = 100, the standing 16 mm case.
+    * slip: standing start, mu = 1, T 0.73 -> 3.92 N m at 3 s (slips from the step on, climbs);
+    * approach: V = 0.1 m/s, mu = 1, 3.92 N m from the impact (slip, stick, slip, top);
+    * no-slip: mu = 100, the standing case (sticks throughout);
+    * release: V = 0.2 m/s, no torque, mu = 1 (stick, lift-off and touch-down on the lower ground,
+      backward slip, the tyre lets go of the corner compressed, thrown back).
 
-    Wheel centre within 1e-5 m, spin angle within 1e-3 rad, top within 1 ms (MEASURED_PLACEHOLDER)."""
+    Wheel centre within 5e-6 m, spin angle (from its start) within 1e-3 rad, top within 1e-6 s, the
+    same verdict.  Measured in a merge with the main branch (rumoca 0.10.2, IDAS, both rtol 1e-8):
+    dx, dy <= 2.9e-7 / 2.8e-7 m, dphi 2.0e-4 rad (of 62 rad turned), top 1.4e-9 s (slip);
+    3.5e-7 / 6.0e-7 m, 1.8e-4 rad, 3e-10 s (approach); 4.6e-7 / 5.1e-7 m, 9.3e-6 rad, 1.4e-8 s
+    (no-slip); 7.1e-7 / 5.0e-7 m, 5.5e-5 rad (release).  The switch times agree to the printed 1e-5 s."""
     freesim = _casadi()
     params = P if getattr(P, "J_w", 0) == J_W else P.__class__(**{**P.__dict__, "J_w": J_W})
     if case == "slip":
         tin, mu, V = STEP, 1.0, 0.0
     elif case == "approach":
         tin, mu, V = freesim.approach_input(params, "step", 3.92), 1.0, 0.1
-    else:
+    elif case == "no-slip":
         tin, mu, V = STEP, 100.0, 0.0
-    ca_res = freesim.simulate_free(params, 0.016, tin, freesim.FreeOptions(mu=mu, approach_speed=V))
+    else:
+        tin, mu, V = freesim.approach_input(params, "step", 0.0), 1.0, 0.2
+    ca_res = freesim.simulate_free(params, 0.016, tin, freesim.FreeOptions(mu=mu, approach_speed=V),
+                                   t_max=tin.t_const + 1.0)
     mo = F.simulate_free(params, 0.016, tin, mu=mu, J_w=J_W, V=V, t_max=ca_res.t_end + 0.5)
-    _compare_casadi(mo, ca_res, x_tol=1e-5, phi_tol=1e-3, t_tol=1e-3)
+    _compare_casadi(mo, ca_res, x_tol=5e-6, phi_tol=1e-3, t_tol=1e-6)
