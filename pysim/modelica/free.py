@@ -18,20 +18,24 @@ import math
 import time
 from dataclasses import dataclass, field
 
+import casadi as ca
 import numpy as np
 
 from ..core.errors import InputError
-from ..climb.domain import DomainError, check_case, check_start
+from ..climb.domain import (TORQUE_LIMIT_FACTOR, DomainError, check_case, check_start, check_step_height,
+                            theta_init_rigid)
 from ..climb.inputs import TorqueInput
 from ..climb.params import CartParams
 from ..climb.simulate import equilibrium
 from . import backend as B
 
-__all__ = ["FREE_MODEL", "FREE_COLUMNS", "VERDICTS", "REST_SPEED", "REST_WINDOW", "FreeRun", "free_parameters",
-           "standing_friction_need", "simulate_free"]
+__all__ = ["FREE_MODEL", "FREE_COLUMNS", "VERDICTS", "REST_SPEED", "REST_WINDOW", "WHEELS", "DRIVES", "FreeRun",
+           "drive_flags", "standing_equilibrium", "free_parameters", "standing_friction_need", "simulate_free"]
 
 FREE_MODEL = f"{B.PACKAGE}.Vehicles.FreeWheelCart"
 VERDICTS = ("climbed", "failed", "invalid", "undecided")
+WHEELS = ("front", "rear")            # the climbing wheel
+DRIVES = ("front", "rear", "all")     # the driven axles
 
 # series name -> Modelica variable
 FREE_COLUMNS = {
@@ -82,36 +86,114 @@ class FreeRun:
         return float(np.count_nonzero(slipping) / max(np.count_nonzero(contact), 1))
 
 
+def drive_flags(wheel: str, drive: str) -> tuple[bool, bool]:
+    """(driveClimbing, driveOther) of FreeWheelCart for the climbing wheel and the driven axles."""
+    if wheel not in WHEELS:
+        raise InputError(f"unknown climbing wheel {wheel!r} (front, rear)")
+    if drive not in DRIVES:
+        raise InputError(f"unknown drive {drive!r} (front, rear, all)")
+    other = "rear" if wheel == "front" else "front"
+    return drive in (wheel, "all"), drive in (other, "all")
+
+
+def _static_potential(params: CartParams, h: float, T: float, wheel: str, drive: str, gamma: int):
+    """The effective potential U - T drive of docs/free_model.md in the wheel centre (x, y), the
+    tyre sticking on the corner (phi = -theta): a CasADi function giving its gradient, Hessian, c, d."""
+    dc, do = (float(f) for f in drive_flags(wheel, drive))
+    sigma = -1.0 if wheel == "rear" else 1.0
+    y_o = params.r if wheel == "rear" else params.r - h
+    lever = (params.b if wheel == "rear" else 0.0) - params.c_x
+    xy = ca.SX.sym("xy", 2)
+    x, y = xy[0], xy[1]
+    al = ca.asin(sigma * (y - y_o) / params.b)
+    y_B = y + lever * ca.sin(al) + params.c_y * ca.cos(al)
+    c = params.r - ca.sqrt(x ** 2 + y ** 2)
+    d = params.r - h - y
+    x_o = x - sigma * params.b * ca.cos(al)
+    phi = -ca.atan2(y, x)
+    V = (params.m * params.g * y_B + 0.5 * params.k_c * c ** 2 + gamma * 0.5 * params.k_v * d ** 2
+         - T * (dc * (phi + al) + do * (x_o / params.r + al)))
+    g = ca.gradient(V, xy)
+    return ca.Function("free_static", [xy], [g, ca.jacobian(g, xy), c, d])
+
+
+def standing_equilibrium(params: CartParams, h: float, T0: float, wheel: str = "front",
+                         drive: str = "front") -> tuple[float, float]:
+    """Static equilibrium (th, c) of the free-wheel cart standing against the corner under the
+    torque T0, the tyre sticking: a stationary point of U - T0 drive in the wheel centre (Newton
+    from the rigid wheel's contact, damped so that it stays on the cart's branch).  For the front
+    wheel climbing and driven this is the paper's equilibrium (``climb.simulate.equilibrium``)."""
+    h = check_step_height(params, h)
+    th0 = theta_init_rigid(params.r, h)
+    for gamma in (1, 0):
+        f = _static_potential(params, h, T0, wheel, drive, gamma)
+        xy = np.array([params.r * math.cos(th0), params.r * math.sin(th0)])
+        ok = False
+        for _ in range(80):
+            g, J, _, _ = (np.array(v, dtype=float) for v in f(xy))
+            try:
+                dxy = np.linalg.solve(J, -g.ravel())
+            except np.linalg.LinAlgError:
+                break
+            step = 1.0
+            while step > 1e-6:
+                cand = xy + step * dxy
+                if cand[0] < 0 and abs(math.hypot(*cand) - params.r) < 0.5 * params.r:
+                    break
+                step *= 0.5
+            xy = cand
+            if np.max(np.abs(step * dxy)) < 1e-15:
+                ok = True
+                break
+        if not ok:
+            continue
+        out = f(xy)
+        c, d = float(out[2]), float(out[3])
+        if (gamma == 1) == (d > 0) and c > 0:
+            return math.atan2(xy[1], xy[0]), c
+    raise DomainError(f"no static equilibrium of the free-wheel cart against the {h * 1e3:g} mm step under "
+                      f"the torque {T0:g} N m ({wheel} wheel climbing, {drive} drive)")
+
+
 def free_parameters(params: CartParams, h: float, torque_input: TorqueInput, *, mu: float, J_w: float,
-                    V: float = 0.0) -> dict[str, float]:
+                    V: float = 0.0, wheel: str = "front", drive: str = "front") -> dict[str, float]:
     """Values of FreeWheelCart's run-time parameters for a pysim parameter set and run options.
 
-    ``V = 0``: standing start in the static equilibrium under the preload (computed here, as for
-    the paper's cart); ``V > 0``: the approach start (computed by the model; ``approach = true``
-    is a structural modifier, see ``simulate_free``)."""
+    ``V = 0``: standing start in the static equilibrium under the preload (computed here);
+    ``V > 0``: the approach start (computed by the model).  The climbing wheel, the drive and
+    ``approach`` are structural modifiers of the model (see ``simulate_free``)."""
     tin = torque_input
     out = {"m": params.m, "I": params.I, "b": params.b, "r": params.r, "c_x": params.c_x, "c_y": params.c_y,
            "g": params.g, "K": params.K, "k_v": params.k_v, "k_d": params.k_d, "k_dv": params.k_dv, "h": h,
            "T0": tin.T0, "T1": tin.T1, "t_on": tin.t_on, "mu": float(mu), "J_w": float(J_w)}
     if V > 0:
         out["V_approach"] = float(V)
-    else:
+    elif wheel == "front" and drive == "front":
         q0, _ = equilibrium(params, h, tin.T0)
         out["th_start"], out["c_start"] = float(q0[0]), float(q0[1])
+    else:
+        out["th_start"], out["c_start"] = standing_equilibrium(params, h, tin.T0, wheel, drive)
     return out
 
 
-def standing_friction_need(params: CartParams, h: float, T0: float) -> float:
+def standing_friction_need(params: CartParams, h: float, T0: float, wheel: str = "front",
+                           drive: str = "front") -> float:
     """Friction factor |F| / F_N the tyre needs to rest against the corner under the preload T0.
 
-    At rest the wheel's spin balances the drive torque against the friction moment, T0 = rho |F|,
-    and the corner's normal force is the spring force k_c c (the damper is idle), so the need is
-    T0 / ((r - c) k_c c) at the equilibrium compression c."""
-    c0 = float(equilibrium(params, h, T0)[0][1])
-    return abs(T0) / ((params.r - c0) * params.k_c * c0)
+    At rest the climbing wheel's spin balances the drive torque on it against the friction moment,
+    T0 = rho |F| (no friction if that wheel is not driven), and the corner's normal force is the
+    spring force k_c c (the damper is idle), so the need is T0 / ((r - c) k_c c) at the equilibrium
+    compression c."""
+    driven, _ = drive_flags(wheel, drive)
+    if wheel == "front" and drive == "front":
+        c0 = float(equilibrium(params, h, T0)[0][1])
+    else:
+        c0 = standing_equilibrium(params, h, T0, wheel, drive)[1]
+    return abs(T0) * driven / ((params.r - c0) * params.k_c * c0)
 
 
-def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: dict, termination):
+def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: dict, termination,
+             wheel: str = "front", drive: str = "front"):
     """(verdict, reason, number of samples to keep): the rules of docs/free_model.md, decided on the
     samples as the CasADi free model decides them on its grid."""
     n = t.size
@@ -124,8 +206,9 @@ def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: d
     # thrown back: off the corner with the torque constant, nothing horizontal acts on the cart (the
     # lower ground and the rear rail carry no tangential force), its centre of mass moves away and
     # is so far that the wheel (at |W - B| from it) can no longer reach the corner
-    reach = math.hypot(params.c_x, params.c_y)
-    away = const & (s["mode"] == 2) & (s["x_B_dot"] < 0) & (s["x_B"] + reach < -params.r)
+    reach = math.hypot((params.b if wheel == "rear" else 0.0) - params.c_x, params.c_y)
+    pushed = drive_flags(wheel, drive)[1]            # a driven other axle can push the cart back
+    away = const & (s["mode"] == 2) & (s["x_B_dot"] < 0) & (s["x_B"] + reach < -params.r) & (not pushed)
     first_away = int(np.nonzero(away)[0][0]) if np.any(away) else n
     # at rest: the wheel centre slower than REST_SPEED over a whole window with the torque constant
     speed = np.hypot(s["x_dot"], s["y_dot"])
@@ -142,25 +225,42 @@ def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: d
     return "undecided", "no verdict by the end time", n
 
 
+def _check_options(params: CartParams, h, tin: TorqueInput, wheel: str, drive: str) -> float:
+    """The step height (m) after the domain checks: the paper's (check_case) for its configuration,
+    else the step height and the torque bounds (the equilibrium search refuses the rest)."""
+    if wheel == "front" and drive == "front":
+        return check_case(params, h, tin)
+    h = check_step_height(params, h)
+    limit = TORQUE_LIMIT_FACTOR * params.m * params.g * params.r
+    for what, T in {"preload T0": tin.T0, "torque": tin.T1}.items():
+        if abs(T) > limit:
+            raise DomainError(f"{what} = {T:g} N m is beyond the plausible range |T| <= {limit:.4g} N m "
+                              f"({TORQUE_LIMIT_FACTOR:g} m g r)")
+    return h
+
+
 def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu: float, J_w: float | None = None,
-                  V: float = 0.0, t_max: float | None = None, rtol: float = B.DEFAULT_RTOL,
-                  dt: float = B.DEFAULT_DT_OUT) -> FreeRun:
-    """Simulate the Modelica free-wheel cart (front wheel climbing, driven); returns a ``FreeRun``.
+                  V: float = 0.0, wheel: str = "front", drive: str = "front", t_max: float | None = None,
+                  rtol: float = B.DEFAULT_RTOL, dt: float = B.DEFAULT_DT_OUT) -> FreeRun:
+    """Simulate the Modelica free-wheel cart; returns a ``FreeRun``.
 
-    ``torque_input``: a step T0 -> T1 at t_on (``climb.inputs.step``).  ``mu``: Coulomb friction
-    coefficient at the corner.  ``J_w``: spin inertia of the wheel (default: ``params.J_w`` where
-    the parameter set has one).  ``V``: approach speed (0: standing start in the preload
-    equilibrium, sticking; > 0: rolling on the lower ground, the tyre touching the corner at t = 0).
-    ``t_max``: end time (default: 3 s after the torque becomes constant); a run with a verdict ends
-    where it was decided (climbed: the top; failed: thrown back or at rest; invalid: the domain).
+    ``torque_input``: a step T0 -> T1 at t_on (``climb.inputs.step``), on every driven axle.
+    ``mu``: Coulomb friction coefficient at the corner.  ``J_w``: spin inertia of the climbing wheel
+    (default: ``params.J_w`` where the parameter set has one).  ``V``: approach speed (0: standing
+    start in the preload equilibrium, sticking; > 0: rolling on the lower ground, the tyre touching
+    the corner at t = 0).  ``wheel``: the climbing wheel (front | rear: the front wheel is up and
+    rolls on the upper ground); ``drive``: the driven axles (front | rear | all).  ``t_max``: end
+    time (default: 3 s after the torque becomes constant); a run with a verdict ends where it was
+    decided (climbed: the top; failed: thrown back or at rest; invalid: the domain).
 
-    Series (``FREE_COLUMNS``): x, y the wheel centre relative to the corner, phi its spin angle
-    (clockwise positive), th = atan2(y, x), c = r - |W|, F_N and F the normal and friction forces
-    of the corner on the tyre (F along t = (-sin th, cos th)), v_s the slip velocity, mode the
-    friction mode (0 stick, +-1 slip, 2 off the corner), energies and powers."""
+    Series (``FREE_COLUMNS``): x, y the climbing wheel's centre relative to the corner, phi its spin
+    angle (clockwise positive), th = atan2(y, x), c = r - |W|, F_N and F the normal and friction
+    forces of the corner on the tyre (F along t = (-sin th, cos th)), v_s the slip velocity, mode
+    the friction mode (0 stick, +-1 slip, 2 off the corner), energies and powers."""
     tin = torque_input
     if tin.kind != "step":
         raise InputError("the Modelica free-wheel cart takes a torque step (climb.inputs.step) only")
+    drive_climbing, drive_other = drive_flags(wheel, drive)
     if J_w is None:
         J_w = float(getattr(params, "J_w", 0.0) or 0.0)
     if not (J_w > 0 and math.isfinite(J_w)):
@@ -169,11 +269,12 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu
         raise InputError(f"the friction coefficient mu must be >= 0 (got {mu!r})")
     if not (V >= 0 and math.isfinite(V)):
         raise InputError(f"the approach speed V must be >= 0 (got {V!r})")
-    h = check_case(params, h, tin)
+    h = _check_options(params, h, tin, wheel, drive)
     if V == 0:
-        q0 = equilibrium(params, h, tin.T0)[0]
-        check_start(params, h, q0)
-        need = standing_friction_need(params, h, tin.T0)
+        th0, c0 = (standing_equilibrium(params, h, tin.T0, wheel, drive) if (wheel, drive) != ("front", "front")
+                   else tuple(float(v) for v in equilibrium(params, h, tin.T0)[0]))
+        check_start(params, h, (th0, c0))
+        need = standing_friction_need(params, h, tin.T0, wheel, drive)
         if need > mu:
             raise DomainError(f"the wheel cannot rest against the corner under the preload T0 = {tin.T0:g} N m: it "
                               f"would need a friction factor {need:.3g} > mu = {mu:g}")
@@ -182,18 +283,20 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu
     if t_max <= 0:
         raise InputError(f"t_max = {t_max} s must be positive")
     wall0 = time.perf_counter()
-    values = free_parameters(params, h, tin, mu=mu, J_w=J_w, V=V)
-    modifiers = (("approach", "true"),) if V > 0 else ()
+    values = free_parameters(params, h, tin, mu=mu, J_w=J_w, V=V, wheel=wheel, drive=drive)
+    modifiers = tuple(m for m, on in ((("approach", "true"), V > 0), (("rearClimbs", "true"), wheel == "rear"),
+                                      (("driveClimbing", "false"), not drive_climbing),
+                                      (("driveOther", "true"), drive_other)) if on)
     res = B.run(FREE_MODEL, t_max, params=values, dt=dt, rtol=rtol, modifiers=modifiers)
     t = np.asarray(res.time, dtype=float)
     series = {k: np.asarray(res[v], dtype=float) for k, v in FREE_COLUMNS.items()}
-    verdict, reason, keep = _verdict(params, h, tin, t, series, res.termination)
+    verdict, reason, keep = _verdict(params, h, tin, t, series, res.termination, wheel, drive)
     t = t[:keep]
     series = {k: v[:keep] for k, v in series.items()}
     stats = {"model": FREE_MODEL, "rumoca": B._rumoca().version(), "termination": res.termination,
              "output_points": int(t.size), "wall_s": time.perf_counter() - wall0, "rtol": rtol,
              "rumoca_seconds": float((res.metrics or {}).get("simulate_seconds") or math.nan)}
-    options = {"h": h, "mu": float(mu), "J_w": float(J_w), "V": float(V), "T0": tin.T0, "T1": tin.T1,
-               "t_on": tin.t_on, "t_max": float(t_max)}
+    options = {"h": h, "mu": float(mu), "J_w": float(J_w), "V": float(V), "wheel": wheel, "drive": drive,
+               "T0": tin.T0, "T1": tin.T1, "t_on": tin.t_on, "t_max": float(t_max)}
     return FreeRun(t=t, series=series, verdict=verdict, reason=reason, termination=res.termination,
                    options=options, stats=stats)
