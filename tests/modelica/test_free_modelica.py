@@ -187,6 +187,29 @@ def test_the_tyre_relaxes_off_the_corner(runs):
     assert np.all(s["E_corner"][sel] > 0) and np.all(s["F_N"][sel] == 0)
 
 
+@pytest.mark.parametrize("wheel,drive", [("front", "rear"), ("front", "all"), ("rear", "front"), ("rear", "rear"),
+                                         ("rear", "all")])
+def test_every_configuration_starts_at_rest_and_keeps_the_energy_balance(wheel, drive):
+    """Each climbing wheel and drive: the standing equilibrium of pysim is an equilibrium of the
+    Modelica cart (at rest until the step, x and y constant within 1e-12 m), and work = change of
+    energy + dissipation after the step (1e-6 of the largest work or energy change; measured
+    <= 3.3e-8, with the tyre letting go of the corner and hitting it again for drive = all)."""
+    run = F.simulate_free(P, 0.016, STEP, mu=1.0, J_w=J_W, wheel=wheel, drive=drive, t_max=4.0)
+    s = run.series
+    pre = run.t < P.t_step - 1e-9
+    for k in ("x", "y"):
+        assert np.ptp(s[k][pre]) < 1e-12, k
+    E, W, D = s["E"], s["W_torque"], s["E_dissipated"]
+    scale = max(np.max(np.abs(W)), np.max(np.abs(E - E[0])))
+    assert scale > 0.1
+    assert np.max(np.abs(E - E[0] - (W - D))) < 1e-6 * scale
+    # the climbing wheel is driven or not: its friction under the preload, T0 / rho or none
+    need = F.standing_friction_need(P, 0.016, P.T0, wheel, drive)
+    ratio = abs(s["F"][0]) / s["F_N"][0]
+    assert ratio == pytest.approx(need, rel=1e-8, abs=1e-12)
+    assert (need > 0.3) == (drive in (wheel, "all"))
+
+
 # --- start states and input checks -------------------------------------------------------------
 def test_standing_start_is_the_paper_equilibrium_and_needs_0_842():
     q0, _ = S.equilibrium(P, 0.016, P.T0)
@@ -225,7 +248,24 @@ FREE_EXAMPLES = [c for c in M.examples() if c.name.rsplit(".", 1)[-1].startswith
 
 def test_the_free_wheel_examples_exist():
     names = {c.name.rsplit(".", 1)[-1] for c in FREE_EXAMPLES}
-    assert names == {"FreeWheel16mmNoSlip", "FreeWheel16mmSlip", "FreeWheel16mmSlipsOff", "FreeWheelApproach"}
+    assert names == {"FreeWheel16mmNoSlip", "FreeWheel16mmSlip", "FreeWheel16mmSlipsOff", "FreeWheelApproach",
+                     "FreeWheelRearClimbs", "FreeWheelBothAxles"}
+
+
+@pytest.mark.parametrize("name,wheel,drive", [("FreeWheelRearClimbs", "rear", "rear"),
+                                              ("FreeWheelBothAxles", "front", "all")])
+def test_example_start_values_are_the_equilibrium(name, wheel, drive):
+    """The start values written into the rear-climbing and both-axles examples are the standing
+    equilibria of pysim (to the 15 digits written), and the Modelica cart stays at rest there
+    during the preload."""
+    cls = next(c for c in FREE_EXAMPLES if c.name.endswith("." + name))
+    model = M.load(cls.name)
+    th, c = F.standing_equilibrium(P, 0.016, P.T0, wheel, drive)
+    assert float(model.parameters["th_start"].value) == pytest.approx(th, abs=1e-14)
+    assert float(model.parameters["c_start"].value) == pytest.approx(c, abs=1e-18)
+    res = M.run(cls.name, P.t_step, dt=1e-2)
+    for k in ("x", "y"):
+        assert np.ptp(np.asarray(res[k], dtype=float)) < 1e-12, k
 
 
 def test_examples_are_what_the_python_runs_give(runs):
@@ -276,33 +316,58 @@ def _compare_casadi(mo: F.FreeRun, ca_res, *, x_tol: float, phi_tol: float, t_to
         assert np.max(np.abs(mo_v - ca_v)) < tol, key
 
 
-@pytest.mark.parametrize("case", ["slip", "approach", "no-slip", "release"])
+CASADI_CASES = {
+    # name: (climbing wheel, drive, mu, approach speed, torque from the start of the approach)
+    "slip": ("front", "front", 1.0, 0.0, None),
+    "approach": ("front", "front", 1.0, 0.1, 3.92),
+    "no-slip": ("front", "front", 100.0, 0.0, None),
+    "release": ("front", "front", 1.0, 0.2, 0.0),
+    "rear-slip": ("rear", "rear", 1.0, 0.0, None),
+    "rear-approach": ("rear", "rear", 1.0, 0.1, 3.92),
+    "both-axles": ("front", "all", 1.0, 0.0, None),
+    "pushed": ("front", "rear", 1.0, 0.1, 3.92),
+}
+
+
+@pytest.mark.parametrize("case", list(CASADI_CASES))
 def test_modelica_matches_casadi_free_model(case):
     """Modelica (rumoca) against the CasADi/IDAS free-wheel model (pysim.climb.freesim), J_w = 2e-3
-    kg m^2, 16 mm step:
+    kg m^2, 16 mm step, T 0.73 -> 3.92 N m at 3 s standing or 3.92 N m from the impact:
 
-    * slip: standing start, mu = 1, T 0.73 -> 3.92 N m at 3 s (slips from the step on, climbs);
-    * approach: V = 0.1 m/s, mu = 1, 3.92 N m from the impact (slip, stick, slip, top);
-    * no-slip: mu = 100, the standing case (sticks throughout);
+    * slip: standing, mu = 1 (slips from the step on, climbs);
+    * approach: V = 0.1 m/s, mu = 1 (slip, stick, slip, top);
+    * no-slip: mu = 100, standing (sticks throughout);
     * release: V = 0.2 m/s, no torque, mu = 1 (stick, lift-off and touch-down on the lower ground,
-      backward slip, the tyre lets go of the corner compressed, thrown back).
+      backward slip, the tyre lets go of the corner compressed, thrown back);
+    * rear-slip, rear-approach: the rear wheel climbs, driven;
+    * both-axles: front climbing, both driven (the tyre lets go of the corner at 3.099 s and hits it
+      again at 3.130 s);
+    * pushed: V = 0.1 m/s, only the rear axle driven, the climbing wheel turning freely.
 
     Wheel centre within 5e-6 m, spin angle (from its start) within 1e-3 rad, top within 1e-6 s, the
-    same verdict.  Measured in a merge with the main branch (rumoca 0.10.2, IDAS, both rtol 1e-8):
-    dx, dy <= 2.9e-7 / 2.8e-7 m, dphi 2.0e-4 rad (of 62 rad turned), top 1.4e-9 s (slip);
-    3.5e-7 / 6.0e-7 m, 1.8e-4 rad, 3e-10 s (approach); 4.6e-7 / 5.1e-7 m, 9.3e-6 rad, 1.4e-8 s
-    (no-slip); 7.1e-7 / 5.0e-7 m, 5.5e-5 rad (release).  The switch times agree to the printed 1e-5 s."""
+    same verdict.  Measured in a merge with the main branch (rumoca 0.10.2, IDAS, both rtol 1e-8),
+    largest of dx, dy / dphi: slip 2.9e-7 m / 2.0e-4 rad (of 62 rad turned), approach 6.0e-7 /
+    1.8e-4, no-slip 5.1e-7 / 9.3e-6, release 7.1e-7 / 5.5e-5, rear-slip 3.4e-7 / 1.9e-4,
+    rear-approach 4.1e-7 / 1.8e-4, both-axles 8.9e-7 / 2.4e-4, pushed 4.6e-7 / 2.2e-5; tops within
+    1.4e-8 s; every switch at the same time to the printed 1e-5 s."""
     freesim = _casadi()
     params = P if getattr(P, "J_w", 0) == J_W else P.__class__(**{**P.__dict__, "J_w": J_W})
-    if case == "slip":
-        tin, mu, V = STEP, 1.0, 0.0
-    elif case == "approach":
-        tin, mu, V = freesim.approach_input(params, "step", 3.92), 1.0, 0.1
-    elif case == "no-slip":
-        tin, mu, V = STEP, 100.0, 0.0
-    else:
-        tin, mu, V = freesim.approach_input(params, "step", 0.0), 1.0, 0.2
-    ca_res = freesim.simulate_free(params, 0.016, tin, freesim.FreeOptions(mu=mu, approach_speed=V),
-                                   t_max=tin.t_const + 1.0)
-    mo = F.simulate_free(params, 0.016, tin, mu=mu, J_w=J_W, V=V, t_max=ca_res.t_end + 0.5)
+    wheel, drive, mu, V, T_approach = CASADI_CASES[case]
+    tin = STEP if V == 0 else freesim.approach_input(params, "step", T_approach)
+    opts = freesim.FreeOptions(mu=mu, approach_speed=V, wheel=wheel, drive=drive)
+    ca_res = freesim.simulate_free(params, 0.016, tin, opts, t_max=tin.t_const + 1.0)
+    mo = F.simulate_free(params, 0.016, tin, mu=mu, J_w=J_W, V=V, wheel=wheel, drive=drive, t_max=ca_res.t_end + 0.5)
     _compare_casadi(mo, ca_res, x_tol=5e-6, phi_tol=1e-3, t_tol=1e-6)
+
+
+@pytest.mark.parametrize("wheel", ["front", "rear"])
+@pytest.mark.parametrize("drive", ["front", "rear", "all"])
+def test_standing_equilibrium_is_the_casadi_one(wheel, drive):
+    """The standing start of every configuration equals the CasADi free model's equilibrium
+    (measured: identical th, c within 1.4e-17 m)."""
+    freesim = _casadi()
+    params = P if getattr(P, "J_w", 0) == J_W else P.__class__(**{**P.__dict__, "J_w": J_W})
+    q, _ = freesim.equilibrium_free(params, 0.016, freesim.FreeOptions(mu=1.0, wheel=wheel, drive=drive), P.T0)
+    th, c = F.standing_equilibrium(params, 0.016, P.T0, wheel, drive)
+    assert th == pytest.approx(math.atan2(q[1], q[0]), abs=1e-12)
+    assert c == pytest.approx(P.r - math.hypot(q[0], q[1]), abs=1e-15)
