@@ -13,6 +13,7 @@ against closed-form answers (period of a large-amplitude pendulum; slider-crank 
 energy conservation);</li>
 <li>the StepClimbing examples are the cart of Wilhelm et al. (2007) at the published step
 heights;</li>
+<li>the FreeWheel examples are the free-wheel cart (<a href=\"modelica://WheelGround.Vehicles.FreeWheelCart\">Vehicles.FreeWheelCart</a>): the paper's climb with friction to spare, slip on the corner, a tyre that cannot stick under the preload, an approach with speed, the rear wheel climbing, both axles driven;</li>
 <li><a href=\"modelica://WheelGround.Examples.ForkliftSteadyTurn\">ForkliftSteadyTurn</a> is the slipping forklift of Gracia and Tornero (2007).</li>
 </ul>
 </html>"));

@@ -2,6 +2,17 @@ within WheelGround.UsersGuide;
 class ReleaseNotes "Release notes"
   extends WheelGround.Icons.ReleaseNotes;
   annotation (Documentation(info = "<html>
+<h4>Next version (not released): the free-wheel model</h4>
+<ul>
+<li>The free-wheel model of the step-climbing cart: <code>Tyres.FrictionCorner</code> (a unilateral
+radial spring-damper at the corner with Coulomb friction and a stick/slip switch; a tyre that lets
+go of the corner relaxes through its damper), <code>Parts.FreeWheel</code> (spin angle and
+inertia), <code>Sources.RollingWheelTorque</code> (a driven rigid wheel rolling on the ground) and
+<code>Vehicles.FreeWheelCart</code> (standing or approach start, front or rear wheel climbing,
+either or both axles driven); examples <code>FreeWheel16mmNoSlip</code>,
+<code>FreeWheel16mmSlip</code>, <code>FreeWheel16mmSlipsOff</code>, <code>FreeWheelApproach</code>,
+<code>FreeWheelRearClimbs</code>, <code>FreeWheelBothAxles</code>.</li>
+</ul>
 <h4>Version 0.2.0 (2026-12-15)</h4>
 <ul>
 <li>Icons for every class and diagrams (placements and connection lines) for every composed
