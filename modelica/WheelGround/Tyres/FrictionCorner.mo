@@ -135,8 +135,15 @@ force <code>F</code> is whatever the constraint needs; stick ends when <code>|F|
 sticks if the force it needs is at most <code>mu F_N</code>, else it slips the other way. The
 switch follows the friction elements of the Modelica Standard Library (a path parameter
 <code>sa</code> that is the friction force in stick and the slip acceleration otherwise, an integer
-<code>mode</code> with <code>pre()</code> and event iteration). No regularisation is used: with a
-coefficient the needed force never reaches, the tyre rolls on the corner exactly.</li>
+<code>mode</code> with <code>pre()</code> and event iteration), with two changes: the mode at the
+start is <code>mode_start</code> (no test of the path parameter at <code>initial()</code>), and stick
+can end only from a stick that has been solved (<code>pre(locked)</code>) or from a slip start
+already under way, so that at the switch from slip to stick the limit is tested on the force the
+stick needs and not on the value the path parameter had in slip (without this rumoca's event
+iteration does not converge there). In stick the slip acceleration is held at zero; the slip
+velocity itself drifts by the integration error only (about 1e-8 m/s in the examples). No
+regularisation is used: with a coefficient the needed force never reaches, the tyre rolls on the
+corner exactly.</li>
 <li><b>Forces on the wheel.</b> <code>F_N</code> along corner -&gt; centre and <code>F</code>
 along <code>t</code> at the corner point, which is the same force at the centre plus the moment
 <code>-rho F</code> (counter-clockwise). The corner receives the opposite force and no
