@@ -225,10 +225,11 @@ def _verdict(params: CartParams, h: float, tin: TorqueInput, t: np.ndarray, s: d
     return "undecided", "no verdict by the end time", n
 
 
-def _check_options(params: CartParams, h, tin: TorqueInput, wheel: str, drive: str) -> float:
-    """The step height (m) after the domain checks: the paper's (check_case) for its configuration,
-    else the step height and the torque bounds (the equilibrium search refuses the rest)."""
-    if wheel == "front" and drive == "front":
+def _check_options(params: CartParams, h, tin: TorqueInput, wheel: str, drive: str, V: float) -> float:
+    """The step height (m) after the domain checks: the paper's (check_case) for its configuration
+    standing, else the step height and the torque bounds (the equilibrium search refuses the rest;
+    an approach has no resting preload phase)."""
+    if wheel == "front" and drive == "front" and V == 0:
         return check_case(params, h, tin)
     h = check_step_height(params, h)
     limit = TORQUE_LIMIT_FACTOR * params.m * params.g * params.r
@@ -269,7 +270,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu
         raise InputError(f"the friction coefficient mu must be >= 0 (got {mu!r})")
     if not (V >= 0 and math.isfinite(V)):
         raise InputError(f"the approach speed V must be >= 0 (got {V!r})")
-    h = _check_options(params, h, tin, wheel, drive)
+    h = _check_options(params, h, tin, wheel, drive, V)
     if V == 0:
         th0, c0 = (standing_equilibrium(params, h, tin.T0, wheel, drive) if (wheel, drive) != ("front", "front")
                    else tuple(float(v) for v in equilibrium(params, h, tin.T0)[0]))
