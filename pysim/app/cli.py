@@ -85,7 +85,7 @@ def _input_args(p: argparse.ArgumentParser, default_backend: str = backends.DEFA
 
 def _beyond_args(p, dynamic: bool = True):
     """Options of the free-wheel model (docs/free_model.md); with none of them a run is the paper's model."""
-    g = p.add_argument_group("beyond the paper (free-wheel model; any of these selects it)")
+    g = p.add_argument_group("beyond the paper (free-wheel model, docs/free_model.md; any of these off its default selects it)")
     g.add_argument("--wheel", choices=["front", "rear"], default="front",
                    help="the wheel that meets the step: front, or rear with the front wheel on the upper level")
     g.add_argument("--drive", choices=["front", "rear", "all"], default="front",
