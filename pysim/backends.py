@@ -15,7 +15,7 @@ from __future__ import annotations
 from .climb.backend import CASADI, Backend, FunctionBackend
 from .core.errors import InputError
 
-__all__ = ["Backend", "BACKENDS", "get", "names", "DEFAULT", "THRESHOLD_DEFAULT"]
+__all__ = ["Backend", "BACKENDS", "get", "names", "DEFAULT", "THRESHOLD_DEFAULT", "FREE_BACKENDS", "free_simulator"]
 
 
 def _native():
@@ -64,3 +64,23 @@ def get(backend: str | Backend) -> Backend:
         return BACKENDS[backend]
     except (KeyError, TypeError):
         raise InputError(f"unknown backend {backend!r} ({', '.join(BACKENDS)})") from None
+
+
+# The free-wheel model (corner slip, leaving the corner, approach, rear and non-powered wheels): the
+# toolchains that return its ``freesim.FreeResult`` (the Modelica version is compared in the tests).
+FREE_BACKENDS = ("casadi", "fmu-cs", "fmu-me")
+
+
+def free_simulator(backend: str):
+    """``simulate(params, h, torque_input, options, t_max=None)`` of the free-wheel model on a backend."""
+    if backend == "casadi":
+        from .climb.freesim import simulate_free
+        return simulate_free
+    if backend in ("fmu-cs", "fmu-me"):
+        from .fmi.freecart import simulate_free_fmu
+
+        def simulate(params, h, torque_input, options, t_max=None):
+            return simulate_free_fmu(params, h, torque_input, options, interface=backend[-2:], t_max=t_max)
+        return simulate
+    raise InputError(f"the free-wheel model runs on {', '.join(FREE_BACKENDS)}, not {backend!r} "
+                     "(its Modelica version, modelica/WheelGround/Vehicles/FreeWheelCart.mo, is checked by the tests)")

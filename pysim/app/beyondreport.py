@@ -7,6 +7,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+import numpy as np
+
 
 from ..climb.freesim import FreeOptions, approach_input, simulate_free
 from ..climb.inputs import step
@@ -15,7 +17,7 @@ from ..climb.scene import scene_from_free, scene_from_result
 from ..climb.simulate import simulate
 from ..studies import beyond
 
-__all__ = ["FIGURES", "ANIMATIONS", "BOUNCE_CASE", "run", "findings", "cell"]
+__all__ = ["FIGURES", "ANIMATIONS", "BOUNCE_CASE", "EQUIVALENCE_CASES", "equivalence", "run", "findings", "cell"]
 
 FIGURES = {
     "fig_beyond_mu.png": "Step-input threshold against the corner friction coefficient for both steps (free-wheel "
@@ -46,11 +48,54 @@ def _animations(P: CartParams, outdir: Path) -> dict:
     return {"anim_climb_16mm.gif": paper.summary(), "anim_bounce.gif": {**c, **run.summary()}}
 
 
+EQUIVALENCE_CASES = {
+    "slip (mu 1.2, step to 3.92 N m at 3 s)": {"h": 0.016, "torque": 3.92, "options": FreeOptions(mu=1.2)},
+    "bounce (approach 0.2 m/s, 4 N m)": {"h": 0.016, "torque": 4.0, "options": FreeOptions(approach_speed=0.2)},
+    "rear wheel (step to 4.4 N m at 3 s)": {"h": 0.016, "torque": 4.4, "options": FreeOptions(wheel="rear")},
+}
+
+
+def equivalence(P: CartParams) -> list[dict]:
+    """The free-wheel model's cases on every toolchain: IDAS, the FreeWheelCart FMU (co-simulation
+    and model exchange) and the Modelica FreeWheelCart compiled by rumoca (where it is installed)."""
+    import time
+    from .. import backends
+    rows = []
+    for name, c in EQUIVALENCE_CASES.items():
+        o = c["options"]
+        tin = approach_input(P, "step", c["torque"]) if o.approach_speed > 0 else step(c["torque"], T0=P.T0, t_on=P.t_step)
+        for backend in backends.FREE_BACKENDS:
+            t0 = time.perf_counter()
+            try:
+                r = backends.free_simulator(backend)(P, c["h"], tin, o)
+            except Exception as exc:            # noqa: BLE001 - a toolchain that is missing is reported, not fatal
+                rows.append({"case": name, "backend": backend, "verdict": f"not run: {exc}"})
+                continue
+            s = r.summary()
+            rows.append({"case": name, "backend": backend, "verdict": r.verdict, "t_top": r.t_top,
+                         "slip_distance": s["slip_distance"], "corner_releases": s["corner_releases"],
+                         "events": len(r.events), "wall_s": time.perf_counter() - t0})
+        t0 = time.perf_counter()
+        try:
+            from ..modelica import free as mfree
+            m = mfree.simulate_free(P, c["h"], tin, mu=o.mu, V=o.approach_speed, wheel=o.wheel, drive=o.drive)
+            slip = m["v_s"]
+            moving = (np.abs(m["mode"]) == 1) & (m["corner_contact"] > 0.5)
+            rows.append({"case": name, "backend": "modelica (rumoca)", "verdict": m.verdict, "t_top": m.t_top,
+                         "slip_distance": float(np.trapezoid(np.abs(slip) * moving, m.t)),
+                         "corner_releases": int(np.count_nonzero(np.diff((m["corner_contact"] > 0.5).astype(int)) < 0)),
+                         "events": None, "wall_s": time.perf_counter() - t0})
+        except Exception as exc:                # noqa: BLE001
+            rows.append({"case": name, "backend": "modelica (rumoca)", "verdict": f"not run: {exc}"})
+    return rows
+
+
 def run(P: CartParams, outdir: Path) -> dict:
     """Compute the section's numbers (with a progress bar on a terminal), draw its figures and
     animations into outdir; returns the results."""
     res = beyond.run(P, _progress_bar(2 * (len(beyond.MU_GRID) + 1) + 2 * len(beyond.V_GRID) + 2 * len(beyond.CASES)))
     res["animations"] = _animations(P, outdir)
+    res["equivalence"] = equivalence(P)
     return res
 
 

@@ -111,9 +111,8 @@ def _free_options(args):
 
 
 def _free_backend(args):
-    if getattr(args, "explicit_backend", False) and args.backend != "casadi":
-        raise InputError(f"the free-wheel model (--corner-friction, --approach-speed, --wheel, --drive, --whole) runs "
-                         f"on the casadi backend, not {args.backend}")
+    """The free-wheel model's simulate function of the chosen backend (casadi unless --backend is given)."""
+    return backends.free_simulator(args.backend if getattr(args, "explicit_backend", False) else "casadi")
 
 
 def _parallel_args(p):
@@ -390,17 +389,17 @@ def cmd_static(args):
 
 
 def _free_climb(args, P, opts):
-    from ..climb.freesim import approach_input, simulate_free
+    from ..climb.freesim import approach_input
     from ..climb.thresholds import make_input
     import dataclasses
-    _free_backend(args)
+    sim = _free_backend(args)
     wheels = ("front", "rear") if args.whole else (opts.wheel,)
     runs = {}
     for wheel in wheels:
         o = dataclasses.replace(opts, wheel=wheel)
         tin = (approach_input(P, args.input, args.torque, args.rate) if o.approach_speed > 0
                else make_input(P, args.input, args.torque, args.rate))
-        runs[wheel] = simulate_free(P, args.step_height, tin, o, t_max=args.t_max)
+        runs[wheel] = sim(P, args.step_height, tin, o, t_max=args.t_max)
     return runs
 
 
@@ -490,22 +489,23 @@ def cmd_min_torque(args):
     if opts is not None:
         import dataclasses
         from ..climb.freesim import min_torque_free
-        _free_backend(args)
+        sim = _free_backend(args)
         if args.whole and args.wheel != "front":
             raise InputError("--whole climbs both wheels, one after the other: leave out --wheel")
         wheels = ("front", "rear") if args.whole else (opts.wheel,)
         res = {w: min_torque_free(P, args.step_height, dataclasses.replace(opts, wheel=w), args.input, args.rate,
-                                  tol=args.tol) for w in wheels}
+                                  tol=args.tol, simulate=sim) for w in wheels}
         lines = [f"minimum {args.input} torque ({w} wheel climbs, {opts.drive} drive, corner friction {opts.mu:g}, "
                  f"approach {opts.approach_speed:g} m/s) for {args.step_height * 1e3:.2f} mm: {r['torque']:.4f} N m "
                  f"per driven axle ({r['simulations']} simulations)" for w, r in res.items()]
         if args.whole:
             worst = max(res, key=lambda w: res[w]["torque"])
             out = {"torque": res[worst]["torque"], "deciding_wheel": worst, "front": res["front"], "rear": res["rear"],
-                   "whole": True, "backend": "casadi"}
+                   "whole": True, "backend": args.backend if args.explicit_backend else "casadi"}
             lines.append(f"whole cart: {out['torque']:.4f} N m (the {worst} wheel decides)")
         else:
-            out = {**res[opts.wheel], "backend": "casadi", "model": "free-wheel"}
+            out = {**res[opts.wheel], "backend": args.backend if args.explicit_backend else "casadi",
+                   "model": "free-wheel"}
         emit(args, out, lines)
         return
     res = min_torque(P, args.step_height, args.input, args.rate, tol=args.tol,

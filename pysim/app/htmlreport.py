@@ -260,6 +260,15 @@ def beyond_section(res: dict, outdir: Path) -> str:
                     "acts from the impact). Torques per driven axle. No threshold: the corner cannot hold the cart "
                     "at rest under the preload (its friction would have to exceed the coefficient)."),
              beyondreport.findings(res)]
+    if res.get("equivalence"):
+        parts.append(_table(["case", "toolchain", "verdict", "top [s]", "slip at the corner [m]", "corner let go",
+                             "wall [s]"],
+                            [[e["case"], e["backend"], e["verdict"], e.get("t_top"), e.get("slip_distance"),
+                              e.get("corner_releases"), e.get("wall_s")] for e in res["equivalence"]],
+                            "The free-wheel model on three toolchains: IDAS, the FreeWheelCart FMU (co-simulation with "
+                            "its own solver; model exchange with fmpy's CVODE) and the Modelica FreeWheelCart "
+                            "(Tyres.FrictionCorner, Parts.FreeWheel) compiled and simulated by rumoca; the Modelica "
+                            "slip distance is integrated from its output grid."))
     for name, cap in beyondreport.FIGURES.items():
         if (outdir / name).exists():
             parts.append(_figure(name, cap))

@@ -619,14 +619,15 @@ SCAN_POINTS = 8
 
 
 def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOptions(), kind: str = "step",
-                    rate: float | None = None, tol: float = 1e-3, **sim_kw) -> dict:
+                    rate: float | None = None, tol: float = 1e-3, simulate=None, **sim_kw) -> dict:
     """Smallest torque (to ``tol``, N m per driven axle) with which the free-wheel cart climbs.
 
     Slip makes the verdict need not be monotonic in the torque, so the search first scans
     SCAN_POINTS torques between the lower end (the preload T0 for a standing start, 0 for an
     approach) and 1.05 times the rigid static peak (growing by 1.5 while nothing climbs), then
     bisects between the last failing torque and the first climbing one.  A run that leaves the
-    model's domain or stays undecided stops the search with an error, as for the paper's model."""
+    model's domain or stays undecided stops the search with an error, as for the paper's model.
+    ``simulate`` (default ``simulate_free``) runs one climb: another toolchain's, e.g. the FMU's."""
     from .thresholds import _outcome, make_input
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InputError(f"tolerance must be > 0 N m, got {tol!r}")
@@ -640,7 +641,7 @@ def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOpt
     def run(T, **extra):
         nonlocal n
         n += 1
-        return simulate_free(params, h, make(T), options, **{**sim_kw, **extra})
+        return (simulate or simulate_free)(params, h, make(T), options, **{**sim_kw, **extra})
 
     def climbs(T):
         verdict, res = _outcome(run, T)

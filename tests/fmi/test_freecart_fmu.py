@@ -245,3 +245,19 @@ def test_bad_parameters_are_refused(fmus):
     with pytest.raises(SimulationError, match="friction factor .* > mu = 0.01"):
         # the preload cannot hold the wheel sticking against the corner with mu = 0.01
         freecart.FreeCartCS(P, H, FreeOptions(mu=0.01), 0.73)
+
+
+def test_model_exchange_ends_a_slip_at_the_located_root(fmus):
+    """Model exchange hands the mode logic the state at the located root itself (v_s = 0, not yet
+    reversed); the slip must end there.  The approach at 0.2 m/s with 4 N m sticks 10 us after the
+    impact, bounces off the corner, slips again at the re-contact and climbs: the same switches in
+    the same order as IDAS (a slip that did not end there once gave a top at 0.063 s, not 0.179 s,
+    and a negative slip distance)."""
+    opts = FreeOptions(approach_speed=0.2)
+    tin = approach_input(P, "step", 4.0)
+    r = simulate_free(P, H, tin, opts, **REF_TOL)
+    f = freecart.simulate_free_fmu(P, H, tin, opts, interface="me")
+    assert [e["kind"] for e in f.events] == [e["kind"] for e in r.events]
+    assert abs(f.t_top - r.t_top) < 1e-6
+    assert f.slip_distance[-1] >= 0
+    assert math.isclose(f.slip_distance[-1], r.slip_distance[-1], rel_tol=1e-5)

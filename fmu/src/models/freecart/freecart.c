@@ -117,7 +117,13 @@ int model_mode(const Model *m, const double *x) {
     if (kappa) {
         if (stick && fabs(raw[R_F_STICK]) > m->p[P_mu] * raw[R_F_N_RAW])
             return encode(gamma, 1, 0, -sign(raw[R_F_STICK]));
-        if (!stick && s * raw[R_V_S] < 0) return friction_rule(m, gamma, raw);
+        /* slip ends where v_s reaches zero; inclusive (to VS_BAND), because model exchange hands over
+         * the state at the located root itself, where s v_s is 0, not yet negative.  friction_rule
+         * gives back the same slip mode while the corner cannot hold, so the test is idempotent. */
+        if (!stick && s * raw[R_V_S] <= VS_BAND) {
+            int next = friction_rule(m, gamma, raw);
+            if (next != mode) return next;
+        }
     }
     return mode;
 }
