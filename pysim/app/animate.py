@@ -23,15 +23,13 @@ beside the target, then renamed), so a failed run leaves no file.
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ..climb.scene import Scene, resample
 from ..core.errors import InputError
-from ..core.fileio import check_output_file
+from ..core.fileio import atomic_target, check_output_file
 
 __all__ = ["FIGSIZE", "DEFAULT_MAX_FRAMES", "check_gif_path", "frame_times", "default_time_range",
            "exaggeration", "frame_size", "write_gif"]
@@ -327,19 +325,10 @@ def write_gif(scene: Scene, path, *, fps: float = 25, speed: float = 1.0, max_fr
         fn_dot.set_data([frames.t[k]], [frames.F_N[k]])
 
     path = Path(path)
-    parent = path.parent if str(path.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(dir=parent, prefix=".tmp_", suffix=".gif")
-    os.close(fd)
-    try:
+    with atomic_target(path, ".gif") as tmp:
         writer = _Writer(fps=fps)
         with writer.saving(fig, tmp, dpi):
             for k in range(n):
                 draw(k)
                 writer.grab_frame()
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
     return path

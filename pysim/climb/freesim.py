@@ -33,10 +33,11 @@ import numpy as np
 from . import free
 from ..core.errors import InputError, SimulationError
 from ..core.jit import in_jit_folder
+from ..core.newton import damped_newton
 from .domain import HALF_PI, TORQUE_LIMIT_FACTOR, DomainError, check_step_height, theta_init_rigid
 from .inputs import TorqueInput
 from .params import CartParams
-from .result import param_vector
+from .result import RunOutcome, param_vector
 from .simulate import _advance, _Integrator
 
 __all__ = ["RTOL", "ATOL", "MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
@@ -146,24 +147,12 @@ def equilibrium_free(params: CartParams, h: float, opts: FreeOptions, torque: fl
     p = free_vector(params, h, opts)
     th0 = theta_init_rigid(params.r, h)
     for gamma in (1, 0):
-        xy = np.array([params.r * math.cos(th0), params.r * math.sin(th0)])
-        ok = False
-        for _ in range(80):
-            res, J = (np.array(a) for a in f["static"](xy, p, gamma, torque))
-            try:
-                dxy = np.linalg.solve(J, -res.ravel())
-            except np.linalg.LinAlgError:
-                break
-            step = 1.0
-            while step > 1e-6:
-                cand = xy + step * dxy
-                if cand[0] < 0 and abs(math.hypot(*cand) - params.r) < 0.5 * params.r:
-                    break
-                step *= 0.5
-            xy = cand
-            if np.max(np.abs(step * dxy)) < 1e-15:
-                ok = True
-                break
+        def rj(xy):
+            return f["static"](xy, p, gamma, torque)
+        # damped Newton from the rigid contact, kept on the cart's branch (behind the corner)
+        xy, ok = damped_newton(rj, [params.r * math.cos(th0), params.r * math.sin(th0)],
+                               lambda c: c[0] < 0 and abs(math.hypot(*c) - params.r) < 0.5 * params.r,
+                               iterations=80, tol=1e-15)
         if not ok:
             continue
         q = np.array([xy[0], xy[1], -math.atan2(xy[1], xy[0])])
@@ -250,7 +239,7 @@ def _integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
 # result
 # ----------------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class FreeResult:
+class FreeResult(RunOutcome):
     """One run of the free-wheel model.  ``x`` (6, n): x, y (m, wheel centre from the corner), phi
     (rad, spin, clockwise), their rates; ``mode`` (4, n): gamma, kappa, stick, s; ``work_in`` (J)
     work of the torque; ``dissipated`` (J) by the dampers and the corner friction;
@@ -274,30 +263,6 @@ class FreeResult:
     tyre_energy: np.ndarray | None = None
     invalid_reason: str = ""
     backend: str = "casadi"
-
-    @property
-    def valid(self) -> bool:
-        return self.verdict != "invalid"
-
-    @property
-    def t_end(self) -> float:
-        return float(self.t[-1])
-
-    @property
-    def climbed(self) -> bool | None:
-        return {"climbed": True, "failed": False}.get(self.verdict)
-
-    def event_time(self, kind: str) -> float | None:
-        """Time (s) of the first event of a kind, or None."""
-        return next((ev["t"] for ev in self.events if ev["kind"] == kind), None)
-
-    @property
-    def t_liftoff(self):
-        return self.event_time("lift-off")
-
-    @property
-    def t_top(self):
-        return self.event_time("top")
 
     @cached_property
     def _series(self) -> dict:

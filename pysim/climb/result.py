@@ -11,7 +11,7 @@ from . import model
 from .inputs import TorqueInput
 from .params import CartParams
 
-__all__ = ["ClimbResult", "SERIES_UNITS", "derived_series", "param_vector"]
+__all__ = ["RunOutcome", "ClimbResult", "SERIES_UNITS", "derived_series", "param_vector"]
 
 
 def param_vector(params: CartParams, h: float) -> list[float]:
@@ -19,35 +19,9 @@ def param_vector(params: CartParams, h: float) -> list[float]:
     return params.vector() + [float(h)]
 
 
-@dataclass(frozen=True)
-class ClimbResult:
-    """One simulated climb, from any backend.
-
-    Arrays are sampled on the backend's output grid (n points): ``t`` in s; ``x`` (4, n) the
-    states th (rad), c (m), th' (rad/s), c' (m/s); ``contact`` 1 while the tyre touches the lower
-    ground, else 0; ``work_in`` the work of the drive torque since t = 0 (J); ``dissipated`` the
-    energy dissipated by the dampers since t = 0 (J) (NaN where a backend does not report it);
-    ``torque`` the drive torque acting at each sample (N m).  At an input step and at every event
-    the grid holds the time twice: the state just before (old torque or contact mode) and just
-    after.
-    ``events`` are dicts {"t": s, "kind": "lift-off" | "touch-down" | "top" | "failure proven" |
-    "invalid"} in time order.  ``series()`` gives every derived quantity with the units of SERIES_UNITS.
-    """
-    verdict: str                     # "climbed", "failed", "undecided" or "invalid"
-    params: CartParams
-    h: float                         # m, step height
-    torque_input: TorqueInput
-    backend: str
-    events: list
-    t: np.ndarray
-    x: np.ndarray
-    contact: np.ndarray
-    work_in: np.ndarray
-    dissipated: np.ndarray
-    torque: np.ndarray
-    stats: dict
-    series_overrides: dict = field(default_factory=dict)   # columns a backend measured itself
-    invalid_reason: str = ""         # why the run left the model's domain (verdict "invalid"), with the time
+class RunOutcome:
+    """What every climb result answers from its verdict, times and events (``ClimbResult`` of the
+    paper's model, ``freesim.FreeResult`` of the free-wheel model)."""
 
     @property
     def valid(self) -> bool:
@@ -80,6 +54,37 @@ class ClimbResult:
     def t_top(self):
         """Time (s) the wheel reaches the top of the step (th = 90 deg), or None."""
         return self.event_time("top")
+
+
+@dataclass(frozen=True)
+class ClimbResult(RunOutcome):
+    """One simulated climb, from any backend.
+
+    Arrays are sampled on the backend's output grid (n points): ``t`` in s; ``x`` (4, n) the
+    states th (rad), c (m), th' (rad/s), c' (m/s); ``contact`` 1 while the tyre touches the lower
+    ground, else 0; ``work_in`` the work of the drive torque since t = 0 (J); ``dissipated`` the
+    energy dissipated by the dampers since t = 0 (J) (NaN where a backend does not report it);
+    ``torque`` the drive torque acting at each sample (N m).  At an input step and at every event
+    the grid holds the time twice: the state just before (old torque or contact mode) and just
+    after.
+    ``events`` are dicts {"t": s, "kind": "lift-off" | "touch-down" | "top" | "failure proven" |
+    "invalid"} in time order.  ``series()`` gives every derived quantity with the units of SERIES_UNITS.
+    """
+    verdict: str                     # "climbed", "failed", "undecided" or "invalid"
+    params: CartParams
+    h: float                         # m, step height
+    torque_input: TorqueInput
+    backend: str
+    events: list
+    t: np.ndarray
+    x: np.ndarray
+    contact: np.ndarray
+    work_in: np.ndarray
+    dissipated: np.ndarray
+    torque: np.ndarray
+    stats: dict
+    series_overrides: dict = field(default_factory=dict)   # columns a backend measured itself
+    invalid_reason: str = ""         # why the run left the model's domain (verdict "invalid"), with the time
 
     @cached_property
     def _series(self) -> dict[str, np.ndarray]:

@@ -29,6 +29,7 @@ import numpy as np
 from . import model
 from ..core.errors import InputError, SimulationError
 from ..core.jit import in_jit_folder
+from ..core.newton import damped_newton
 from .inputs import TorqueInput
 from .params import CartParams
 from .domain import HALF_PI, DomainError, check_case, check_start, check_step_height, first_violation, theta_init_rigid
@@ -124,25 +125,12 @@ def equilibrium(params: CartParams, h: float, torque: float) -> tuple[np.ndarray
          "geometry": model.functions()["geometry"]}
     p = param_vector(params, h)
     for contact in (1, 0):
-        q = np.array([theta_init_rigid(params.r, h), 0.0])
-        ok = False
-        for _ in range(60):
-            res = np.array(f["static"](q, p, contact, torque)).ravel()
-            J = np.array(f["static_jac"](q, p, contact, torque)[0])
-            try:
-                dq = np.linalg.solve(J, -res)
-            except np.linalg.LinAlgError:
-                break
-            step = 1.0
-            while step > 1e-6:       # damped Newton: keep th inside (90 deg, 180 deg)
-                cand = q + step * dq
-                if HALF_PI < cand[0] < math.pi and abs(cand[1]) < params.r:
-                    break
-                step *= 0.5
-            q = cand
-            if np.max(np.abs(step * dq)) < 1e-14:
-                ok = True
-                break
+        def rj(q):
+            return (np.array(f["static"](q, p, contact, torque)).ravel(),
+                    np.array(f["static_jac"](q, p, contact, torque)[0]))
+        # damped Newton: keep th inside (90 deg, 180 deg) and |c| < r
+        q, ok = damped_newton(rj, [theta_init_rigid(params.r, h), 0.0],
+                              lambda c: HALF_PI < c[0] < math.pi and abs(c[1]) < params.r)
         if not ok:
             continue
         d = float(f["geometry"](q, p)[0])

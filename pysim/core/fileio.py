@@ -3,6 +3,7 @@ interrupt leaves no half-written file)."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import os
@@ -13,27 +14,37 @@ from pathlib import Path
 from .errors import InputError
 from .jsonutil import jsonable
 
-__all__ = ["write_csv", "write_json", "read_toml", "check_output_file", "check_output_dir"]
+__all__ = ["atomic_target", "write_csv", "write_json", "read_toml", "check_output_file", "check_output_dir"]
 
 
-def _atomic_write(path: str | Path, suffix: str, write, newline: str | None = None) -> Path:
-    """Write through ``write(fh)`` into a temporary file beside ``path``, then rename it over
-    ``path``: readers see the old file or the whole new one, never a part."""
+@contextlib.contextmanager
+def atomic_target(path: str | Path, suffix: str):
+    """A temporary file name beside ``path`` for a writer that needs a path (e.g. matplotlib's);
+    on leaving the block the file is renamed over ``path``, or removed if the block failed, so
+    readers see the old file or the whole new one, never a part."""
     path = Path(path)
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.exists():
         raise InputError(f"cannot write {path}: folder {parent} does not exist")
     fd, tmp = tempfile.mkstemp(dir=parent, prefix=".tmp_", suffix=suffix)
+    os.close(fd)
     try:
-        with os.fdopen(fd, "w", newline=newline) as fh:
-            write(fh)
+        yield tmp
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
-    return path
+
+
+def _atomic_write(path: str | Path, suffix: str, write, newline: str | None = None) -> Path:
+    """Write through ``write(fh)`` into a temporary file beside ``path``, then rename it over
+    ``path`` (``atomic_target``)."""
+    with atomic_target(path, suffix) as tmp:
+        with open(tmp, "w", newline=newline) as fh:
+            write(fh)
+    return Path(path)
 
 
 def check_output_file(path: str | Path, what: str = "output file", not_same_as: str | Path | None = None) -> Path:

@@ -7,8 +7,10 @@ and a stick/slip switch (``Tyres.FrictionCorner``).  This module sets the Modeli
 pysim parameter set and run options, simulates, and returns the trajectory with a verdict.
 
 What it shares with the CasADi toolchain is the standing start only: the static equilibrium under
-the preload (``climb.simulate.equilibrium``), which with the tyre sticking is the same for the
-free-wheel cart as for the paper's cart.  The approach start (speed ``V``) is computed in the
+the preload (``climb.simulate.equilibrium`` for the front wheel climbing and driven, which with the
+tyre sticking is the same for the free-wheel cart as for the paper's cart;
+``climb.freesim.equilibrium_free`` for the other wheels and drives); the tests check that the
+Modelica cart stays at rest there.  The approach start (speed ``V``) is computed in the
 Modelica source.
 """
 
@@ -18,12 +20,10 @@ import math
 import time
 from dataclasses import dataclass, field
 
-import casadi as ca
 import numpy as np
 
 from ..core.errors import InputError
-from ..climb.domain import (TORQUE_LIMIT_FACTOR, DomainError, check_case, check_start, check_step_height,
-                            theta_init_rigid)
+from ..climb.domain import TORQUE_LIMIT_FACTOR, DomainError, check_case, check_start, check_step_height
 from ..climb.inputs import TorqueInput
 from ..climb.params import CartParams
 from ..climb.simulate import equilibrium
@@ -96,63 +96,24 @@ def drive_flags(wheel: str, drive: str) -> tuple[bool, bool]:
     return drive in (wheel, "all"), drive in (other, "all")
 
 
-def _static_potential(params: CartParams, h: float, T: float, wheel: str, drive: str, gamma: int):
-    """The effective potential U - T drive of docs/free_model.md in the wheel centre (x, y), the
-    tyre sticking on the corner (phi = -theta): a CasADi function giving its gradient, Hessian, c, d."""
-    dc, do = (float(f) for f in drive_flags(wheel, drive))
-    sigma = -1.0 if wheel == "rear" else 1.0
-    y_o = params.r if wheel == "rear" else params.r - h
-    lever = (params.b if wheel == "rear" else 0.0) - params.c_x
-    xy = ca.SX.sym("xy", 2)
-    x, y = xy[0], xy[1]
-    al = ca.asin(sigma * (y - y_o) / params.b)
-    y_B = y + lever * ca.sin(al) + params.c_y * ca.cos(al)
-    c = params.r - ca.sqrt(x ** 2 + y ** 2)
-    d = params.r - h - y
-    x_o = x - sigma * params.b * ca.cos(al)
-    phi = -ca.atan2(y, x)
-    V = (params.m * params.g * y_B + 0.5 * params.k_c * c ** 2 + gamma * 0.5 * params.k_v * d ** 2
-         - T * (dc * (phi + al) + do * (x_o / params.r + al)))
-    g = ca.gradient(V, xy)
-    return ca.Function("free_static", [xy], [g, ca.jacobian(g, xy), c, d])
+def _options(wheel: str, drive: str):
+    from ..climb.freesim import FreeOptions
+    return FreeOptions(mu=1e3, wheel=wheel, drive=drive)
 
 
 def standing_equilibrium(params: CartParams, h: float, T0: float, wheel: str = "front",
                          drive: str = "front") -> tuple[float, float]:
     """Static equilibrium (th, c) of the free-wheel cart standing against the corner under the
-    torque T0, the tyre sticking: a stationary point of U - T0 drive in the wheel centre (Newton
-    from the rigid wheel's contact, damped so that it stays on the cart's branch).  For the front
-    wheel climbing and driven this is the paper's equilibrium (``climb.simulate.equilibrium``)."""
-    h = check_step_height(params, h)
-    th0 = theta_init_rigid(params.r, h)
-    for gamma in (1, 0):
-        f = _static_potential(params, h, T0, wheel, drive, gamma)
-        xy = np.array([params.r * math.cos(th0), params.r * math.sin(th0)])
-        ok = False
-        for _ in range(80):
-            g, J, _, _ = (np.array(v, dtype=float) for v in f(xy))
-            try:
-                dxy = np.linalg.solve(J, -g.ravel())
-            except np.linalg.LinAlgError:
-                break
-            step = 1.0
-            while step > 1e-6:
-                cand = xy + step * dxy
-                if cand[0] < 0 and abs(math.hypot(*cand) - params.r) < 0.5 * params.r:
-                    break
-                step *= 0.5
-            xy = cand
-            if np.max(np.abs(step * dxy)) < 1e-15:
-                ok = True
-                break
-        if not ok:
-            continue
-        out = f(xy)
-        c, d = float(out[2]), float(out[3])
-        if (gamma == 1) == (d > 0) and c > 0:
-            return math.atan2(xy[1], xy[0]), c
-    raise DomainError(f"no static equilibrium of the free-wheel cart against the {h * 1e3:g} mm step under "
-                      f"the torque {T0:g} N m ({wheel} wheel climbing, {drive} drive)")
+    torque T0, the tyre sticking: ``climb.freesim.equilibrium_free``, the same static property of the
+    parameter set the CasADi model starts from (as the paper's cart takes ``simulate.equilibrium``);
+    the Modelica cart must then stay at rest there, which the tests check."""
+    from ..climb.freesim import equilibrium_free
+    q, _ = equilibrium_free(_J(params), h, _options(wheel, drive), T0)
+    return math.atan2(q[1], q[0]), params.r - math.hypot(q[0], q[1])
+
+
+def _J(params: CartParams) -> CartParams:
+    return params if params.J_w > 0 else params.replace(J_w=1e-6)     # statics do not depend on J_w
 
 
 def free_parameters(params: CartParams, h: float, torque_input: TorqueInput, *, mu: float, J_w: float,
@@ -185,10 +146,7 @@ def standing_friction_need(params: CartParams, h: float, T0: float, wheel: str =
     spring force k_c c (the damper is idle), so the need is T0 / ((r - c) k_c c) at the equilibrium
     compression c."""
     driven, _ = drive_flags(wheel, drive)
-    if wheel == "front" and drive == "front":
-        c0 = float(equilibrium(params, h, T0)[0][1])
-    else:
-        c0 = standing_equilibrium(params, h, T0, wheel, drive)[1]
+    c0 = standing_equilibrium(params, h, T0, wheel, drive)[1]
     return abs(T0) * driven / ((params.r - c0) * params.k_c * c0)
 
 
@@ -272,8 +230,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu
         raise InputError(f"the approach speed V must be >= 0 (got {V!r})")
     h = _check_options(params, h, tin, wheel, drive, V)
     if V == 0:
-        th0, c0 = (standing_equilibrium(params, h, tin.T0, wheel, drive) if (wheel, drive) != ("front", "front")
-                   else tuple(float(v) for v in equilibrium(params, h, tin.T0)[0]))
+        th0, c0 = standing_equilibrium(params, h, tin.T0, wheel, drive)
         check_start(params, h, (th0, c0))
         need = standing_friction_need(params, h, tin.T0, wheel, drive)
         if need > mu:

@@ -360,14 +360,3 @@ def test_modelica_matches_casadi_free_model(case):
     _compare_casadi(mo, ca_res, x_tol=5e-6, phi_tol=1e-3, t_tol=1e-6)
 
 
-@pytest.mark.parametrize("wheel", ["front", "rear"])
-@pytest.mark.parametrize("drive", ["front", "rear", "all"])
-def test_standing_equilibrium_is_the_casadi_one(wheel, drive):
-    """The standing start of every configuration equals the CasADi free model's equilibrium
-    (measured: identical th, c within 1.4e-17 m)."""
-    freesim = _casadi()
-    params = P if getattr(P, "J_w", 0) == J_W else P.__class__(**{**P.__dict__, "J_w": J_W})
-    q, _ = freesim.equilibrium_free(params, 0.016, freesim.FreeOptions(mu=1.0, wheel=wheel, drive=drive), P.T0)
-    th, c = F.standing_equilibrium(params, 0.016, P.T0, wheel, drive)
-    assert th == pytest.approx(math.atan2(q[1], q[0]), abs=1e-12)
-    assert c == pytest.approx(P.r - math.hypot(q[0], q[1]), abs=1e-15)
