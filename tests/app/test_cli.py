@@ -84,3 +84,28 @@ def test_every_subcommand_has_a_description_defaults_and_exit_statuses():
     assert "(default: step)" in climb or "default step" in climb
     r = run("--version")
     assert r.returncode == 0 and r.stdout.startswith("pysim ")
+
+
+def test_free_wheel_climb_on_two_toolchains(tmp_path):
+    """--corner-friction selects the free-wheel model; the FMU backend gives the same run as IDAS
+    (slip distance and top time to 1e-6), and the CSV carries the free model's columns with units."""
+    csv = tmp_path / "slip.csv"
+    args = ("climb", "--step-height", "0.016", "--torque", "3.92", "--corner-friction", "1.2", "--json")
+    a = run(*args, "--csv", str(csv))
+    b = run(*args, "--backend", "fmu-cs")
+    assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
+    a, b = json.loads(a.stdout), json.loads(b.stdout)
+    assert a["verdict"] == b["verdict"] == "climbed"
+    assert a["slip_distance"] > 0 and a["time_slipping"] > 0 and a["corner_releases"] == 0
+    assert b["slip_distance"] == pytest.approx(a["slip_distance"], rel=1e-6)
+    assert b["t_top"] == pytest.approx(a["t_top"], abs=1e-6)
+    assert csv.read_text().splitlines()[0].startswith("t [s],x [m],y [m],phi [rad]")
+
+
+def test_whole_cart_and_rear_wheel_statics():
+    r = run("min-torque", "--step-height", "0.016", "--whole", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["deciding_wheel"] == "rear" and out["torque"] == out["rear"]["torque"] > out["front"]["torque"]
+    s = json.loads(run("static", "--step-height", "0.016", "--wheel", "rear", "--json").stdout)
+    assert s["torque"] > 4.6554 and s["wheel"] == "rear"
