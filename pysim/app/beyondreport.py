@@ -126,7 +126,12 @@ def findings(res: dict) -> str:
             lo = min(below, key=lambda r: r["torque"])
             txt += (f"{',' if lost else ''} slip lowers the step threshold below the no-slip {ref:.3f} N m for "
                     f"{len(below)} of the {len(held)} coefficients that hold (lowest {lo['torque']:.3f} N m at "
-                    f"mu = {lo['corner_friction']:g}): the friction caps the push of the torque step")
+                    f"mu = {lo['corner_friction']:g}). In that run the ideal torque source (the paper's drive, "
+                    f"without a speed limit) spins the slipping wheel up to {lo['spin_max']:.0f} rad/s, where "
+                    f"rolling needs at most {lo['rolling_max']:.1f} rad/s, and the spinning tyre, wedged into the "
+                    f"corner, pulls the cart up with a friction moment of up to {lo['friction_moment_ratio']:.1f} "
+                    "times the torque: energy the motor pumped into the spin, which a real, speed-limited drive "
+                    "could not deliver. The lower thresholds are that model's answer, not a design margin")
         elif held:
             txt += f"{',' if lost else ''} slip never lowers the step threshold below the no-slip {ref:.3f} N m"
         out.append(txt + ".")

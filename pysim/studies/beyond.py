@@ -11,6 +11,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Callable
 
+import numpy as np
+
 from ..climb.domain import DomainError
 from ..climb.freesim import FreeOptions, min_torque_free, rigid_static_free
 from ..climb.params import CartParams
@@ -42,8 +44,14 @@ def threshold(P: CartParams, h: float, opts: FreeOptions, kind: str = "step", ra
     tin = approach_input(P, kind, T, rate) if opts.approach_speed > 0 else make_input(P, kind, T, rate)
     run = simulate_free(P, h, tin, opts)
     s = run.summary()
+    ser = run.series()
+    after = run.t >= tin.t_start
     return {**res, "bounces": s["corner_releases"], "slip_distance": s["slip_distance"],
-            "time_slipping": s["time_slipping"], "t_top": s["t_top"]}
+            "time_slipping": s["time_slipping"], "t_top": s["t_top"],
+            # how the run climbed: the wheel's spin against the rolling rate, the corner's friction
+            # moment against the torque
+            "spin_max": float(np.max(np.abs(run.x[5][after]))), "rolling_max": float(np.max(np.abs(ser["th_d"][after]))),
+            "friction_moment_ratio": float(np.max(np.abs(ser["F_fric"][after]) * ser["rho"][after]) / T) if T > 0 else None}
 
 
 def vs_mu(P: CartParams, progress: Callable | None = None) -> dict:

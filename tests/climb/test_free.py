@@ -202,3 +202,24 @@ def test_bad_options():
         FreeOptions(wheel="middle")
     with pytest.raises(InputError, match="J_w"):
         simulate_free(P.replace(J_w=0.0), H16, STEP16, FreeOptions())
+
+
+def test_slip_below_the_no_slip_threshold_is_energy_pumped_into_the_spin():
+    """Why a slipping corner climbs below the no-slip step threshold (3.91 N m): the ideal torque
+    source spins the slipping wheel far beyond rolling, and the spinning tyre, wedged into the
+    corner (mu > |cot th|), pulls the cart up with a friction moment above the torque.  The energy
+    comes from the spin, which the motor filled without a power limit: the lighter the wheel, the
+    more (spin energy ~ 1/J_w).  T = 3.0 N m climbs with mu = 1.2 and stalls without slip."""
+    tin = inputs.step(3.0, T0=0.73, t_on=3.0)
+    assert simulate(P, H16, tin).verdict == "failed"
+    peak = {}
+    for J in (2e-3, 1e-4):
+        run = simulate_free(P.replace(J_w=J), H16, tin, FreeOptions(mu=1.2))
+        assert run.verdict == "climbed"
+        s = run.series()
+        after = run.t >= 3.0
+        assert np.max(np.abs(run.x[5][after])) > 10 * np.max(np.abs(s["th_d"][after]))   # spin >> rolling
+        assert np.max(np.abs(s["F_fric"][after]) * s["rho"][after]) > 2 * 3.0             # friction moment > 2 T
+        peak[J] = np.max(0.5 * J * run.x[5] ** 2)
+        assert peak[J] > s["U_gravity"][-1] - s["U_gravity"][0]          # more than the climb's potential energy
+    assert peak[1e-4] > 10 * peak[2e-3]
