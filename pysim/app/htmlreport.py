@@ -156,7 +156,7 @@ def write(outdir: Path, results: dict) -> Path:
                      "threshold because the runs leave the model's domain (the wheel is thrown off the corner, or "
                      "the tyre is compressed by the whole step); they are gaps in the figure, not guesses: "
                      + "; ".join(f"K = {f['K']:g}, h/r = {f['h_over_r']:g}" for f in results["fig7"]["failed"])
-                     + ". The free-wheel model (section 6), whose tyre may leave the corner and hit it again, gives "
+                     + ". The free-wheel model (section 5), whose tyre may leave the corner and hit it again, gives "
                      + f"{sum(f.get('free_model_nd') is not None for f in results['fig7']['failed'])} of them a "
                      "threshold (crosses in the figure; no slip, massless wheel as in the paper's model).</p>")
     for name in ("fig2_static_map.png", "fig4_energy.png", "fig5_compression.png", "fig6_vertical_forces.png",
@@ -206,7 +206,7 @@ def write(outdir: Path, results: dict) -> Path:
         parts.append(beyond_section(results["beyond"], outdir))
     b = results.get("bench")
     if b:
-        parts.append("<h2>5. Benchmark</h2>")
+        parts.append("<h2>6. Benchmark</h2>")
         per = b.get("backends", {})
         brows = [[name, v["climb_s"], v["climb_speedup_vs_scipy"], v["threshold_s"], v["threshold_speedup_vs_scipy"],
                   v["simulations_per_threshold"]] for name, v in per.items()]
@@ -247,7 +247,7 @@ def beyond_section(res: dict, outdir: Path) -> str:
     H = beyond.HEIGHTS
     rows = [[r["case"], r[f"static_{H[0]:g}"], beyondreport.cell(r[f"step_{H[0]:g}"]), r[f"static_{H[1]:g}"], beyondreport.cell(r[f"step_{H[1]:g}"])]
             for r in res["cases"]]
-    parts = ["<h2>6. Beyond the paper: corner slip, approach speed, rear and non-powered wheels</h2>",
+    parts = ["<h2>5. Beyond the paper: corner slip, approach speed, rear and non-powered wheels</h2>",
              "<p>The free-wheel model frees the climbing wheel from the corner: the wheel centre moves in the plane, "
              "the wheel has its own spin (inertia J_w = " + f"{res['J_w']:g}" + " kg m<sup>2</sup>, an assumption: the "
              "paper's wheel is massless), the corner pushes only while it is pressed (the tyre can leave it and hit it "
@@ -263,7 +263,9 @@ def beyond_section(res: dict, outdir: Path) -> str:
     if res.get("equivalence"):
         parts.append(_table(["case", "toolchain", "verdict", "top [s]", "slip at the corner [m]", "corner let go",
                              "wall [s]"],
-                            [[e["case"], e["backend"], e["verdict"], e.get("t_top"), e.get("slip_distance"),
+                            [[e["case"], e["backend"], e["verdict"],
+                              "&ndash;" if e.get("t_top") is None else f"{e['t_top']:.7f}",
+                              "&ndash;" if e.get("slip_distance") is None else f"{e['slip_distance']:.6g}",
                               e.get("corner_releases"), e.get("wall_s")] for e in res["equivalence"]],
                             "The free-wheel model on three toolchains: IDAS, the FreeWheelCart FMU (co-simulation with "
                             "its own solver; model exchange with fmpy's CVODE) and the Modelica FreeWheelCart "

@@ -28,7 +28,8 @@ def test_make_run_writes_the_report(tmp_path):
     for name in images:
         assert (tmp_path / name).stat().st_size > 1000, name
     text = report.read_text()
-    for section in ("Step climbing", "Three toolchains", "Kinematics", "slip odometry", "Benchmark",
+    for section in ("Step climbing", "Three toolchains", "Kinematics", "slip odometry", "Beyond the paper", "Benchmark",
+                    "fig_beyond_mu.png", "fig_beyond_approach.png", "anim_climb_16mm.gif", "anim_bounce.gif",
                     "The paper's claim put to a test", "fig_slip_error_budget.png", "Joint calibration"):
         assert section in text, section
     assert text.count("<figcaption>") == len(images)
@@ -39,3 +40,15 @@ def test_make_run_writes_the_report(tmp_path):
         assert abs(v["threshold"] - eq["casadi"]["threshold"]) < 0.01, name
         assert v["max_dtheta_deg"] < 0.1, name
     assert {m["file"]: m["mobility"] for m in res["mobility"]}["mecanum4_x.toml"] == 3
+    # the free-wheel model on every toolchain: same verdicts, tops within 1e-5 s, slip within 3 %
+    # (Modelica's slip distance is integrated from its 1 ms output grid)
+    by_case = {}
+    for e in res["beyond"]["equivalence"]:
+        by_case.setdefault(e["case"], []).append(e)
+    assert len(by_case) == 3
+    for case, rows in by_case.items():
+        assert len(rows) == 4 and len({e["verdict"] for e in rows}) == 1, rows
+        ref = rows[0]
+        for e in rows[1:]:
+            assert abs(e["t_top"] - ref["t_top"]) < 1e-5, (case, e["backend"])
+            assert abs(e["slip_distance"] - ref["slip_distance"]) <= 0.03 * ref["slip_distance"] + 1e-12, (case, e)
