@@ -34,8 +34,7 @@ from functools import lru_cache
 
 import casadi as ca
 
-from ..core.jit import jit_options
-from .model import PARAM_NAMES as PAPER_NAMES
+from .model import PARAM_NAMES as PAPER_NAMES, compile_function
 
 __all__ = ["OPTION_NAMES", "PARAM_NAMES", "MODE_NAMES", "FreeSymbols", "geometry", "symbols", "functions",
            "compiled"]
@@ -195,10 +194,4 @@ def functions() -> dict[str, ca.Function]:
 @lru_cache(maxsize=None)
 def compiled(name: str, n: int = 1) -> ca.Function:
     """A function of `functions()`, evaluated column-wise over n columns, compiled with gcc."""
-    f = functions()[name]
-    if n == 1:
-        return ca.Function(f"{f.name()}_c", f.sx_in(), f.call(f.sx_in()), f.name_in(), f.name_out(), jit_options())
-    ins = [ca.MX.sym(f.name_in(i), f.size1_in(i), f.size2_in(i) * n) for i in range(f.n_in())]
-    outs = f.map(n)(*ins)
-    outs = outs if isinstance(outs, (list, tuple)) else [outs]
-    return ca.Function(f"{f.name()}_{n}", ins, list(outs), f.name_in(), f.name_out(), jit_options())
+    return compile_function(functions()[name], n)

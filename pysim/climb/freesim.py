@@ -32,7 +32,7 @@ import numpy as np
 
 from . import free
 from ..core.errors import InputError, SimulationError
-from ..core.jit import in_jit_folder
+from ..core.jit import in_jit_folder, jit_options
 from ..core.newton import damped_newton
 from .domain import HALF_PI, TORQUE_LIMIT_FACTOR, DomainError, check_step_height, theta_init_rigid
 from .inputs import TorqueInput
@@ -229,7 +229,7 @@ def _integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
                                      kappa * (1 - st) * s * E["v_s"], kappa * (1 - st) * s * s)}
     grid = np.linspace(0, 1, n_out + 1)[1:]
     opts = {"reltol": rtol, "abstol": atol, "suppress_algebraic": True, "max_num_steps": 200000, "quad_err_con": True,
-            "disable_internal_warnings": True, **free.jit_options()}
+            "disable_internal_warnings": True, **jit_options()}
     with in_jit_folder():
         F = ca.integrator("free_climb", "idas", dae, 0.0, list(grid), opts)
     return _Integrator(F=F, tau=grid, dae=dae, opts=opts)

@@ -33,7 +33,7 @@ import casadi as ca
 from ..core.jit import jit_options
 from .params import SPECS
 
-__all__ = ["PARAM_NAMES", "Symbols", "geometry", "symbols", "functions", "compiled"]
+__all__ = ["PARAM_NAMES", "Symbols", "geometry", "symbols", "functions", "compile_function", "compiled"]
 
 PARAM_NAMES = list(SPECS) + ["h"]      # CasADi parameter vector: cart parameters, then step height
 
@@ -167,13 +167,18 @@ def functions() -> dict[str, ca.Function]:
     return f
 
 
+def compile_function(f: ca.Function, n: int = 1) -> ca.Function:
+    """``f`` compiled with gcc (jit), evaluated column-wise over n columns when n > 1 (a loop over
+    one copy of f in the generated code)."""
+    if n == 1:
+        return ca.Function(f"{f.name()}_c", f.sx_in(), f.call(f.sx_in()), f.name_in(), f.name_out(), jit_options())
+    ins = [ca.MX.sym(f.name_in(i), f.size1_in(i), f.size2_in(i) * n) for i in range(f.n_in())]
+    outs = f.map(n)(*ins)
+    outs = outs if isinstance(outs, (list, tuple)) else [outs]
+    return ca.Function(f"{f.name()}_{n}", ins, list(outs), f.name_in(), f.name_out(), jit_options())
+
+
 @lru_cache(maxsize=None)
 def compiled(name: str, n: int = 1) -> ca.Function:
     """A function of `functions()`, evaluated column-wise over n columns, compiled with gcc."""
-    f = functions()[name]
-    if n == 1:
-        return ca.Function(f"{name}_c", f.sx_in(), f.call(f.sx_in()), f.name_in(), f.name_out(), jit_options())
-    ins = [ca.MX.sym(f.name_in(i), f.size1_in(i), f.size2_in(i) * n) for i in range(f.n_in())]
-    outs = f.map(n)(*ins)      # a loop over one copy of f in the generated code
-    outs = outs if isinstance(outs, (list, tuple)) else [outs]
-    return ca.Function(f"{name}_{n}", ins, list(outs), f.name_in(), f.name_out(), jit_options())
+    return compile_function(functions()[name], n)
