@@ -175,13 +175,8 @@ def start_state(params: CartParams, h: float, opts: FreeOptions, T0: float):
         return np.r_[q, 0.0, 0.0, 0.0], list(mode)
     p = free_vector(params, h, opts)
     g = free.functions()["ground_static"]
-    y = params.r - h
-    for _ in range(60):
-        res, jac = (float(a) for a in g(y, p))
-        dy = -res / jac
-        y += dy
-        if abs(dy) < 1e-15:
-            break
+    yv, _ = damped_newton(lambda v: g(v[0], p), [params.r - h], lambda v: True, tol=1e-15)
+    y = float(yv[0])
     d0 = params.r - h - y
     if d0 <= 0:
         raise SimulationError("no static load on the lower ground at the start of the approach")
@@ -386,10 +381,23 @@ def _advance_robust(integ, x, z, pm, t, span):
             span = span / 10
 
 
-def _scan(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, kinds, release=None):
-    """Integrate [t0, t0 + span] on the output grid; the first sample where one of ``kinds`` holds
-    (index k >= 1, the kinds holding there), with the grid (t, X, Z, quadratures)."""
-    out, _, span = _advance_robust(integ, x0, z0, p + list(mode) + [a0, a1], t0, span)
+@dataclass(frozen=True)
+class _Grid:
+    """One integrated window: output times, states, algebraic variables, quadratures since its
+    start, the monitor values and switch conditions at every sample, and IDAS's step count."""
+    t: np.ndarray
+    X: np.ndarray
+    Z: np.ndarray
+    Q: np.ndarray
+    mon: dict
+    cond: dict
+    n_steps: int
+
+
+def _window(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, release=None) -> _Grid:
+    """Integrate [t0, t0 + span] (shortened where IDAS fails, ``_advance_robust``) on the output grid
+    and evaluate the switch conditions there."""
+    out, used, span = _advance_robust(integ, x0, z0, p + list(mode) + [a0, a1], t0, span)
     X = np.hstack([x0[:, None], np.array(out["xf"])])
     Z = np.hstack([z0[:, None], np.array(out["zf"])])
     Q = np.hstack([np.zeros((4, 1)), np.array(out["qf"])])
@@ -397,12 +405,18 @@ def _scan(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, kinds, releas
     f = free.compiled("monitor", tg.size)
     mon = {k: np.array(v).ravel() for k, v in
            zip(f.name_out(), f(X[:3], X[3:], np.array(p), np.array(mode, float), (a0 + a1 * tg)[None, :]))}
-    cond = _conditions(mon, mode, mu, params, h, X, tg, release)
-    firsts = {kd: int(np.nonzero(cond[kd][1:])[0][0]) + 1 for kd in kinds if kd in cond and np.any(cond[kd][1:])}
+    return _Grid(tg, X, Z, Q, mon, _conditions(mon, mode, mu, params, h, X, tg, release), int(used.stats()["nsteps"]))
+
+
+def _first(cond: dict, kinds=None):
+    """The first sample k >= 1 where one of ``kinds`` (default: every condition) holds, and the kinds
+    holding there; (None, []) if none does."""
+    firsts = {kd: int(np.nonzero(v[1:])[0][0]) + 1 for kd, v in cond.items()
+              if (kinds is None or kd in kinds) and np.any(v[1:])}
     if not firsts:
-        return None, [], tg, X, Z, Q
+        return None, []
     k = min(firsts.values())
-    return k, [kd for kd, j in firsts.items() if j == k], tg, X, Z, Q
+    return k, [kd for kd, j in firsts.items() if j == k]
 
 
 def _locate(integ, p, mode, mu, params, h, a0, a1, t0, t1, x0, z0, kinds, release=None):
@@ -411,7 +425,9 @@ def _locate(integ, p, mode, mu, params, h, a0, a1, t0, t1, x0, z0, kinds, releas
     kind (an end of the run first: invalid, then top), the state there and the quadratures."""
     q_acc = np.zeros(4)
     while t1 - t0 > 1e-10:
-        k, found, tg, X, Z, Q = _scan(integ, p, mode, mu, params, h, a0, a1, t0, t1 - t0, x0, z0, kinds, release)
+        g = _window(integ, p, mode, mu, params, h, a0, a1, t0, t1 - t0, x0, z0, release)
+        tg, X, Z, Q = g.t, g.X, g.Z, g.Q
+        k, found = _first(g.cond, kinds)
         if k is None:                       # seen on the coarse grid only: take the interval's end
             x0, z0, q_acc, t0 = X[:, -1], Z[:, -1], q_acc + Q[:, -1], tg[-1]
             break
@@ -440,9 +456,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
     wall0 = time.perf_counter()
     integ = _integrator(rtol, atol)
     p = free_vector(params, h, options)
-    P_cols = np.array(p)
     mu = options.mu
-    monitor_n = free.compiled("monitor", N_OUT + 1)
     accel = free.compiled("accel")
     x, mode = start_state(params, h, options, tin.T0)
     reach = math.hypot(params.b * (options.wheel == "rear") - params.c_x, params.c_y)   # |W - B|
@@ -485,19 +499,13 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
                 first = False
             span = min(win, tb - t)
             z0 = np.array(accel(x[:3], x[3:], p, mode, torque_at(t))).ravel()
-            out, used, span = _advance_robust(integ, x, z0, p + list(mode) + [a0, a1], t, span)
+            g = _window(integ, p, mode, mu, params, h, a0, a1, t, span, x, z0, release)
             n_calls += 1
-            n_steps += int(used.stats()["nsteps"])
-            X = np.hstack([x[:, None], np.array(out["xf"])])
-            Z = np.hstack([z0[:, None], np.array(out["zf"])])
-            Qd = np.hstack([np.zeros((4, 1)), np.array(out["qf"])])
-            tg = np.concatenate([[t], t + span * integ.tau])
+            n_steps += g.n_steps
+            X, Z, Qd, tg, mon = g.X, g.Z, g.Q, g.t, g.mon
             Tg = torque_at(tg)
-            mon = {k: np.array(v).ravel() for k, v in
-                   zip(monitor_n.name_out(), monitor_n(X[:3], X[3:], P_cols, np.array(mode, float), Tg[None, :]))}
-            cond = _conditions(mon, mode, mu, params, h, X, tg, release)
-            hits = [(int(np.nonzero(v[1:])[0][0]) + 1, k) for k, v in cond.items() if np.any(v[1:])]
-            if not hits:
+            k, kinds = _first(g.cond)
+            if k is None:
                 record(tg[1:], X[:, 1:], acc[:, None] + Qd[:, 1:], Tg[1:])
                 acc = acc + Qd[:, -1]
                 x, t = X[:, -1].copy(), tg[-1]
@@ -510,8 +518,6 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
                     events.append({"t": float(t), "kind": "at rest"})
                     verdict = "failed"
                 continue
-            k = min(j for j, _ in hits)
-            kinds = [kind for j, kind in hits if j == k]
             te, kind, xe, qe = _locate(integ, p, mode, mu, params, h, a0, a1, tg[k - 1], tg[k], X[:, k - 1],
                                        Z[:, k - 1], kinds, release)
             n_calls += 1
