@@ -37,7 +37,7 @@ import casadi as ca
 from .model import PARAM_NAMES as PAPER_NAMES, compile_function
 
 __all__ = ["OPTION_NAMES", "PARAM_NAMES", "MODE_NAMES", "FreeSymbols", "geometry", "symbols", "functions",
-           "compiled"]
+           "compiled", "SWITCHES", "ENDS", "CONDITIONS", "VS_BAND", "V_REST", "rules"]
 
 OPTION_NAMES = ["mu", "wheel", "drive_climb", "drive_other"]
 PARAM_NAMES = PAPER_NAMES + OPTION_NAMES
@@ -135,6 +135,80 @@ def symbols() -> FreeSymbols:
     return FreeSymbols(q=q, qd=qd, z=z, p=p, mode=mode, torque=T, e=e)
 
 
+# ----------------------------------------------------------------------------------------------
+# the hybrid model: switching functions, transitions, resets and verdict monitors, written once
+# ----------------------------------------------------------------------------------------------
+SWITCHES = ("ground", "corner", "friction")   # mode switches, taken in this order where they coincide
+ENDS = ("invalid", "top")                     # conditions that end a run (before any switch, in this order)
+CONDITIONS = SWITCHES + ENDS                  # the order of the rows of ``rules()["g"]``
+VS_BAND = 1e-9           # m/s: a slip velocity below this counts as zero (a contact starts sticking; a slip ends)
+V_REST = 1e-4            # m/s: the wheel centre counts as at rest below this speed
+
+
+@lru_cache(maxsize=None)
+def rules() -> ca.Function:
+    """The free model's hybrid rules as one CasADi function of (q, qd, c_tyre, p, mode, T).
+
+    ``c_tyre`` is the tyre's own compression (= c while the corner pushes; off the corner it relaxes,
+    see docs/free_model.md).  Outputs:
+
+    * ``g`` (5): one switching function per condition of CONDITIONS; the condition holds where its
+      value is > 0 (a sign change is an event for a root finder):
+      ground: the tyre's contact with the lower ground changes (d > 0 while it touches);
+      corner: the corner stops pushing (min(k_c c, k_c c + k_d c') < 0) or, off it, the compression
+      c catches up with the relaxing tyre's; friction: in stick, the friction needed exceeds mu F_N;
+      in slip, the slip velocity falls to the band VS_BAND or reverses; top: the wheel centre passes
+      over the corner (x > 0); invalid: the compression exceeds min(h, r) (the model's domain).
+    * ``next`` (4 x 3): the mode (gamma, kappa, stick, s) each switch of SWITCHES leads to.  A switch
+      happens where its condition holds and its ``next`` differs from the present mode.
+    * ``c_tyre_next`` (3): the tyre's compression after each switch (reset at a corner switch: the
+      corner's c on contact, max(c, 0) when it lets go).
+    * monitors of the verdict rules: ``speed`` (m/s) of the wheel centre, ``rest_stable`` (1 where a
+      sticking state would rest in a stable equilibrium: the stiffness of the effective potential in
+      (x, y) positive definite; 1 in every other mode), ``thrown`` (> 0 where the cart is thrown back:
+      off the corner, the other axle not driven, its centre of mass moving back and so far behind
+      that the wheel can no longer reach the corner)."""
+    S = symbols()
+    f = functions()
+    q, qd, p, mode, T = S.q, S.qd, S.p, S.mode, S.torque
+    c_tyre = ca.SX.sym("c_tyre")
+    P = _P(p)
+    gamma, kappa, st, s = (mode[i] for i in range(4))
+    mon = f["monitor"](q=q, qd=qd, p=p, mode=mode, T=T)
+    d, corner, F_N_raw, v_s, F_stick, c = (mon[k] for k in ("d", "corner", "F_N_raw", "v_s", "F_stick", "c"))
+    on = kappa == 1
+    g = ca.vertcat(
+        (1 - 2 * gamma) * d,
+        ca.if_else(on, -corner / P["k_c"], c - c_tyre),
+        ca.if_else(on, ca.if_else(st == 1, ca.fabs(F_stick) - P["mu"] * F_N_raw, VS_BAND - s * v_s), -1.0),
+        c - ca.fmin(P["h"], P["r"]),
+        q[0])
+    holds = ca.fabs(F_stick) <= P["mu"] * F_N_raw            # the corner can hold the wheel: stick
+    fr_stick = ca.if_else(holds, 1, 0)
+    fr_s = ca.if_else(holds, 0, -ca.sign(F_stick))
+    nxt_ground = ca.vertcat(1 - gamma, kappa, st, s)
+    rolling_in = ca.fabs(v_s) > VS_BAND                      # a contact starts slipping where it arrives sliding
+    nxt_corner = ca.if_else(on, ca.vertcat(gamma, 0, 0, 0),
+                            ca.if_else(rolling_in, ca.vertcat(gamma, 1, 0, ca.sign(v_s)),
+                                       ca.vertcat(gamma, 1, fr_stick, fr_s)))
+    nxt_friction = ca.if_else(st == 1, ca.vertcat(gamma, kappa, 0, -ca.sign(F_stick)),
+                              ca.vertcat(gamma, kappa, fr_stick, fr_s))
+    nxt = ca.horzcat(nxt_ground, nxt_corner, nxt_friction)
+    c_next = ca.vertcat(c_tyre, ca.if_else(on, ca.fmax(c, 0), c), c_tyre)
+    _, J = f["static"](q[:2], p, gamma, T)
+    Js = 0.5 * (J + J.T)
+    stable = ca.logic_and(Js[0, 0] > 0, Js[0, 0] * Js[1, 1] - Js[0, 1] ** 2 > 0)
+    rest_stable = ca.if_else(ca.logic_and(on, st == 1), stable, 1)
+    lever = P["wheel"] * P["b"] - P["c_x"]
+    reach = ca.sqrt(lever ** 2 + P["c_y"] ** 2)               # |W - B|
+    thrown = ca.if_else(ca.logic_and(ca.logic_and(kappa == 0, P["drive_other"] == 0), mon["vxB"] < 0),
+                        -(mon["xB"] + reach) - P["r"], -1.0)
+    return ca.Function("free_rules", [q, qd, c_tyre, p, mode, T],
+                       [g, nxt, c_next, mon["speed"], rest_stable, thrown],
+                       ["q", "qd", "c_tyre", "p", "mode", "T"],
+                       ["g", "next", "c_tyre_next", "speed", "rest_stable", "thrown"])
+
+
 OUTPUTS = ["al", "al_d", "xB", "yB", "x_o", "y_o", "rho", "th", "th_d", "c", "c_d", "d", "d_d", "F_N", "F_N_raw",
            "F_ground", "v_s", "F_fric", "kinetic", "U_corner", "U_ground", "U_gravity", "H", "power_in",
            "slip_power", "D"]
@@ -194,4 +268,4 @@ def functions() -> dict[str, ca.Function]:
 @lru_cache(maxsize=None)
 def compiled(name: str, n: int = 1) -> ca.Function:
     """A function of `functions()`, evaluated column-wise over n columns, compiled with gcc."""
-    return compile_function(functions()[name], n)
+    return compile_function(rules() if name == "rules" else functions()[name], n)

@@ -34,6 +34,7 @@ from . import free
 from ..core.errors import InputError, SimulationError
 from ..core.jit import in_jit_folder, jit_options
 from ..core.newton import damped_newton
+from .free import V_REST, VS_BAND
 from .domain import HALF_PI, TORQUE_LIMIT_FACTOR, DomainError, check_step_height, theta_init_rigid
 from .inputs import TorqueInput
 from .params import CartParams
@@ -42,16 +43,14 @@ from .simulate import _advance, _Integrator
 
 __all__ = ["RTOL", "ATOL", "MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
            "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
-           "approach_input", "SCAN_POINTS", "min_torque_free", "FREE_SERIES_UNITS", "Release"]
+           "approach_input", "SCAN_POINTS", "evaluate_rules", "min_torque_free", "FREE_SERIES_UNITS", "Release"]
 
 MU_NO_SLIP = 100.0       # a coefficient the paper's cart never needs (its largest need is about 7.4)
 WHEELS = ("front", "rear")
 DRIVES = ("front", "rear", "all")
-V_REST = 1e-4            # m/s: the wheel centre counts as at rest below this speed over a window
 N_OUT = 200
 WINDOW = 0.2             # s: integration window ...
 WINDOW_FIRST = 1e-3      # s: ... starting at this after every switch (switches come in clusters), x10 a window
-VS_BAND = 1e-9           # m/s: a slip velocity below this counts as zero when a contact starts
 RTOL, ATOL = 1e-8, 1e-10
 
 
@@ -188,16 +187,6 @@ def start_state(params: CartParams, h: float, opts: FreeOptions, T0: float):
     return state, [1, 1, 0 if s else 1, s]
 
 
-def _resting(x, p, mode, T) -> bool:
-    """At rest for good: sticking next to a stable static equilibrium (the stiffness of the
-    effective potential in (x, y) positive definite), or spinning in place (slip) or off the corner
-    with the wheel centre at rest."""
-    if not (mode[1] and mode[2]):
-        return True
-    _, J = free.functions()["static"](x[:2], p, mode[0], T)
-    return bool(np.all(np.linalg.eigvalsh(0.5 * (np.array(J) + np.array(J).T)) > 0))
-
-
 def _monitor1(q, qd, p, mode, T) -> dict:
     f = free.compiled("monitor")
     out = f(q, qd, p, mode, T)
@@ -326,46 +315,37 @@ class Release:
         return 0.5 * k_c * self.c0 ** 2 - self.stored(t, k_c)
 
 
-def _conditions(mon: dict, mode, mu: float, params: CartParams, h: float, x, t=None,
-                release: Release | None = None) -> dict:
-    """Boolean arrays (over samples at times t): which switch or end condition holds."""
-    gamma, kappa, stick, s = mode
-    if kappa:
-        corner = mon["corner"] <= 0
-    else:
-        corner = mon["c"] > (0.0 if release is None else release.delta(t))
-    out = {"ground": (mon["d"] > 0) != bool(gamma), "corner": corner,
-           "top": x[0] >= 0, "invalid": mon["c"] >= min(h, params.r)}
-    if kappa:
-        if stick:
-            out["friction"] = np.abs(mon["F_stick"]) > mu * mon["F_N_raw"]
-        else:
-            out["friction"] = s * mon["v_s"] < 0
+def evaluate_rules(X, p, mode, T, c_tyre) -> dict:
+    """free.rules() at every sample (columns of X; T and c_tyre per sample): the switching functions
+    and what the switches lead to, as arrays."""
+    n = X.shape[1]
+    f = free.compiled("rules", n) if n > 1 else free.compiled("rules")
+    out = f(X[:3], X[3:6], np.asarray(c_tyre, float).reshape(1, -1), np.tile(np.array(p)[:, None], (1, n)),
+            np.tile(np.array(mode, float)[:, None], (1, n)), np.asarray(T, float).reshape(1, -1))
+    r = dict(zip(f.name_out(), (np.array(v) for v in out)))
+    r["next"] = r["next"].reshape(4, 3, n, order="F") if n > 1 else r["next"].reshape(4, 3, 1)
+    return r
+
+
+def _conditions(rules: dict, mode) -> dict:
+    """Boolean arrays over the samples: which condition of free.CONDITIONS holds (free.rules: its
+    switching function > 0; a switch only where it also changes the mode)."""
+    g = rules["g"]
+    m = np.array(mode, float)[:, None]
+    out = {}
+    for i, kind in enumerate(free.CONDITIONS):
+        holds = g[i] > 0
+        if kind in free.SWITCHES:
+            holds = holds & np.any(rules["next"][:, i, :] != m, axis=0)
+        out[kind] = holds
     return out
 
 
-def _switch(kind: str, mode, mon: dict, mu: float):
-    """The mode after a switch of the given kind at a state with monitor values mon."""
-    gamma, kappa, stick, s = mode
-
-    def friction_rule():
-        if abs(mon["F_stick"]) <= mu * mon["F_N_raw"]:
-            return 1, 0.0
-        return 0, -float(np.sign(mon["F_stick"]))
-
-    if kind == "ground":
-        return [1 - gamma, kappa, stick, s]
-    if kind == "corner":
-        if kappa:
-            return [gamma, 0, 0, 0.0]
-        if abs(mon["v_s"]) > VS_BAND:
-            return [gamma, 1, 0, float(np.sign(mon["v_s"]))]
-        return [gamma, 1, *friction_rule()]
-    if kind == "friction":
-        if stick:
-            return [gamma, kappa, 0, -float(np.sign(mon["F_stick"]))]
-        return [gamma, kappa, *friction_rule()]
-    raise ValueError(kind)
+def _switch(kind: str, rules1: dict):
+    """The mode and the tyre's own compression after a switch of the given kind (free.rules at the
+    switch's state: one sample)."""
+    i = free.SWITCHES.index(kind)
+    return [float(v) for v in rules1["next"][:, i, 0]], float(np.ravel(rules1["c_tyre_next"])[i])
 
 
 def _advance_robust(integ, x, z, pm, t, span):
@@ -389,23 +369,26 @@ class _Grid:
     X: np.ndarray
     Z: np.ndarray
     Q: np.ndarray
-    mon: dict
+    rules: dict
     cond: dict
     n_steps: int
 
 
-def _window(integ, p, mode, mu, params, h, a0, a1, t0, span, x0, z0, release=None) -> _Grid:
+def _c_tyre(release, t):
+    """The relaxing tyre's own compression at times t (0 while none relaxes)."""
+    return np.zeros(np.size(t)) if release is None else np.atleast_1d(release.delta(t))
+
+
+def _window(integ, p, mode, a0, a1, t0, span, x0, z0, release=None) -> _Grid:
     """Integrate [t0, t0 + span] (shortened where IDAS fails, ``_advance_robust``) on the output grid
-    and evaluate the switch conditions there."""
+    and evaluate free.rules and the conditions there."""
     out, used, span = _advance_robust(integ, x0, z0, p + list(mode) + [a0, a1], t0, span)
     X = np.hstack([x0[:, None], np.array(out["xf"])])
     Z = np.hstack([z0[:, None], np.array(out["zf"])])
     Q = np.hstack([np.zeros((4, 1)), np.array(out["qf"])])
     tg = np.concatenate([[t0], t0 + span * integ.tau])
-    f = free.compiled("monitor", tg.size)
-    mon = {k: np.array(v).ravel() for k, v in
-           zip(f.name_out(), f(X[:3], X[3:], np.array(p), np.array(mode, float), (a0 + a1 * tg)[None, :]))}
-    return _Grid(tg, X, Z, Q, mon, _conditions(mon, mode, mu, params, h, X, tg, release), int(used.stats()["nsteps"]))
+    rules = evaluate_rules(X, p, mode, a0 + a1 * tg, _c_tyre(release, tg))
+    return _Grid(tg, X, Z, Q, rules, _conditions(rules, mode), int(used.stats()["nsteps"]))
 
 
 def _first(cond: dict, kinds=None):
@@ -419,13 +402,13 @@ def _first(cond: dict, kinds=None):
     return k, [kd for kd, j in firsts.items() if j == k]
 
 
-def _locate(integ, p, mode, mu, params, h, a0, a1, t0, t1, x0, z0, kinds, release=None):
+def _locate(integ, p, mode, a0, a1, t0, t1, x0, z0, kinds, release=None):
     """The first switch among ``kinds`` in (t0, t1], located by re-integrating the interval on finer
     and finer grids (each one N_OUT times finer) until it is 1e-10 s wide; returns the time, the
     kind (an end of the run first: invalid, then top), the state there and the quadratures."""
     q_acc = np.zeros(4)
     while t1 - t0 > 1e-10:
-        g = _window(integ, p, mode, mu, params, h, a0, a1, t0, t1 - t0, x0, z0, release)
+        g = _window(integ, p, mode, a0, a1, t0, t1 - t0, x0, z0, release)
         tg, X, Z, Q = g.t, g.X, g.Z, g.Q
         k, found = _first(g.cond, kinds)
         if k is None:                       # seen on the coarse grid only: take the interval's end
@@ -434,8 +417,7 @@ def _locate(integ, p, mode, mu, params, h, a0, a1, t0, t1, x0, z0, kinds, releas
         kinds = found
         x0, z0, q_acc = X[:, k - 1], Z[:, k - 1], q_acc + Q[:, k - 1]
         t0, t1 = tg[k - 1], tg[k]
-    order = {"invalid": 0, "top": 1}
-    kind = min(kinds, key=lambda kd: order.get(kd, 2))
+    kind = min(kinds, key=(free.ENDS + free.SWITCHES).index)    # an end of the run first
     if t1 - t0 > 0 and t1 - t0 <= 1e-10:
         out, _ = _advance(integ, x0, z0, p + list(mode) + [a0, a1], t0, t1 - t0)
         return t1, kind, np.array(out["xf"])[:, -1], q_acc + np.array(out["qf"])[:, -1]
@@ -456,10 +438,8 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
     wall0 = time.perf_counter()
     integ = _integrator(rtol, atol)
     p = free_vector(params, h, options)
-    mu = options.mu
     accel = free.compiled("accel")
     x, mode = start_state(params, h, options, tin.T0)
-    reach = math.hypot(params.b * (options.wheel == "rear") - params.c_x, params.c_y)   # |W - B|
     t_const = tin.t_const
     if t_max is None:
         t_max = (t_const if math.isfinite(t_const) else tin.t_on) + 10.0
@@ -499,10 +479,10 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
                 first = False
             span = min(win, tb - t)
             z0 = np.array(accel(x[:3], x[3:], p, mode, torque_at(t))).ravel()
-            g = _window(integ, p, mode, mu, params, h, a0, a1, t, span, x, z0, release)
+            g = _window(integ, p, mode, a0, a1, t, span, x, z0, release)
             n_calls += 1
             n_steps += g.n_steps
-            X, Z, Qd, tg, mon = g.X, g.Z, g.Q, g.t, g.mon
+            X, Z, Qd, tg, rules = g.X, g.Z, g.Q, g.t, g.rules
             Tg = torque_at(tg)
             k, kinds = _first(g.cond)
             if k is None:
@@ -510,16 +490,15 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
                 acc = acc + Qd[:, -1]
                 x, t = X[:, -1].copy(), tg[-1]
                 win = min(WINDOW, 10 * win)
-                if t >= t_const - 1e-12 and not mode[1] and not options.drive_other and mon["vxB"][-1] < 0 \
-                        and mon["xB"][-1] + reach < -params.r:
+                if t >= t_const - 1e-12 and rules["thrown"].ravel()[-1] > 0:
                     events.append({"t": float(t), "kind": "thrown back"})
                     verdict = "failed"
-                elif t >= t_const - 1e-12 and np.max(mon["speed"]) < V_REST and _resting(x, p, mode, Tg[-1]):
+                elif t >= t_const - 1e-12 and np.max(rules["speed"]) < V_REST and rules["rest_stable"].ravel()[-1] > 0:
                     events.append({"t": float(t), "kind": "at rest"})
                     verdict = "failed"
                 continue
-            te, kind, xe, qe = _locate(integ, p, mode, mu, params, h, a0, a1, tg[k - 1], tg[k], X[:, k - 1],
-                                       Z[:, k - 1], kinds, release)
+            te, kind, xe, qe = _locate(integ, p, mode, a0, a1, tg[k - 1], tg[k], X[:, k - 1], Z[:, k - 1], kinds,
+                                       release)
             n_calls += 1
             record(tg[1:k], X[:, 1:k], acc[:, None] + Qd[:, 1:k], Tg[1:k])
             qe = Qd[:, k - 1] + qe
@@ -539,15 +518,14 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
                 events.append({"t": float(te), "kind": "invalid"})
                 verdict = "invalid"
                 break
-            m1 = _monitor1(xe[:3], xe[3:], p, mode, float(torque_at(te)))
             old = list(mode)
-            mode = _switch(kind, mode, m1, mu)
+            mode, c_after = _switch(kind, evaluate_rules(xe[:, None], p, mode, [torque_at(te)], _c_tyre(release, te)))
             if kind == "corner" and mode[1]:          # contact again: the relaxing tyre meets the corner
                 if release is not None:
                     D_release += float(release.dissipated(te, params.k_c))
                 release = None
             elif kind == "corner":                    # let go: the tyre relaxes from its compression
-                release = Release(t0=te, c0=max(m1["c"], 0.0), tau=params.k_d / params.k_c)
+                release = Release(t0=te, c0=c_after, tau=params.k_d / params.k_c)
             if kind in ("ground", "corner"):
                 events.append({"t": float(te), "kind": EVENT_NAMES[(kind, int(mode[0 if kind == "ground" else 1]))]})
             if mode[1] and (mode[2] != old[2] or mode[3] != old[3] or kind == "corner"):

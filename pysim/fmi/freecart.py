@@ -79,14 +79,16 @@ OUTPUTS = [
     ("E_tyre", "J", "elastic energy of the tyre relaxing off the corner, 1/2 k_c c_tyre^2 (0 on the corner)"),
     ("s", "1", "slip direction at the corner (+1, -1; 0 while sticking or off the corner)"),
 ]
-# local variables after the outputs: the event indicators besides d (FMI 3.0 names each indicator)
+# local variables after the outputs: the event indicators, free.rules()'s switching functions (a
+# condition holds where its indicator is > 0; FMI 3.0 names each indicator)
 INDICATORS = [
-    ("z_corner", "m", "corner indicator: on the corner min(k_c c, k_c c + k_d c') / k_c (contact ends where it "
-                      "turns negative), off it c - c_tyre (contact starts where it turns positive)"),
-    ("z_friction", None, "friction indicator: while sticking mu F_N_raw - |F_stick| (N), while slipping s v_s "
-                         "(m/s), 1 off the corner"),
-    ("z_top", "m", "-x: the top is reached where it reaches zero"),
-    ("z_domain", "m", "min(h, r) - c: the model's domain ends where it reaches zero"),
+    ("z_ground", "m", "ground switch: -d while the tyre touches the lower ground, d off it"),
+    ("z_corner", "m", "corner switch: on the corner -min(k_c c, k_c c + k_d c') / k_c (contact ends where it "
+                      "turns positive), off it c - c_tyre (contact starts where it turns positive)"),
+    ("z_friction", None, "friction switch: while sticking |F_stick| - mu F_N_raw (N), while slipping "
+                         "VS_BAND - s v_s (m/s), -1 off the corner"),
+    ("z_domain", "m", "c - min(h, r): the model's domain ends where it turns positive"),
+    ("z_top", "m", "x: the top is reached where it turns positive"),
 ]
 _MONITOR = ["d", "corner", "F_N_raw", "v_s", "F_stick", "c"]
 
@@ -145,9 +147,13 @@ def _p_default() -> list[float]:
 def _extra() -> list[str]:
     n = len(OUTPUTS) + len(INDICATORS)
     lines = ["/* positions in the output vector of freecart_out: outputs, indicators, then the monitor values */",
-             f"#define Y_D {[o[0] for o in OUTPUTS].index('d')}", f"#define Y_Z_CORNER {len(OUTPUTS)}",
-             f"#define FREE_NRAW {n + len(_MONITOR)}"]
+             f"#define Y_Z_GROUND {len(OUTPUTS)}", f"#define FREE_NRAW {n + len(_MONITOR)}"]
     lines += [f"#define R_{k.upper()} {n + i}" for i, k in enumerate(_MONITOR)]
+    lines += ["/* freecart_rules (free.rules): switching functions (free.CONDITIONS), switches (free.SWITCHES), "
+              "monitors */", f"#define FREE_NCOND {len(free.CONDITIONS)}", f"#define FREE_NSWITCH {len(free.SWITCHES)}",
+              *[f"#define G_{k.upper()} {i}" for i, k in enumerate(free.CONDITIONS)],
+              "#define MON_SPEED 0", "#define MON_REST_STABLE 1", "#define MON_THROWN 2",
+              f"#define FREE_VS_BAND {free.VS_BAND!r}", f"#define FREE_V_REST {free.V_REST!r}"]
     return lines
 
 
@@ -179,12 +185,10 @@ def _expressions() -> dict:
     dx = ca.vertcat(qd, z[:3], o["power_in"], 2 * o["D"] - o["slip_power"] + (1 - kappa) * heat,
                     kappa * (1 - st) * s * o["v_s"], kappa * (1 - st) * s * s,
                     kappa * o["c_d"] + (1 - kappa) * relax)
-    z_fric = ca.if_else(kappa == 0, 1.0, ca.if_else(st == 1, k("mu") * mon["F_N_raw"] - ca.fabs(mon["F_stick"]),
-                                                           s * mon["v_s"]))
-    z_corner = ca.if_else(kappa == 1, mon["corner"] / k_c, mon["c"] - c_tyre)
-    vals = {**{k_: o[k_] for k_ in o}, "vxB": mon["vxB"], "s": kappa * (1 - st) * s, "z_corner": z_corner,
+    g = free.rules()(q=q, qd=qd, c_tyre=c_tyre, p=p, mode=mv, T=T)["g"]
+    vals = {**{k_: o[k_] for k_ in o}, "vxB": mon["vxB"], "s": kappa * (1 - st) * s,
             "E_tyre": (1 - kappa) * 0.5 * k_c * c_tyre ** 2,
-            "z_friction": z_fric, "z_top": -q[0], "z_domain": ca.fmin(k("h"), k("r")) - mon["c"]}
+            **{f"z_{'domain' if kind == 'invalid' else kind}": g[i] for i, kind in enumerate(free.CONDITIONS)}}
     y = ca.vertcat(*[vals[row[0]] for row in OUTPUTS + INDICATORS])
     extra = ca.vertcat(*[mon[k] for k in _MONITOR])
     return {"x": x, "u": T, "p": p, "mode": mode, "dx": dx, "y": y, "extra": extra, "f": f}
@@ -213,7 +217,28 @@ def generate_casadi(dest: Path) -> Path:
     yv = ca.SX.sym("y")
     gres, gjac = f["ground_static"](yv, p)
     ground = ca.Function("freecart_ground_static", [yv, p], [gres, gjac], ["y", "p"], ["res", "J"], CSE)
-    return generate_functions(dest, "freecart_casadi", (ode, outs, static, ground))
+    return generate_functions(dest, "freecart_casadi", (ode, outs, static, ground, rules_function(e)))
+
+
+def _encode(mv):
+    """The integer mode (see freecart.c) of a mode vector (gamma, kappa, stick, s)."""
+    return mv[0] + 2 * mv[1] + 4 * mv[2] + 8 * (mv[3] > 0) + 16 * (mv[3] < 0)
+
+
+def rules_function(e: dict | None = None) -> ca.Function:
+    """``freecart_rules``: free.rules() on the FMU's state vector and integer mode: the switching
+    functions g (free.CONDITIONS, a condition holds where g > 0), the integer mode each switch of
+    free.SWITCHES leads to, the tyre's compression after it, and the verdict monitors speed,
+    rest_stable and thrown.  The C model layer and the native engine take every switching rule from
+    here: none is written in C."""
+    e = e or _expressions()
+    x, p, mode, T = e["x"], e["p"], e["mode"], e["u"]
+    R = free.rules()(q=x[:3], qd=x[3:6], c_tyre=x[10], p=p, mode=_decode(mode), T=T)
+    nxt = ca.vertcat(*[_encode(R["next"][:, i]) for i in range(len(free.SWITCHES))])
+    return ca.Function("freecart_rules", [x, p, mode, T],
+                       [ca.densify(R["g"]), ca.densify(nxt), ca.densify(R["c_tyre_next"]),
+                        ca.densify(ca.vertcat(R["speed"], R["rest_stable"], R["thrown"]))],
+                       ["x", "p", "mode", "T"], ["g", "next", "c_tyre_next", "monitors"], CSE)
 
 
 SPEC = Spec(key="freecart", id=MODEL_ID,
@@ -221,7 +246,7 @@ SPEC = Spec(key="freecart", id=MODEL_ID,
                         "Coulomb stick/slip (CasADi model equations, pysim FMI layer)",
             generated="freecart_casadi", variables=variables, generate=generate_casadi,
             p_names=tuple(free.PARAM_NAMES), p_default=_p_default, extra_defines=_extra, nz=5,
-            indicator=("d", "z_corner", "z_friction", "z_top", "z_domain"),
+            indicator=tuple(row[0] for row in INDICATORS),
             symbolic=symbolic, about=lambda: _docs.freecart_about(),
             draw=lambda path: _docs.draw_freecart(path))
 
@@ -238,7 +263,7 @@ _REAL_PARAMS = tuple(v.name for v in variables() if v.kind == "param")
 _BOOL_PARAMS = ("drive_climb", "drive_other")
 _READ = ("x", "y", "phi", "x_dot", "y_dot", "phi_dot", "W_torque", "E_dissipated", "slip_distance", "slip_time",
          "c_tyre", "E_tyre",
-         "c", "xB", "vxB", "s")
+         "c", "s", "z_domain", "z_top")
 
 
 def parameter_values(params: CartParams, h: float, options: freesim.FreeOptions) -> tuple[dict, dict]:
@@ -305,13 +330,10 @@ class _Windows:
     cut at the ends of the torque input's segments.  At a window end, once the torque is constant:
     thrown back (off the corner, the other axle not driven, the centre of mass moving back so far that
     the wheel can no longer reach the corner), or at rest (the wheel centre's speed below V_REST over
-    the window's samples, and ``freesim._resting``)."""
+    the window's samples, and free.rules' ``rest_stable``)."""
 
     def __init__(self, params: CartParams, h: float, options: freesim.FreeOptions, tin: TorqueInput,
                  t_max: float, t0: float):
-        self.r = params.r
-        self.reach = math.hypot(params.b * (options.wheel == "rear") - params.c_x, params.c_y)
-        self.drive_other = options.drive_other
         self.p = freesim.free_vector(params, h, options)
         self.t_const = tin.t_const
         self.bounds = [tb for _, tb, _, _ in tin.segments(t_max)]
@@ -338,13 +360,12 @@ class _Windows:
         if t < self.end - 1e-12:
             return None
         why = None
-        if t >= self.t_const - 1e-12:
-            mode = _mode_of(out)
-            if (not mode[1] and not self.drive_other and out["vxB"] < 0 and out["xB"] + self.reach < -self.r):
+        if t >= self.t_const - 1e-12:      # free.rules' verdict monitors at the sample
+            x = np.array([[out[k]] for k in ("x", "y", "phi", "x_dot", "y_dot", "phi_dot")])
+            rules = freesim.evaluate_rules(x, self.p, _mode_of(out), [out["T"]], [out["c_tyre"]])
+            if rules["thrown"].ravel()[0] > 0:
                 why = "thrown back"
-            elif self.speed < freesim.V_REST and freesim._resting(
-                    np.array([out[k] for k in ("x", "y", "phi", "x_dot", "y_dot", "phi_dot")]), self.p, mode,
-                    out["T"]):
+            elif self.speed < free.V_REST and rules["rest_stable"].ravel()[0] > 0:
                 why = "at rest"
         self.win = min(freesim.WINDOW, 10 * self.win)
         self.open(t)
@@ -352,11 +373,11 @@ class _Windows:
         return why
 
 
-def _ends(out: dict, limit: float) -> str | None:
-    if out["c"] >= limit:
-        return "invalid"
-    if out["x"] >= 0:
-        return "top"
+def _ends(out: dict) -> str | None:
+    """The end condition of free.ENDS that holds (its switching function, an FMU indicator, > 0)."""
+    for kind in free.ENDS:
+        if out["z_domain" if kind == "invalid" else "z_" + kind] > 0:
+            return kind
     return None
 
 
@@ -387,7 +408,6 @@ def _invalid_reason(out: dict, t: float) -> str:
 
 
 def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
-    limit = min(h, params.r)
     rows, events = [], []
     verdict, invalid_reason = "undecided", ""
     n_steps = n_located = 0
@@ -419,7 +439,7 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
             fmu.do_step(span)
             n_steps += 1
             out = fmu.outputs()
-            if _mode_of(out) != _mode_of(before) or _ends(out, limit):
+            if _mode_of(out) != _mode_of(before) or _ends(out):
                 # bisection on the step size: the first point past the switch, top or domain limit
                 lo, hi = 0.0, span
                 while hi - lo > LOCATE_TOL:
@@ -428,14 +448,14 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
                     fmu.do_step(mid)
                     n_located += 1
                     o = fmu.outputs()
-                    if _mode_of(o) != _mode_of(before) or _ends(o, limit):
+                    if _mode_of(o) != _mode_of(before) or _ends(o):
                         hi = mid
                     else:
                         lo = mid
                 fmu.restore(saved)
                 fmu.do_step(hi)
                 out = record(fmu.outputs(), T)
-                end = _ends(out, limit)
+                end = _ends(out)
                 if end == "top":
                     events.append({"t": fmu.t, "kind": "top"})
                     verdict = "climbed"
@@ -462,7 +482,7 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
     return rows, events, verdict, invalid_reason, stats
 
 
-def _judge_rows(rows, params, h, options, tin, t_max, limit):
+def _judge_rows(rows, params, h, options, tin, t_max):
     """Events and verdict of ME samples (fmpy records every event before and after the update): the
     window ends are taken at the first sample at or after them."""
     events, verdict, invalid_reason, keep = [], "undecided", "", len(rows)
@@ -472,10 +492,10 @@ def _judge_rows(rows, params, h, options, tin, t_max, limit):
     windows.speed = math.hypot(rows[i0]["x_dot"], rows[i0]["y_dot"])
     for i in range(i0 + 1, len(rows)):
         row, prev = rows[i], rows[i - 1]
-        end = _ends(row, limit)
+        end = _ends(row)
         if end:
-            key, level = ("x", 0.0) if end == "top" else ("c", limit)
-            w = (level - prev[key]) / (row[key] - prev[key]) if row[key] != prev[key] else 1.0
+            key = "z_top" if end == "top" else "z_domain"
+            w = -prev[key] / (row[key] - prev[key]) if row[key] != prev[key] else 1.0
             te = prev["t"] + w * (row["t"] - prev["t"])          # the crossing (at an event row: that row)
             events.append({"t": te, "kind": end})
             verdict = "climbed" if end == "top" else "invalid"
@@ -498,7 +518,6 @@ def _judge_rows(rows, params, h, options, tin, t_max, limit):
 
 def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
     import fmpy
-    limit = min(h, params.r)
     real, flags = parameter_values(params, h, options)
     start = {**real, **flags, "T": tin.T0}
     if tin.kind == "step":
@@ -520,10 +539,10 @@ def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
         out.update({k: float(bool(b)) for k, b in zip(MODE_BITS, fmu.getBoolean([vr[k] for k in MODE_BITS]))})
         out.update(t=t, T=float(tin.value(t)))
         live.append(out)
-        if _ends(out, limit):
+        if _ends(out):
             return False
         if len(live) % 50 == 0 and t >= tin.t_const:
-            return _judge_rows(live, params, h, options, tin, t_max, limit)[2] == "undecided"
+            return _judge_rows(live, params, h, options, tin, t_max)[2] == "undecided"
         return True
 
     try:
@@ -533,7 +552,7 @@ def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
     except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status
         raise SimulationError(f"the model-exchange FMU failed: {str(exc).splitlines()[0]}") from None
     rows = [{**{k: float(r[k]) for k in names}, "t": float(r["time"])} for r in res]
-    rows, events, verdict, invalid_reason = _judge_rows(rows, params, h, options, tin, t_max, limit)
+    rows, events, verdict, invalid_reason = _judge_rows(rows, params, h, options, tin, t_max)
     stats = {"fmu": path, "fmi_version": version, "interface": "ModelExchange", "output_interval": dt,
              "rtol": rtol, "samples": len(rows)}
     return rows, events, verdict, invalid_reason, stats
