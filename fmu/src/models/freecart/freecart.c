@@ -86,12 +86,19 @@ static int rules(const Model *m, const double *x, int mode, double *g, double *n
     return freecart_rules(arg, res, NULL, NULL, 0) != 0 ? -1 : 0;
 }
 
-/* the event indicators: the switching functions of free.CONDITIONS */
+/* The event indicators: the switching functions of free.CONDITIONS, shifted down by ROOT_SHIFT so
+ * that the root an importer locates (where an indicator has reached zero, possibly exactly) lies
+ * inside the region where the condition holds (g > 0): the rule itself is the same strict g > 0 as
+ * everywhere else. */
+#define ROOT_SHIFT 1e-12
 void model_indicators(const Model *m, const double *x, double *z) {
     double next[FREE_NSWITCH], c_next[FREE_NSWITCH];
     int i;
-    if (rules(m, x, m->mode, z, next, c_next) != 0)
+    if (rules(m, x, m->mode, z, next, c_next) != 0) {
         for (i = 0; i < MODEL_NZ; i++) z[i] = NAN;
+        return;
+    }
+    for (i = 0; i < MODEL_NZ; i++) z[i] -= ROOT_SHIFT;
 }
 
 /* the mode the state calls for: the first switch of free.SWITCHES whose function is > 0 and that
