@@ -19,6 +19,7 @@
 #include "solver.h"
 #include "native.h"
 #include "native_casadi.h"
+#include "cart_casadi.h"
 
 #define PI 3.14159265358979323846
 #define HALF_PI (0.5 * PI)
@@ -220,15 +221,19 @@ static void input_hook(void *vctx, double t, Model *m) {
     m->u[0] = C->a0 + C->a1 * t;
 }
 
+/* the end conditions of model.rules (generated: cart_rules), where their functions are > 0, then
+ * the energy-barrier failure proof */
 static int condition_hook(void *vctx, const Model *m, double t, const double *x) {
     Ctx *C = vctx;
-    const double *p = m->p;
+    double g[CART_NCOND], next, contact = m->mode;
+    const double *arg[3] = {x, m->p, &contact};
+    double *res[2] = {g, &next};
+    if (cart_rules(arg, res, NULL, NULL, 0) != 0) return 0;
     if (C->o->domain) {
-        if (x[1] >= p[P_h]) return C_INV_C_H;
-        if (x[1] >= p[P_r]) return C_INV_C_R;
-        if (x[1] < 0) return C_INV_SEP;          /* the tyre's spring would pull: the wheel left the corner */
+        if (g[G_COMPRESSED] > 0) return m->p[P_h] <= m->p[P_r] ? C_INV_C_H : C_INV_C_R;
+        if (g[G_LEFT_CORNER] > 0) return C_INV_SEP;  /* the tyre's spring would pull: the wheel left the corner */
     }
-    if (x[0] <= HALF_PI) return C_TOP;
+    if (g[G_TOP] > 0) return C_TOP;
     if (C->fail_active && barrier_proves(C->barrier, x[0], energy_H(m, x, m->mode, C->o->T1)))
         return C_FAIL;
     (void)t;

@@ -33,7 +33,7 @@ from .params import CartParams
 from .result import param_vector
 
 __all__ = ["DomainError", "TORQUE_LIMIT_FACTOR", "HALF_PI", "check_step_height", "theta_init_rigid", "check_case",
-           "check_start", "first_violation"]
+           "check_start", "first_violation", "rule_values"]
 
 HALF_PI = 0.5 * math.pi
 TORQUE_LIMIT_FACTOR = 50.0     # |T| <= 50 m g r: fifty times the torque that lifts the whole cart at the wheel
@@ -92,16 +92,35 @@ def check_start(params: CartParams, h: float, q0) -> None:
                           "this cart and step")
 
 
-def first_violation(params: CartParams, h: float, t: np.ndarray, c: np.ndarray, F_N: np.ndarray):
-    """The first sample outside the domain as (index, reason), or None.
+@lru_cache(maxsize=64)
+def _rules_map(n: int):
+    return model.rules().map(n)
+
+
+def rule_values(params: CartParams, h: float, th, c, contact=0.0) -> dict:
+    """model.rules' switching functions at the samples (th, c) (rad, m; at rest: the velocities do
+    not enter them), one array per condition of model.CONDITIONS."""
+    th, c = np.atleast_1d(np.asarray(th, float)), np.atleast_1d(np.asarray(c, float))
+    n = th.size
+    contact = np.broadcast_to(np.asarray(contact, float), (n,))[None, :]
+    g = np.array(_rules_map(n)(np.vstack([th, c]), np.zeros((2, n)), np.array(param_vector(params, h)), contact)[0])
+    return dict(zip(model.CONDITIONS, g))
+
+
+def first_violation(params: CartParams, h: float, t: np.ndarray, th: np.ndarray, c: np.ndarray, F_N: np.ndarray):
+    """The first sample outside the domain as (index, reason), or None: where model.rules' condition
+    ``compressed`` or ``left_corner`` holds.
 
     The wheel leaves the corner when the tyre's spring would have to pull (c < 0: the wheel centre
     farther from the corner than the undeformed radius).  A corner force made tensile by the damper
     alone while the tyre is still compressed (c >= 0, k_c c + k_d c' < 0, as during a fast
     rebound) is the Kelvin-Voigt contact law's known artefact, the same the paper's ground contact
     has before lift-off; it is kept, and reported through F_N_min."""
-    bad_c = c >= min(h, params.r)
-    bad_sep = c < 0
+    if np.size(c) == 0:
+        return None
+    g = rule_values(params, h, th, c)
+    bad_c = g["compressed"] > 0
+    bad_sep = g["left_corner"] > 0
     bad = np.nonzero(bad_c | bad_sep)[0]
     if not bad.size:
         return None

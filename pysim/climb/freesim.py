@@ -39,7 +39,7 @@ from .domain import HALF_PI, TORQUE_LIMIT_FACTOR, DomainError, check_step_height
 from .inputs import TorqueInput
 from .params import CartParams
 from .result import RunOutcome, param_vector
-from .simulate import _advance, _Integrator
+from .simulate import advance, Integrator
 
 __all__ = ["RTOL", "ATOL", "MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
            "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
@@ -197,7 +197,7 @@ def _monitor1(q, qd, p, mode, T) -> dict:
 # integrator
 # ----------------------------------------------------------------------------------------------
 @lru_cache(maxsize=4)
-def _integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
+def _integrator(rtol: float, atol: float, n_out: int = N_OUT) -> Integrator:
     S = free.symbols()
     E = S.e
     tau = ca.SX.sym("tau")
@@ -216,7 +216,7 @@ def _integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
             "disable_internal_warnings": True, **jit_options()}
     with in_jit_folder():
         F = ca.integrator("free_climb", "idas", dae, 0.0, list(grid), opts)
-    return _Integrator(F=F, tau=grid, dae=dae, opts=opts)
+    return Integrator(F=F, tau=grid, dae=dae, opts=opts)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -353,7 +353,7 @@ def _advance_robust(integ, x, z, pm, t, span):
     mode), the window is shortened (by 10, down to 1e-9 s) so that the switch is seen first."""
     while True:
         try:
-            out, used = _advance(integ, x, z, pm, t, span)
+            out, used = advance(integ, x, z, pm, t, span)
             return out, used, span
         except SimulationError:
             if span < 1e-8:
@@ -419,7 +419,7 @@ def _locate(integ, p, mode, a0, a1, t0, t1, x0, z0, kinds, release=None):
         t0, t1 = tg[k - 1], tg[k]
     kind = min(kinds, key=(free.ENDS + free.SWITCHES).index)    # an end of the run first
     if t1 - t0 > 0 and t1 - t0 <= 1e-10:
-        out, _ = _advance(integ, x0, z0, p + list(mode) + [a0, a1], t0, t1 - t0)
+        out, _ = advance(integ, x0, z0, p + list(mode) + [a0, a1], t0, t1 - t0)
         return t1, kind, np.array(out["xf"])[:, -1], q_acc + np.array(out["qf"])[:, -1]
     return t0, kind, x0, q_acc
 

@@ -33,7 +33,8 @@ import casadi as ca
 from ..core.jit import jit_options
 from .params import SPECS
 
-__all__ = ["PARAM_NAMES", "Symbols", "geometry", "symbols", "functions", "compile_function", "compiled"]
+__all__ = ["PARAM_NAMES", "Symbols", "geometry", "symbols", "functions", "compile_function", "compiled",
+           "SWITCHES", "ENDS", "CONDITIONS", "rules"]
 
 PARAM_NAMES = list(SPECS) + ["h"]      # CasADi parameter vector: cart parameters, then step height
 
@@ -178,7 +179,37 @@ def compile_function(f: ca.Function, n: int = 1) -> ca.Function:
     return ca.Function(f"{f.name()}_{n}", ins, list(outs), f.name_in(), f.name_out(), jit_options())
 
 
+# ----------------------------------------------------------------------------------------------
+# the hybrid model: switching functions and transitions, written once
+# ----------------------------------------------------------------------------------------------
+SWITCHES = ("ground",)                       # the one mode switch: the tyre's contact with the lower ground
+ENDS = ("compressed", "left_corner", "top")  # conditions that end a run (in this order, before the switch)
+CONDITIONS = SWITCHES + ENDS                 # the order of the rows of ``rules()["g"]``
+
+
+@lru_cache(maxsize=None)
+def rules() -> ca.Function:
+    """The paper model's hybrid rules as one CasADi function of (q, qd, p, contact).
+
+    ``g`` (4): a switching function per condition of CONDITIONS, the condition holding where it is
+    > 0: ground: the contact with the lower ground changes (the tyre touches while d > 0);
+    compressed: the tyre compression exceeds min(h, r) (out of the model's domain); left_corner:
+    c < 0, the tyre's spring would have to pull (the wheel leaves the corner: out of the domain);
+    top: the wheel passes the top of the step, th < 90 deg.  ``next``: the contact mode after the
+    ground switch.  The energy-barrier failure proof is not a switching rule: it compares the
+    energy with a barrier computed for the run (``simulate.energy_barrier``)."""
+    S = symbols()
+    E = S.e
+    th, c = S.q[0], S.q[1]
+    g = ca.vertcat((1 - 2 * S.contact) * E["d"],
+                   c - ca.fmin(_param(S.p, "h"), _param(S.p, "r")),
+                   -c,
+                   ca.pi / 2 - th)
+    return ca.Function("cart_rules", [S.q, S.qd, S.p, S.contact], [g, 1 - S.contact],
+                       ["q", "qd", "p", "contact"], ["g", "next"])
+
+
 @lru_cache(maxsize=None)
 def compiled(name: str, n: int = 1) -> ca.Function:
-    """A function of `functions()`, evaluated column-wise over n columns, compiled with gcc."""
-    return compile_function(functions()[name], n)
+    """A function of `functions()` (or ``rules``), evaluated column-wise over n columns, compiled with gcc."""
+    return compile_function(rules() if name == "rules" else functions()[name], n)

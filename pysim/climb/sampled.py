@@ -10,7 +10,7 @@ import numpy as np
 from .inputs import TorqueInput
 from .params import CartParams
 from . import model
-from .domain import HALF_PI, first_violation
+from .domain import HALF_PI, first_violation, rule_values
 from .result import ClimbResult, param_vector
 from .simulate import energy_barrier, equilibrium
 
@@ -47,12 +47,12 @@ def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str,
     comes first; else undecided."""
     th = cols["th"]
     n = t.size
-    top = np.nonzero(th <= HALF_PI)[0]
+    top = np.nonzero(rule_values(params, h, th, cols["c"])["top"] > 0)[0]
     k_top = int(top[0]) if top.size else None
     mon = model.functions()["monitor"].map(n)
     F_N = np.array(mon(np.vstack([th, cols["c"]]), np.vstack([cols["th_dot"], cols["c_dot"]]),
                        np.array(param_vector(params, h)), 0.0)[3]).ravel()
-    bad = first_violation(params, h, t, np.asarray(cols["c"]), F_N)
+    bad = first_violation(params, h, t, th, np.asarray(cols["c"]), F_N)
     k_bad = bad[0] if bad else None
     k_fail = None
     if math.isfinite(tin.t_const):

@@ -37,7 +37,7 @@ from .result import ClimbResult, param_vector
 
 __all__ = ["HALF_PI", "DEFAULT_RTOL", "DEFAULT_ATOL", "DEFAULT_DT_OUT", "DEFAULT_WINDOW", "N_OUT",
            "check_step_height", "theta_init_rigid", "equilibrium", "Barrier", "BARRIER_POINTS",
-           "PEAKS_REFINED", "energy_barrier", "STEPPER_OUT", "Stepper", "simulate"]
+           "PEAKS_REFINED", "energy_barrier", "STEPPER_OUT", "Stepper", "simulate", "Integrator", "advance"]
 
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
@@ -50,7 +50,7 @@ N_OUT = 200                    # output points per window (the grid is window / 
 # Integrators (built once per torque expression and cached)
 # ----------------------------------------------------------------------------------------------
 @dataclass
-class _Integrator:
+class Integrator:
     F: ca.Function           # IDAS, N_OUT outputs on the normalised window (0, 1]
     tau: np.ndarray          # normalised output times
     dae: dict
@@ -66,7 +66,7 @@ class _Integrator:
         return self._fallback
 
 
-def _build(torque_of_t, name: str, rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
+def _build(torque_of_t, name: str, rtol: float, atol: float, n_out: int = N_OUT) -> Integrator:
     S = model.symbols()
     E = S.e
     tau = ca.SX.sym("tau")
@@ -87,15 +87,15 @@ def _build(torque_of_t, name: str, rtol: float, atol: float, n_out: int = N_OUT)
             "disable_internal_warnings": True, **model.jit_options()}
     with in_jit_folder():
         F = ca.integrator(name, "idas", dae, 0.0, list(grid), opts)
-    return _Integrator(F=F, tau=grid, dae=dae, opts=opts)
+    return Integrator(F=F, tau=grid, dae=dae, opts=opts)
 
 
 @lru_cache(maxsize=8)
-def _builtin_integrator(rtol: float, atol: float, n_out: int = N_OUT) -> _Integrator:
+def _builtin_integrator(rtol: float, atol: float, n_out: int = N_OUT) -> Integrator:
     return _build(lambda t, a0, a1: a0 + a1 * t, f"climb_affine_{n_out}", rtol, atol, n_out)
 
 
-def _callable_integrator(fn, rtol: float, atol: float) -> _Integrator:
+def _callable_integrator(fn, rtol: float, atol: float) -> Integrator:
     key = (id(fn), rtol, atol)
     if key not in _CALLABLE_CACHE:
         def torque(t, a0, a1):
@@ -250,7 +250,7 @@ class Stepper:
             span = t_end - self.t
             mode = self.p + [self.contact, T, 0.0]
             z0 = np.array(self.accel(self.x[:2], self.x[2:], self.p, self.contact, T)).ravel()
-            out, _ = _advance(self.integ, self.x, z0, mode, self.t, span)
+            out, _ = advance(self.integ, self.x, z0, mode, self.t, span)
             X = np.hstack([self.x[:, None], np.array(out["xf"])])
             Z = np.hstack([z0[:, None], np.array(out["zf"])])
             tg = np.concatenate([[self.t], self.t + span * self.integ.tau])
@@ -317,7 +317,7 @@ class _quiet_stderr:
         return False
 
 
-def _advance(integ: _Integrator, x, z, p_mode: list, t: float, span: float):
+def advance(integ: Integrator, x, z, p_mode: list, t: float, span: float):
     """One IDAS call over [t, t + span] from a consistent (x, z).
 
     IDAS's consistent-initialisation line search (IDACalcIC) fails on rare states although z is
@@ -336,12 +336,12 @@ def _advance(integ: _Integrator, x, z, p_mode: list, t: float, span: float):
         raise SimulationError(f"IDAS failed at t = {t:.6g} s: {str(exc).splitlines()[-1]}") from None
 
 
-def _integrate_to(integ: _Integrator, x, z, p_mode: list, t0: float, t1: float, W: float, D: float):
+def _integrate_to(integ: Integrator, x, z, p_mode: list, t0: float, t1: float, W: float, D: float):
     """Integrate exactly from a grid point to an located event time; returns x(t1) and the
     accumulated work and dissipation."""
     if t1 - t0 <= 1e-12:
         return np.array(x, dtype=float), W, D, integ.F
-    out, used = _advance(integ, x, z, p_mode, t0, t1 - t0)
+    out, used = advance(integ, x, z, p_mode, t0, t1 - t0)
     q = np.array(out["qf"])[:, -1]
     return np.array(out["xf"])[:, -1], W + float(q[0]), D + float(q[1]), used
 
@@ -411,6 +411,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     verdict = "undecided"
     failure_seen = False
     monitor = model.compiled("monitor", N_OUT + 1)
+    rules = model.compiled("rules", N_OUT + 1)
     P_cols = np.array(p)                   # broadcast over the mapped columns
 
     for (ta, tb, a0, a1) in segments:
@@ -431,7 +432,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
             if first_window:
                 record(np.array([t]), x[:, None], contact, W_acc, D_acc, torque_at(a0, a1, t))
                 first_window = False
-            out, used = _advance(integ, x, z0, p + [contact, a0, a1], t, span)
+            out, used = advance(integ, x, z0, p + [contact, a0, a1], t, span)
             n_fallback += used is not integ.F
             n_calls += 1
             n_steps += int(used.stats()["nsteps"])
@@ -441,20 +442,21 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
             tg = np.concatenate([[t], t + span * integ.tau])
             mon = monitor(X[:2], X[2:], P_cols, tin.T1)
             d, d_d, H, F_N = (np.array(a).ravel() for a in mon)
+            g = dict(zip(model.CONDITIONS, np.array(rules(X[:2], X[2:], P_cols, contact)[0])))
 
             # The grid is in the right mode up to (not including) the first sample past a contact
             # switch; every other event is looked for only there.
-            flip = np.nonzero((d[1:] > 0) != bool(contact))[0]
+            flip = np.nonzero(g["ground"][1:] > 0)[0]
             k_flip = int(flip[0]) + 1 if flip.size else None
             valid_to = k_flip if k_flip is not None else tg.size          # samples [0, valid_to)
             cand = []
             if k_flip is not None:
                 cand.append((k_flip, 2, "contact"))
-            bad = first_violation(params, h, tg[1:valid_to], X[1, 1:valid_to], F_N[1:valid_to])
+            bad = first_violation(params, h, tg[1:valid_to], X[0, 1:valid_to], X[1, 1:valid_to], F_N[1:valid_to])
             if bad is not None:
                 cand.append((bad[0] + 1, 0, "invalid"))
             upto = valid_to + 1 if k_flip is not None else valid_to    # the top may lie before the switch
-            below = np.nonzero(X[0, 1:upto] <= HALF_PI)[0]
+            below = np.nonzero(g["top"][1:upto] > 0)[0]
             if below.size:
                 cand.append((int(below[0]) + 1, 3, "top"))
             if barrier is not None and not failure_seen:

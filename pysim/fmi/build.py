@@ -60,6 +60,12 @@ class Var:
     nominal: float | None = None   # typical magnitude (error scaling of importers' solvers)
 
 
+# The event indicators of the climbing FMUs are their models' switching functions g (a condition
+# holds where g > 0) shifted down by this: the root an importer locates, where an indicator has
+# reached zero (possibly exactly), then lies where the condition holds, g = ROOT_SHIFT > 0.
+ROOT_SHIFT = 1e-12
+
+
 def generate_functions(dest: Path, name: str, functions) -> Path:
     """Write the C code of CasADi functions into dest/name.c (and its header)."""
     dest.mkdir(parents=True, exist_ok=True)
@@ -103,7 +109,8 @@ def write_variables_header(dest: Path, spec: "Spec", vars_: list[Var]) -> Path:
     lines += ["", "/* defaults of the whole parameter vector (also of entries the FMU does not expose) */",
               "static const double MODEL_P_DEFAULT[MODEL_NP] = {"]
     lines += [f"    {float(val)!r},  /* {name} */" for name, val in zip(spec.p_names, spec.p_default())]
-    lines += ["};", ""] + spec.extra_defines() + ["", "#endif", ""]
+    lines += ["};", "", f"#define ROOT_SHIFT {ROOT_SHIFT!r}  /* pysim.fmi.build.ROOT_SHIFT */"]
+    lines += spec.extra_defines() + ["", "#endif", ""]
     path = dest / "variables.h"
     path.write_text("\n".join(lines))
     return path

@@ -32,7 +32,7 @@ from ..climb.domain import HALF_PI, check_case, check_start
 from ..climb.simulate import energy_barrier, equilibrium
 from ..core.errors import InputError, SimulationError
 from . import docs as _docs
-from .build import Spec, Var, generate_functions
+from .build import ROOT_SHIFT, Spec, Var, generate_functions
 from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
 
 __all__ = ["SPEC", "variables", "OUTPUTS", "FMU_PARAMS", "OUTPUT_NAMES", "parameter_values", "CoSimCart",
@@ -48,7 +48,7 @@ _SPEC_UNIT = {"kg": "kg", "kg m^2": "kg.m2", "m": "m", "N/m": "N/m", "N s/m": "N
 # outputs computed by cart_outputs() in fmu/src/models/cart/cart.c, in this order
 OUTPUTS = [
     ("al", "rad", "pitch angle of the cart, nose up positive"),
-    ("d", "m", "penetration of the undeformed tyre into the lower ground (event indicator: contact while > 0)"),
+    ("d", "m", "penetration of the undeformed tyre into the lower ground (contact while > 0)"),
     ("F_ground", "N", "vertical force of the lower ground on the tyre"),
     ("F_N", "N", "normal force of the step corner on the tyre, along corner -> wheel centre"),
     ("F_T", "N", "tangential force of the step corner on the tyre (T / R)"),
@@ -99,6 +99,9 @@ def variables() -> list[Var]:
                        "continuous", "calculated", derivative_of=name))
     for i, (name, unit, doc) in enumerate(OUTPUTS):
         out.append(Var(name, "output", i, unit, doc, "output", "continuous", "calculated"))
+    out.append(Var("z_ground", "output", len(OUTPUTS), "m", "event indicator: model.rules' ground switching "
+                   "function less ROOT_SHIFT, -d - ROOT_SHIFT in contact, d - ROOT_SHIFT off it (the contact "
+                   "changes where it turns positive)", "local", "continuous", None))
     out.append(Var("contact", "mode", 0, None, "the tyre rests on the lower ground", "output", "discrete",
                    "calculated"))
     return out
@@ -110,8 +113,12 @@ def _cart_p_default() -> list[float]:
 
 
 def _cart_extra() -> list[str]:
-    return ["/* positions in the output vector of cart_out */", f"#define CART_NRAW {len(OUTPUTS) + 1}",
-            f"#define Y_D {[o[0] for o in OUTPUTS].index('d')}", f"#define Y_D_DOT {len(OUTPUTS)}"]
+    return ["/* positions in the output vector of cart_out: outputs, the indicator z_ground, d' */",
+            f"#define CART_NRAW {len(OUTPUTS) + 2}", f"#define Y_Z_GROUND {len(OUTPUTS)}",
+            f"#define Y_D_DOT {len(OUTPUTS) + 1}",
+            "/* cart_rules (model.rules): switching functions of model.CONDITIONS */",
+            f"#define CART_NCOND {len(model.CONDITIONS)}",
+            *[f"#define G_{k.upper()} {i}" for i, k in enumerate(model.CONDITIONS)]]
 
 
 def _expressions() -> dict:
@@ -127,9 +134,11 @@ def _expressions() -> dict:
     o = f["outputs"](q=q, qd=qd, p=p, contact=contact, T=T)
     H = f["monitor"](q, qd, p, T)[2]
     mu_c = ca.if_else(o["F_N"] > 0, o["F_T"] / o["F_N"], math.nan)     # undefined without corner load
-    y = ca.vertcat(o["al"], o["d"], o["F_ground"], o["F_N"], o["F_T"], mu_c, o["xF"], o["yF"], H)
+    g = model.rules()(q, qd, p, contact)[0]
+    y = ca.vertcat(o["al"], o["d"], o["F_ground"], o["F_N"], o["F_T"], mu_c, o["xF"], o["yF"], H,
+                   g[model.CONDITIONS.index("ground")] - ROOT_SHIFT)
     return {"x": x, "u": T, "p": p, "mode": contact, "dx": ca.vertcat(qd, qdd), "y": y, "d_d": o["d_d"],
-            "q": q, "f": f}
+            "q": q, "qd": qd, "f": f}
 
 
 def symbolic() -> dict:
@@ -166,7 +175,10 @@ def generate_casadi(dest: Path) -> Path:
     J = f["static_jac"](q, p, contact, T)[0]
     static = ca.Function("cart_static", [q, p, contact, T], [ca.densify(st), ca.densify(J)],
                          ["q", "p", "contact", "T"], ["res", "J"], CSE)
-    return generate_functions(dest, "cart_casadi", (ode, outs, static))
+    R = model.rules()(q, e["qd"], p, contact)
+    rules = ca.Function("cart_rules", [x, p, contact], [ca.densify(R[0]), ca.densify(R[1])], ["x", "p", "contact"],
+                        ["g", "next"], CSE)
+    return generate_functions(dest, "cart_casadi", (ode, outs, static, rules))
 
 
 SPEC = Spec(key="cart", id=MODEL_ID,
@@ -174,7 +186,7 @@ SPEC = Spec(key="cart", id=MODEL_ID,
                         "CasADi model equations, pysim FMI layer",
             generated="cart_casadi", variables=variables, generate=generate_casadi,
             p_names=tuple(model.PARAM_NAMES), p_default=_cart_p_default, extra_defines=_cart_extra,
-            nz=1, indicator="d", symbolic=symbolic, initial_state_deps=initial_state_deps, about=lambda: _docs.cart_about(), draw=lambda p: _docs.draw_cart(p))
+            nz=1, indicator="z_ground", symbolic=symbolic, initial_state_deps=initial_state_deps, about=lambda: _docs.cart_about(), draw=lambda p: _docs.draw_cart(p))
 
 # The FMU's parameters and outputs, read from the variable table (the step height h is set apart)
 FMU_PARAMS = tuple(v.name for v in variables() if v.kind == "param" and v.name != "h")

@@ -29,7 +29,7 @@ from ..climb.inputs import TorqueInput
 from ..climb.params import SPECS, WILHELM2007, CartParams
 from ..core.errors import InputError, SimulationError
 from . import docs as _docs
-from .build import Spec, Var, build as _build, generate_functions
+from .build import ROOT_SHIFT, Spec, Var, build as _build, generate_functions
 from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
 
 __all__ = ["MODEL_ID", "SPEC", "OUTPUTS", "STATES", "MODE_BITS", "variables", "symbolic", "generate_casadi",
@@ -79,10 +79,11 @@ OUTPUTS = [
     ("E_tyre", "J", "elastic energy of the tyre relaxing off the corner, 1/2 k_c c_tyre^2 (0 on the corner)"),
     ("s", "1", "slip direction at the corner (+1, -1; 0 while sticking or off the corner)"),
 ]
-# local variables after the outputs: the event indicators, free.rules()'s switching functions (a
-# condition holds where its indicator is > 0; FMI 3.0 names each indicator)
+# local variables after the outputs: the event indicators, free.rules()'s switching functions g
+# less build.ROOT_SHIFT (a condition holds where g > 0, i.e. z > -ROOT_SHIFT; FMI 3.0 names each)
 INDICATORS = [
-    ("z_ground", "m", "ground switch: -d while the tyre touches the lower ground, d off it"),
+    ("z_ground", "m", "ground switch: -d while the tyre touches the lower ground, d off it (each z_* is "
+                      "free.rules' g less ROOT_SHIFT)"),
     ("z_corner", "m", "corner switch: on the corner -min(k_c c, k_c c + k_d c') / k_c (contact ends where it "
                       "turns positive), off it c - c_tyre (contact starts where it turns positive)"),
     ("z_friction", None, "friction switch: while sticking |F_stick| - mu F_N_raw (N), while slipping "
@@ -188,7 +189,8 @@ def _expressions() -> dict:
     g = free.rules()(q=q, qd=qd, c_tyre=c_tyre, p=p, mode=mv, T=T)["g"]
     vals = {**{k_: o[k_] for k_ in o}, "vxB": mon["vxB"], "s": kappa * (1 - st) * s,
             "E_tyre": (1 - kappa) * 0.5 * k_c * c_tyre ** 2,
-            **{f"z_{'domain' if kind == 'invalid' else kind}": g[i] for i, kind in enumerate(free.CONDITIONS)}}
+            **{f"z_{'domain' if kind == 'invalid' else kind}": g[i] - ROOT_SHIFT
+               for i, kind in enumerate(free.CONDITIONS)}}
     y = ca.vertcat(*[vals[row[0]] for row in OUTPUTS + INDICATORS])
     extra = ca.vertcat(*[mon[k] for k in _MONITOR])
     return {"x": x, "u": T, "p": p, "mode": mode, "dx": dx, "y": y, "extra": extra, "f": f}
@@ -376,7 +378,7 @@ class _Windows:
 def _ends(out: dict) -> str | None:
     """The end condition of free.ENDS that holds (its switching function, an FMU indicator, > 0)."""
     for kind in free.ENDS:
-        if out["z_domain" if kind == "invalid" else "z_" + kind] > 0:
+        if out["z_domain" if kind == "invalid" else "z_" + kind] + ROOT_SHIFT > 0:
             return kind
     return None
 
@@ -495,7 +497,7 @@ def _judge_rows(rows, params, h, options, tin, t_max):
         end = _ends(row)
         if end:
             key = "z_top" if end == "top" else "z_domain"
-            w = -prev[key] / (row[key] - prev[key]) if row[key] != prev[key] else 1.0
+            w = (-ROOT_SHIFT - prev[key]) / (row[key] - prev[key]) if row[key] != prev[key] else 1.0
             te = prev["t"] + w * (row["t"] - prev["t"])          # the crossing (at an event row: that row)
             events.append({"t": te, "kind": end})
             verdict = "climbed" if end == "top" else "invalid"

@@ -34,7 +34,7 @@ from ..climb.domain import check_case, check_start
 from ..climb.simulate import equilibrium
 from ..climb.params import CartParams
 
-__all__ = ["LIBRARY_ROOT", "PACKAGE", "RUMOCA_PIN", "CART_MODELS", "DEFAULT_RTOL", "DEFAULT_DT_OUT",
+__all__ = ["LIBRARY_ROOT", "PACKAGE", "RUMOCA_PIN", "rumoca_module", "CART_MODELS", "DEFAULT_RTOL", "DEFAULT_DT_OUT",
            "available", "ModelicaClass", "library_classes", "examples", "experiment", "reference_path",
            "load", "diagnostics", "run", "cart_parameters", "simulate", "MODELICA_COLUMNS",
            "REFERENCE_ROOT", "reference_dir", "REFERENCE_STEP", "REFERENCE_RTOL",
@@ -50,7 +50,8 @@ DEFAULT_RTOL = 1e-8
 DEFAULT_DT_OUT = 1e-3      # s
 
 
-def _rumoca():
+def rumoca_module():
+    """The rumoca module (an InputError naming its pin where it does not import)."""
     try:
         import rumoca
     except ImportError:
@@ -61,7 +62,7 @@ def _rumoca():
 def available() -> bool:
     """True if rumoca can be imported."""
     try:
-        _rumoca()
+        rumoca_module()
         return True
     except InputError:
         return False
@@ -132,7 +133,7 @@ def reference_path(cls: ModelicaClass) -> Path:
 
 @lru_cache(maxsize=None)
 def _session():
-    rm = _rumoca()
+    rm = rumoca_module()
     return rm.Session(roots=[str(LIBRARY_ROOT)])
 
 
@@ -148,7 +149,7 @@ GROUND_LAWS = ("penetration", "clipped")
 def load(name: str, modifiers: tuple = ()):
     """Compile one class of the library with rumoca (cached), with RUMOCA_MODIFIERS and the given
     (name, value) modifiers on the parameters the class has (a wrapper model that extends it)."""
-    rm = _rumoca()
+    rm = rumoca_module()
     try:
         model = _session().load(str(LIBRARY_ROOT / PACKAGE / "package.mo"), model=name)
         mods = [(k, v) for k, v in RUMOCA_MODIFIERS + tuple(modifiers) if k in model.parameters]
@@ -166,13 +167,13 @@ def load(name: str, modifiers: tuple = ()):
 
 def diagnostics(cls: ModelicaClass) -> list:
     """rumoca's diagnostics for one file (errors and warnings)."""
-    return list(_rumoca().validate(str(cls.path)))
+    return list(rumoca_module().validate(str(cls.path)))
 
 
 def run(name: str, t_end: float, *, params: dict | None = None, dt: float = DEFAULT_DT_OUT,
         rtol: float = DEFAULT_RTOL, atol: float | None = None, modifiers: tuple = ()):
     """Simulate a library model from 0 to t_end; returns rumoca's Result."""
-    rm = _rumoca()
+    rm = rumoca_module()
     model = load(name, tuple(modifiers))
     cfg = rm.SimConfig(rtol=rtol, atol=rtol * 1e-2 if atol is None else atol)
     try:
@@ -250,7 +251,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
         stats = {"rumoca_runs": runs, "output_points": int(t.size),
                  "rumoca_seconds": float((result.metrics or {}).get("simulate_seconds") or math.nan),
                  "wall_s": time.perf_counter() - wall0, "rtol": rtol, "model": name,
-                 "rumoca": _rumoca().version(), "termination": result.termination}
+                 "rumoca": rumoca_module().version(), "termination": result.termination}
         res = sampled_result(params, h, tin, "modelica", t, cols, stop_at_failure=stop_at_failure,
                              series=series, stats=stats)
         if res.verdict != "undecided":
@@ -341,7 +342,7 @@ def check_library() -> dict:
     """Compile every class (no error diagnostics), check every example is balanced and still matches
     its reference trajectory.  Returns a report with ``ok``."""
     classes = library_classes()
-    report = {"rumoca": _rumoca().version(), "classes": [], "examples": []}
+    report = {"rumoca": rumoca_module().version(), "classes": [], "examples": []}
     for cls in classes:
         errors = [d.message.strip().splitlines()[0] for d in diagnostics(cls) if d.level == "error"]
         entry = {"class": cls.name, "kind": cls.kind, "errors": errors}

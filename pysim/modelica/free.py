@@ -251,7 +251,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, *, mu
     verdict, reason, keep = _verdict(params, h, tin, t, series, res.termination, wheel, drive)
     t = t[:keep]
     series = {k: v[:keep] for k, v in series.items()}
-    stats = {"model": FREE_MODEL, "rumoca": B._rumoca().version(), "termination": res.termination,
+    stats = {"model": FREE_MODEL, "rumoca": B.rumoca_module().version(), "termination": res.termination,
              "output_points": int(t.size), "wall_s": time.perf_counter() - wall0, "rtol": rtol,
              "rumoca_seconds": float((res.metrics or {}).get("simulate_seconds") or math.nan)}
     options = {"h": h, "mu": float(mu), "J_w": float(J_w), "V": float(V), "wheel": wheel, "drive": drive,

@@ -76,7 +76,7 @@ def _ptr(a: np.ndarray):
 def _invalid_reason(params: CartParams, h: float, t: float, x: np.ndarray) -> str:
     """The reason of an invalid run, worded by the domain's own rule from the state at its end."""
     F_N = float(model.functions()["monitor"](x[:2], x[2:], param_vector(params, h), 0.0)[3])
-    found = first_violation(params, h, np.array([t]), np.array([x[1]]), np.array([F_N]))
+    found = first_violation(params, h, np.array([t]), np.array([x[0]]), np.array([x[1]]), np.array([F_N]))
     if found is None:
         raise SimulationError(f"native engine: an invalid verdict at t = {t:.6g} s on a state inside the domain")
     return found[1]

@@ -86,11 +86,10 @@ static int rules(const Model *m, const double *x, int mode, double *g, double *n
     return freecart_rules(arg, res, NULL, NULL, 0) != 0 ? -1 : 0;
 }
 
-/* The event indicators: the switching functions of free.CONDITIONS, shifted down by ROOT_SHIFT so
- * that the root an importer locates (where an indicator has reached zero, possibly exactly) lies
- * inside the region where the condition holds (g > 0): the rule itself is the same strict g > 0 as
- * everywhere else. */
-#define ROOT_SHIFT 1e-12
+/* The event indicators (the variables z_*): the switching functions of free.CONDITIONS less
+ * ROOT_SHIFT (variables.h), so that the root an importer locates (where an indicator has reached
+ * zero, possibly exactly) lies inside the region where the condition holds (g > 0): the rule itself
+ * is the same strict g > 0 as everywhere else. */
 void model_indicators(const Model *m, const double *x, double *z) {
     double next[FREE_NSWITCH], c_next[FREE_NSWITCH];
     int i;
