@@ -3,7 +3,10 @@ equations of ``pysim.climb.model``), and the ``fmu-cs`` / ``fmu-me`` backends th
 
 * ``fmu-cs``: a Python master on fmpy's low-level API steps the Co-Simulation interface at a fixed
   communication step (1 ms); the FMU's embedded Dormand-Prince solver handles the contact switches
-  inside each step.  The input is held over each step at its value at the step's midpoint.
+  inside each step.  A step at whose end a contact switch, the top or a domain limit (model.rules)
+  shows is taken again from a saved FMU state, its size bisected to 1e-10 s (``CoSimFMU.
+  step_locating``, the free-wheel driver's strategy too), so every event is located, not
+  interpolated.  The input is held over each step at its value at the step's midpoint.
 * ``fmu-me``: ``fmpy.simulate_fmu`` integrates the Model Exchange interface with its CVODE, with
   the contact switches located through the FMU's event indicator; the input is given as a table.
   fmpy 0.3 applies a continuous input only at its output points, so a ramp reaches CVODE as a
@@ -28,7 +31,7 @@ from ..climb.inputs import TorqueInput
 from ..climb.params import SPECS, WILHELM2007, CartParams
 from ..climb.result import ClimbResult
 from ..climb.sampled import horizons, sampled_result
-from ..climb.domain import HALF_PI, check_case, check_start
+from ..climb.domain import check_case, check_start, rule_values
 from ..climb.simulate import energy_barrier, equilibrium
 from ..core.errors import InputError, SimulationError
 from . import docs as _docs
@@ -247,6 +250,17 @@ def _measured(cols: dict) -> dict:
     return {key: cols[col] for key, col in _MEASURED.items()}
 
 
+def _event(params: CartParams, h: float, before: dict, out: dict) -> str | None:
+    """What happened between two co-simulation samples, by model.rules: the end of the run (the top
+    or a domain limit, ``"top"`` / ``"invalid"``), a contact switch (``"contact"``), or None."""
+    g = rule_values(params, h, out["th"], out["c"], out["contact"])
+    if g["compressed"][0] > 0 or g["left_corner"][0] > 0:
+        return "invalid"
+    if g["top"][0] > 0:
+        return "top"
+    return "contact" if out["contact"] != before["contact"] else None
+
+
 def simulate_cs(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
                 rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT, version: str = "3",
                 stop_at_failure: bool = True) -> ClimbResult:
@@ -267,16 +281,23 @@ def simulate_cs(params: CartParams, h: float, torque_input: TorqueInput, *, t_ma
         record(cart.outputs(), tin.T0, 0.0)
         if tin.t_on > 0:                          # at rest until the torque changes: one long step
             record(cart.step(tin.t_on, tin.T0), tin.T0, tin.t_on)
-        n_steps = int(math.ceil((t_max - tin.t_on) / dt - 1e-9))
-        for i in range(n_steps):
-            t0 = tin.t_on + i * dt
-            step = min(dt, t_max - t0)
-            T = tin.value(t0 + 0.5 * step)
-            out = cart.step(step, T)
-            record(out, T, t0 + step)
-            if out["th"] <= HALF_PI:
-                break
-            if stop_at_failure and t0 + step >= tin.t_const - 1e-12:
+        n_located = 0
+        grid = tin.t_on + dt * np.arange(1, int(math.ceil((t_max - tin.t_on) / dt - 1e-9)) + 1)
+        k = 0
+        while cart.t < t_max - 1e-12:
+            while k < grid.size - 1 and grid[k] <= cart.t + 1e-12:
+                k += 1
+            t_next = min(grid[k], t_max)
+            span = t_next - cart.t
+            T = tin.value(cart.t + 0.5 * span)
+            cart.set({"T": float(T)})
+            before = rows[-1]
+            out, located, n = cart.step_locating(span, lambda o: _event(params, h, before, o) is not None)
+            n_located += n
+            record(out, T, cart.t)
+            if located and _event(params, h, before, out) != "contact":
+                break               # the top or a domain limit, located: sampled_result judges the run
+            if stop_at_failure and cart.t >= tin.t_const - 1e-12:
                 H1 = out["H"] + (T - tin.T1) * (out["al"] - out["th"])
                 if barrier.proves_failure(np.array([out["th"]]), np.array([H1]))[0]:
                     break
@@ -284,7 +305,7 @@ def simulate_cs(params: CartParams, h: float, torque_input: TorqueInput, *, t_ma
     t = np.array(times)
     cols = _columns(rows, torque)
     stats = {"fmu": fmu_file(SPEC, version), "fmi_version": version, "interface": "CoSimulation",
-             "communication_step": dt, "steps": len(rows) - 1, "rtol": rtol,
+             "communication_step": dt, "steps": len(rows) - 1, "locating_steps": n_located, "rtol": rtol,
              "wall_s": time.perf_counter() - wall0, "log_messages": messages[-5:]}
     return sampled_result(params, h, tin, "fmu-cs", t, cols, stop_at_failure=stop_at_failure, stats=stats,
                           series=_measured(cols))

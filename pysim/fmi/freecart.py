@@ -38,7 +38,6 @@ __all__ = ["MODEL_ID", "SPEC", "OUTPUTS", "STATES", "MODE_BITS", "variables", "s
 MODEL_ID = "FreeWheelCart"
 DEFAULT_H = 0.016
 DEFAULT_DT = 1e-3
-LOCATE_TOL = 1e-10               # s: the CS driver locates switches, top and domain limit to this
 _UNIT = {"kg": "kg", "kg m^2": "kg.m2", "m": "m", "N/m": "N/m", "N s/m": "N.s/m", "m/s^2": "m/s2",
          "N m": "N.m", "s": "s"}
 TUNABLE = {"k_d", "k_dv"}
@@ -295,20 +294,6 @@ class FreeCartCS(CoSimFMU):
         out.update({k: float(bool(b)) for k, b in zip(MODE_BITS, bools)})
         return out
 
-    def save(self):
-        """An FMU state to return to with restore()."""
-        get = self.fmu.getFMUState if self.version == "3" else self.fmu.getFMUstate
-        return get(), self.t
-
-    def restore(self, saved):
-        """Back to a state of save() (the old state stays valid)."""
-        (self.fmu.setFMUState if self.version == "3" else self.fmu.setFMUstate)(saved[0])
-        self.t = saved[1]
-
-    def free_state(self, saved):
-        """Release a state of save()."""
-        (self.fmu.freeFMUState if self.version == "3" else self.fmu.freeFMUstate)(saved[0])
-
 
 def _mode_of(out: dict) -> tuple:
     return (out["ground_contact"], out["corner_contact"], out["sticking"], out["s"])
@@ -437,26 +422,12 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
             span = t_next - fmu.t
             T = float(tin.value(fmu.t + 0.5 * span))
             fmu.set({"T": T})
-            saved = fmu.save()
-            fmu.do_step(span)
+            out, located, n = fmu.step_locating(
+                span, lambda o: _mode_of(o) != _mode_of(before) or _ends(o) is not None)
             n_steps += 1
-            out = fmu.outputs()
-            if _mode_of(out) != _mode_of(before) or _ends(out):
-                # bisection on the step size: the first point past the switch, top or domain limit
-                lo, hi = 0.0, span
-                while hi - lo > LOCATE_TOL:
-                    mid = 0.5 * (lo + hi)
-                    fmu.restore(saved)
-                    fmu.do_step(mid)
-                    n_located += 1
-                    o = fmu.outputs()
-                    if _mode_of(o) != _mode_of(before) or _ends(o):
-                        hi = mid
-                    else:
-                        lo = mid
-                fmu.restore(saved)
-                fmu.do_step(hi)
-                out = record(fmu.outputs(), T)
+            n_located += n
+            if located:                          # the first point past the switch, top or domain limit
+                out = record(out, T)
                 end = _ends(out)
                 if end == "top":
                     events.append({"t": fmu.t, "kind": "top"})
@@ -469,9 +440,7 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
                     events += _events_between(fmu.t, _mode_of(before), _mode_of(out))
                     windows.restart(fmu.t)
                     windows.speed = math.hypot(out["x_dot"], out["y_dot"])
-                fmu.free_state(saved)
                 continue
-            fmu.free_state(saved)
             out = record(out, T)
             why = windows.sample(fmu.t, out)
             if why:

@@ -1,6 +1,8 @@
 """Run the project's FMUs with fmpy: one Co-Simulation instance class for every model (FMI 3.0
-or 2.0, parameters and start inputs set, initialised; then ``step``/``get``).  Model-specific
-drivers are in ``cart`` and ``forklift``.
+or 2.0, parameters and start inputs set, initialised; then ``step``/``get``), with the one event
+strategy of the co-simulation drivers: a step in which an event happened is taken again from a
+saved FMU state, bisecting its size until it ends at the event (``step_locating``).  Model-specific
+drivers are in ``cart``, ``freecart`` and ``forklift``.
 """
 
 from __future__ import annotations
@@ -14,9 +16,10 @@ from pathlib import Path
 from ..core.errors import SimulationError
 from .build import Spec, ensure_built
 
-__all__ = ["DEFAULT_RTOL", "CoSimFMU", "fmu_file"]
+__all__ = ["DEFAULT_RTOL", "LOCATE_TOL", "CoSimFMU", "fmu_file"]
 
 DEFAULT_RTOL = 1e-8
+LOCATE_TOL = 1e-10       # s: the co-simulation drivers locate every event (switch, top, domain limit) to this
 
 
 @lru_cache(maxsize=4)
@@ -89,6 +92,51 @@ class CoSimFMU:
             detail = self.messages[-1] if self.messages else str(exc)
             raise SimulationError(f"the co-simulation FMU failed at t = {self.t:.6g} s: {detail}") from None
         self.t += dt
+
+    def save(self):
+        """An FMU state to return to with restore()."""
+        get = self.fmu.getFMUState if self.version == "3" else self.fmu.getFMUstate
+        return get(), self.t
+
+    def restore(self, saved):
+        """Back to a state of save() (the old state stays valid)."""
+        (self.fmu.setFMUState if self.version == "3" else self.fmu.setFMUstate)(saved[0])
+        self.t = saved[1]
+
+    def free_state(self, saved):
+        """Release a state of save()."""
+        (self.fmu.freeFMUState if self.version == "3" else self.fmu.freeFMUstate)(saved[0])
+
+    def step_locating(self, span: float, changed, tol: float = LOCATE_TOL):
+        """One communication step of ``span`` s; where ``changed(outputs)`` holds at its end (an
+        event happened in the step), the step is taken again from a saved FMU state, bisecting its
+        size to ``tol``, so that it ends at the first point where ``changed`` holds.  Returns the
+        outputs at the end, whether it was located, and the number of extra steps."""
+        saved = self.save()
+        try:
+            self.do_step(span)
+            out = self.outputs()
+            if not changed(out):
+                return out, False, 0
+            lo, hi, n = 0.0, span, 0
+            while hi - lo > tol:
+                mid = 0.5 * (lo + hi)
+                self.restore(saved)
+                self.do_step(mid)
+                n += 1
+                if changed(self.outputs()):
+                    hi = mid
+                else:
+                    lo = mid
+            self.restore(saved)
+            self.do_step(hi)
+            return self.outputs(), True, n
+        finally:
+            self.free_state(saved)
+
+    def outputs(self) -> dict:
+        """The outputs a driver reads after each step (each model's class defines them)."""
+        raise NotImplementedError
 
     def close(self):
         try:

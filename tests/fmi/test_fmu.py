@@ -94,14 +94,16 @@ def test_fmu_trajectories_match_idas(cart, fmus, version, interface, T):
     kw = {} if T > 3.91 else {"t_max": tin.t_const + 2.0, "stop_at_failure": False}
     res = fn(cart, 0.016, tin, version=version, **kw)
     ref = S.simulate(cart, 0.016, tin, **kw)
-    _compare(res, ref)
+    # co-simulation locates every event (1e-10 s); model exchange samples fmpy's CVODE at 1 ms
+    _compare(res, ref, **({"th_deg": 1e-3, "event_s": 1e-6} if interface == "cs" else {}))
     assert res.summary()["c_max"] == pytest.approx(ref.summary()["c_max"], rel=0.01)
     assert res.summary()["F_N_min"] == pytest.approx(ref.summary()["F_N_min"], rel=0.01)
 
 
 def test_fmu_ramp_matches_idas(cart, fmus):
     tin = inputs.ramp(4.6, 0.5, cart.T0, cart.t_step)
-    _compare(fmucart.simulate_cs(cart, 0.016, tin), S.simulate(cart, 0.016, tin))
+    # the co-simulation master holds the ramp at its mid-step value over each 1 ms step: 6e-7 s at the top
+    _compare(fmucart.simulate_cs(cart, 0.016, tin), S.simulate(cart, 0.016, tin), th_deg=1e-3, event_s=1e-6)
 
 
 @pytest.mark.parametrize("h,kind,rate", [(0.016, "step", None), (0.00842, "step", None), (0.016, "ramp", 0.5)])
@@ -118,7 +120,7 @@ def test_a_parameter_set_through_the_fmu_acts_as_in_idas(cart, fmus):
     base = fmucart.simulate_cs(cart, 0.016, tin, **kw)
     a = fmucart.simulate_cs(changed, 0.016, tin, **kw)
     b = S.simulate(changed, 0.016, tin, **kw)
-    _compare(a, b)
+    _compare(a, b, th_deg=1e-3, event_s=1e-6)
     assert a.verdict != base.verdict                   # heavier cart, stiffer tyre: 3.92 N m fails now
 
 
