@@ -43,7 +43,8 @@ from .simulate import _advance, _Integrator
 
 __all__ = ["RTOL", "ATOL", "MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
            "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
-           "approach_input", "SCAN_POINTS", "evaluate_rules", "min_torque_free", "FREE_SERIES_UNITS", "Release"]
+           "approach_input", "SCAN_POINTS", "evaluate_rules", "check_case", "describe_invalid", "EVENT_NAMES",
+           "N_OUT", "WINDOW", "WINDOW_FIRST", "min_torque_free", "FREE_SERIES_UNITS", "Release"]
 
 MU_NO_SLIP = 100.0       # a coefficient the paper's cart never needs (its largest need is about 7.4)
 WHEELS = ("front", "rear")
@@ -107,7 +108,7 @@ def _check(params: CartParams, h, opts: FreeOptions) -> float:
     return h
 
 
-def _check_case(params: CartParams, h, tin: TorqueInput, opts: FreeOptions) -> float:
+def check_case(params: CartParams, h, tin: TorqueInput, opts: FreeOptions) -> float:
     """Refuse a case outside the model's domain (DomainError naming the rule); returns h (m)."""
     h = _check(params, h, opts)
     limit = TORQUE_LIMIT_FACTOR * params.m * params.g * params.r
@@ -116,12 +117,17 @@ def _check_case(params: CartParams, h, tin: TorqueInput, opts: FreeOptions) -> f
             raise DomainError(f"{what} = {T:g} N m is beyond the plausible range |T| <= {limit:.4g} N m "
                               f"({TORQUE_LIMIT_FACTOR:g} m g r)")
     if opts.approach_speed == 0:
-        T_static = rigid_static_free(params, h, opts, n=2)["torque"]
+        T_static = _rigid_static_torque(params, h, opts)
         if tin.T0 >= T_static:
             raise DomainError(f"the preload T0 = {tin.T0:g} N m is not below the rigid static torque "
                               f"{T_static:.4g} N m at the base of the {h * 1e3:g} mm step: the cart cannot rest "
                               "against the step before the torque changes")
     return h
+
+
+@lru_cache(maxsize=512)
+def _rigid_static_torque(params: CartParams, h: float, opts: FreeOptions) -> float:
+    return rigid_static_free(params, h, opts, n=2)["torque"]
 
 
 def approach_input(params: CartParams, kind: str, torque: float, rate: float | None = None) -> TorqueInput:
@@ -424,6 +430,12 @@ def _locate(integ, p, mode, a0, a1, t0, t1, x0, z0, kinds, release=None):
     return t0, kind, x0, q_acc
 
 
+def describe_invalid(params: CartParams, h: float, c: float, t: float) -> str:
+    """How an invalid run is reported: the tyre compression c (m) reached min(h, r) at time t (s)."""
+    limit = "step height" if h <= params.r else "wheel radius"
+    return f"the tyre compression reached the {limit} (c = {c * 1e3:.4g} mm at t = {t:.6g} s)"
+
+
 EVENT_NAMES = {("ground", 0): "lift-off", ("ground", 1): "touch-down", ("corner", 0): "corner released",
                ("corner", 1): "corner contact"}
 
@@ -434,7 +446,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
     tin = torque_input
     if tin.kind == "callable":
         raise InputError("the free-wheel model takes step and ramp torque inputs")
-    h = _check_case(params, h, tin, options)
+    h = check_case(params, h, tin, options)
     wall0 = time.perf_counter()
     integ = _integrator(rtol, atol)
     p = free_vector(params, h, options)
@@ -513,8 +525,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
                 break
             if kind == "invalid":
                 m1 = _monitor1(xe[:3], xe[3:], p, mode, float(torque_at(te)))
-                limit = "step height" if h <= params.r else "wheel radius"
-                invalid_reason = f"the tyre compression reached the {limit} (c = {m1['c'] * 1e3:.4g} mm at t = {te:.6g} s)"
+                invalid_reason = describe_invalid(params, h, m1["c"], te)
                 events.append({"t": float(te), "kind": "invalid"})
                 verdict = "invalid"
                 break

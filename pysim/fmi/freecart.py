@@ -33,7 +33,7 @@ from .build import Spec, Var, build as _build, generate_functions
 from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
 
 __all__ = ["MODEL_ID", "SPEC", "OUTPUTS", "STATES", "MODE_BITS", "variables", "symbolic", "generate_casadi",
-           "build", "parameter_values", "FreeCartCS", "simulate_free_fmu"]
+           "build", "parameter_values", "FreeCartCS", "simulate_free_fmu", "events_between", "mode_parts"]
 
 MODEL_ID = "FreeWheelCart"
 DEFAULT_H = 0.016
@@ -157,10 +157,12 @@ def _extra() -> list[str]:
     return lines
 
 
-def _decode(mode):
-    """(gamma, kappa, stick, s) from the integer mode (see freecart.c)."""
-    bit = lambda k: ca.fmod(ca.floor(mode / 2 ** k), 2)
-    return ca.vertcat(bit(0), bit(1), bit(2), bit(3) - bit(4))
+def _decode(mode, lib=ca):
+    """(gamma, kappa, stick, s) from the integer mode (see freecart.c); ``lib`` casadi (symbols) or
+    numpy (numbers)."""
+    bit = lambda k: lib.fmod(lib.floor(mode / 2 ** k), 2)
+    parts = (bit(0), bit(1), bit(2), bit(3) - bit(4))
+    return ca.vertcat(*parts) if lib is ca else np.vstack(parts)
 
 
 def _expressions() -> dict:
@@ -218,6 +220,11 @@ def generate_casadi(dest: Path) -> Path:
     gres, gjac = f["ground_static"](yv, p)
     ground = ca.Function("freecart_ground_static", [yv, p], [gres, gjac], ["y", "p"], ["res", "J"], CSE)
     return generate_functions(dest, "freecart_casadi", (ode, outs, static, ground, rules_function(e)))
+
+
+def mode_parts(mode) -> np.ndarray:
+    """(gamma, kappa, stick, s) as rows (4, n) of the integer modes ``mode`` (n,): ``_decode`` in numbers."""
+    return _decode(np.asarray(mode, dtype=float).ravel(), np)
 
 
 def _encode(mv):
@@ -312,7 +319,7 @@ def _mode_of(out: dict) -> tuple:
     return (out["ground_contact"], out["corner_contact"], out["sticking"], out["s"])
 
 
-def _events_between(t: float, old: tuple, new: tuple) -> list[dict]:
+def events_between(t: float, old: tuple, new: tuple) -> list[dict]:
     """freesim's event names for a mode change old -> new."""
     ev = []
     if new[0] != old[0]:
@@ -395,7 +402,7 @@ def _result(params, h, tin, options, rows, events, verdict, invalid_reason, stat
 def _check(params, h, tin: TorqueInput, options, t_max):
     if tin.kind not in ("step", "ramp"):
         raise InputError("the free-wheel FMU driver takes step and ramp torque inputs")
-    h = freesim._check_case(params, h, tin, options)
+    h = freesim.check_case(params, h, tin, options)
     if t_max is None:
         t_max = (tin.t_const if math.isfinite(tin.t_const) else tin.t_on) + 10.0
     if t_max <= tin.t_start:
@@ -464,7 +471,7 @@ def _simulate_cs(params, h, tin, options, version, t_max, rtol, dt):
                     events.append({"t": fmu.t, "kind": "invalid"})
                     verdict = "invalid"
                 else:
-                    events += _events_between(fmu.t, _mode_of(before), _mode_of(out))
+                    events += events_between(fmu.t, _mode_of(before), _mode_of(out))
                     windows.restart(fmu.t)
                     windows.speed = math.hypot(out["x_dot"], out["y_dot"])
                 fmu.free_state(saved)
@@ -504,7 +511,7 @@ def _judge_rows(rows, params, h, options, tin, t_max):
             keep = i + 1
             break
         if _mode_of(row) != _mode_of(prev):
-            events += _events_between(row["t"], _mode_of(prev), _mode_of(row))
+            events += events_between(row["t"], _mode_of(prev), _mode_of(row))
             windows.restart(row["t"])
             windows.speed = math.hypot(row["x_dot"], row["y_dot"])
             continue

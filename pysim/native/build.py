@@ -1,10 +1,16 @@
-"""Compiling the native climb library: ``fmu/src/native.c`` with the FMUs' solver and cart model
-layer and their CasADi-generated equations (``pysim.fmi.cart.generate_casadi``), plus the
-effective potential of the energy barrier generated from ``pysim.climb.model``.
+"""Compiling the native climb libraries.
 
-The library goes into ``<fmu build dir>/native/`` with a fingerprint of everything it is made of
-(every C source, the Python sources of the generated code, the compiler flags), so it is rebuilt exactly when something
-changed; a fresh checkout builds it on the first native simulation (about 2 s).
+* ``libpysim_native.so``, the paper's model: ``fmu/src/native.c`` with the FMUs' solver and cart
+  model layer and their CasADi-generated equations (``pysim.fmi.cart.generate_casadi``), plus the
+  effective potential of the energy barrier generated from ``pysim.climb.model``;
+* ``libpysim_native_free.so``, the free-wheel model: ``fmu/src/native_free.c`` with the same solver,
+  the FreeWheelCart FMU's model layer and its generated code (``pysim.fmi.freecart.generate_casadi``:
+  the equations and free.rules() as ``freecart_rules``).  A second library because the model layer
+  and the solver are sized by each model's own variables.h.
+
+Each library goes into ``<fmu build dir>/native/`` with a fingerprint of everything it is made of
+(every C source, the Python sources of the generated code, the compiler flags), so it is rebuilt exactly
+when something changed; a fresh checkout builds it on its first native simulation (2-4 s).
 """
 
 from __future__ import annotations
@@ -24,10 +30,12 @@ from ..core.resources import fmu_build_dir, fmu_sources
 from ..fmi import cart
 from ..fmi.build import generate_functions, write_variables_header
 
-__all__ = ["C_FILES", "library_path", "ensure_built"]
+__all__ = ["C_FILES", "FREE_C_FILES", "library_path", "ensure_built"]
 
 LIB_NAME = "libpysim_native.so"
+FREE_LIB_NAME = "libpysim_native_free.so"
 C_FILES = ["native.c", "solver.c", "model_common.c", "models/cart/cart.c"]
+FREE_C_FILES = ["native_free.c", "solver.c", "model_common.c", "models/freecart/freecart.c"]
 CFLAGS = ["-O3", "-march=native", "-fno-math-errno", "-std=c99", "-Wall", "-Wextra", "-Wno-unused-parameter", "-fPIC", "-shared"]
 
 
@@ -51,61 +59,82 @@ def _generate(gen: Path):
     write_variables_header(gen, cart.SPEC, cart.SPEC.variables())
 
 
+def _generate_free(gen: Path):
+    """freecart_casadi.c (the FMU's code) and native_free_casadi.c: the FMU's output E_tyre alone
+    (``native_free_tyre``, for the engine's output rows)."""
+    from ..fmi import freecart
+    freecart.generate_casadi(gen)
+    write_variables_header(gen, freecart.SPEC, freecart.SPEC.variables())
+    e = freecart.symbolic()
+    i = [row[0] for row in freecart.OUTPUTS].index("E_tyre")
+    tyre = ca.Function("native_free_tyre", [e["x"], e["p"], e["mode"], e["u"]], [e["y"][i]], ["x", "p", "mode", "T"],
+                       ["E_tyre"], freecart.CSE)
+    generate_functions(gen, "native_free_casadi", (tyre,))
+
+
 # the Python sources the generated C code is made from (equations, parameter defaults, variable
 # table, code generation): hashed instead of generating the code, so an up-to-date library costs
 # nothing to check (every worker process of a sweep checks it)
 _GENERATORS = ["climb/model.py", "climb/params.py", "fmi/cart.py", "fmi/build.py", "native/build.py"]
+_FREE_GENERATORS = ["climb/model.py", "climb/free.py", "climb/params.py", "climb/freesim.py", "fmi/freecart.py",
+                    "fmi/build.py", "native/build.py"]
+
+# name: (library file, C sources, generated C sources, generator, Python sources of the generated code)
+_LIBRARIES = {
+    "paper": (LIB_NAME, C_FILES, ("cart_casadi.c", "native_casadi.c"), _generate, _GENERATORS),
+    "free": (FREE_LIB_NAME, FREE_C_FILES, ("freecart_casadi.c", "native_free_casadi.c"), _generate_free, _FREE_GENERATORS),
+}
 
 
-def _fingerprint(flags: list[str]) -> str:
+def _fingerprint(flags: list[str], generators: list[str]) -> str:
     src = fmu_sources()
     pkg = Path(__file__).resolve().parents[1]
     h = hashlib.sha256(" ".join(flags + [ca.__version__]).encode())
-    for p in sorted(src.rglob("*.[ch]")) + [pkg / g for g in _GENERATORS]:
+    for p in sorted(src.rglob("*.[ch]")) + [pkg / g for g in generators]:
         h.update(str(p.relative_to(p.parents[1])).encode())
         h.update(p.read_bytes())
     return h.hexdigest()
 
 
-def library_path() -> Path:
-    """Where the native shared library is built."""
-    return fmu_build_dir() / "native" / LIB_NAME
+def library_path(which: str = "paper") -> Path:
+    """Where a native shared library is built (``paper``: the paper's model, ``free``: the free-wheel model)."""
+    return fmu_build_dir() / "native" / _LIBRARIES[which][0]
 
 
-def build(force: bool = False) -> dict:
-    """Generate and compile the library if it is missing or its sources changed."""
+def build(force: bool = False, which: str = "paper") -> dict:
+    """Generate and compile a library if it is missing or its sources changed."""
+    name, c_files, generated, generate, generators = _LIBRARIES[which]
     out_dir = fmu_build_dir() / "native"
     out_dir.mkdir(parents=True, exist_ok=True)
-    lib = out_dir / LIB_NAME
-    stamp = out_dir / "fingerprint"
+    lib = out_dir / name
+    stamp = out_dir / ("fingerprint" if which == "paper" else f"fingerprint.{which}")
     flags = list(CFLAGS)
-    fp = _fingerprint(flags)
+    fp = _fingerprint(flags, generators)
     if not force and lib.exists() and stamp.exists() and stamp.read_text() == fp:
         return {"library": str(lib), "rebuilt": False}
     with tempfile.TemporaryDirectory(prefix="native_") as tmp:
         gen = Path(tmp)
-        _generate(gen)
+        generate(gen)
         if shutil.which("gcc") is None:
             raise SimulationError("gcc is needed to build the native climb library")
         src = fmu_sources()
-        part = out_dir / f".{LIB_NAME}.{os.getpid()}"
+        part = out_dir / f".{name}.{os.getpid()}"
         cmd = ["gcc", *flags, f"-I{src}", f"-I{gen}", "-o", str(part),
-               *(str(src / f) for f in C_FILES), str(gen / "cart_casadi.c"), str(gen / "native_casadi.c"), "-lm"]
+               *(str(src / f) for f in c_files), *(str(gen / f) for f in generated), "-lm"]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
-            raise SimulationError(f"gcc failed building the native climb library:\n{proc.stderr.strip()}")
+            raise SimulationError(f"gcc failed building the native climb library {name}:\n{proc.stderr.strip()}")
         os.replace(part, lib)              # atomic: a concurrent process sees the old or the new file
         stamp.write_text(fp)
     return {"library": str(lib), "rebuilt": True}
 
 
-_built: Path | None = None
+_built: dict[str, Path] = {}
 
 
-def ensure_built() -> Path:
-    """The library, built first if needed (checked once per process)."""
-    global _built
-    if _built is None:
-        build()
-        _built = library_path()
-    return _built
+def ensure_built(which: str = "paper") -> Path:
+    """A library (``paper`` or ``free``), built first if needed (checked once per process)."""
+    if which not in _built:
+        build(which=which)
+        _built[which] = library_path(which)
+    return _built[which]
