@@ -80,6 +80,53 @@ static int happens(const Solver *s, const Model *m, double t, const double *x, i
     return what | (*code != 0 ? 2 : 0);
 }
 
+/* what happens at the exact state one step of fraction frac of h from (t, m->x) reaches; -1 if the
+ * right-hand side failed */
+static int exact_happens(Solver *s, Model *m, double t, const double *k1, double h, double frac, int *code,
+                         int *next_mode) {
+    double yt[N], kt[N], err;
+    if (dp_step(s, m, t, m->x, k1, frac * h, yt, kt, &err) != 0) return -1;
+    return happens(s, m, t + frac * h, yt, code, next_mode);
+}
+
+/* The interpolant's bracket [lo, hi] of the first event point (fractions of the step h from t; the
+ * event seen at the step's end) checked on exact steps: where a switching function depends on
+ * stiff quantities (a tyre force), the cubic interpolant can misplace it by more than the step's
+ * error.  If the exact state at hi does not show the event yet, or the one at lo shows it already,
+ * the bracket is bisected again on exact steps (6 right-hand sides each).  at_end: what happens at
+ * the step's end (what, code, next mode).  0, or -1 if the right-hand side failed. */
+static int exact_bracket(Solver *s, Model *m, double t, const double *k1, double h, const int *at_end,
+                         double *lo, double *hi, int *what_hi, int *code_hi, int *mode_hi) {
+    double a, b;
+    int w = 0, c, mode, it;
+#define SEEN(W) do { *what_hi = (W); *code_hi = c; if ((W) & 1) *mode_hi = mode; } while (0)
+    if (*hi < 1.0 && (w = exact_happens(s, m, t, k1, h, *hi, &c, &mode)) == 0) {
+        a = *hi;                                   /* later than the interpolant said */
+        b = 1.0;
+        *what_hi = at_end[0]; *code_hi = at_end[1]; *mode_hi = at_end[2];
+    } else {
+        if (w < 0) return -1;
+        if (*hi < 1.0) SEEN(w);
+        if (!(*lo > 0.0) || (w = exact_happens(s, m, t, k1, h, *lo, &c, &mode)) == 0) return 0;   /* it holds */
+        if (w < 0) return -1;
+        SEEN(w);                                   /* earlier than the interpolant said */
+        a = 0.0;
+        b = *lo;
+    }
+    for (it = 0; it < 60 && (b - a) * h > 1e-13; it++) {
+        double mid = 0.5 * (a + b);
+        if ((w = exact_happens(s, m, t, k1, h, mid, &c, &mode)) < 0) return -1;
+        if (w) {
+            b = mid;
+            SEEN(w);
+        } else a = mid;
+    }
+#undef SEEN
+    *lo = a;
+    *hi = b;
+    return 0;
+}
+
 int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, char *msg, int n) {
     double k1[N], y1[N], k7[N], err, t = *tp;
     long steps = 0;
@@ -122,10 +169,10 @@ int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, 
         s->n_steps++;
         what = happens(s, m, last ? t_end : t + h, y1, &code, &mode_hi);
         if (what) {
-            /* an event in (t, t + h]: bisect on the interpolant for its first point, then take one
-             * step exactly to it */
+            /* an event in (t, t + h]: bisect on the interpolant for its first point, check the
+             * bracket on exact steps, then take one step exactly to it */
             double lo = 0.0, hi = 1.0, yt[N], he, te;
-            int it, what_hi = what, code_hi = code, w, c, mode_mid;
+            int it, what_hi = what, code_hi = code, w, c, mode_mid, at_end[3] = {what, code, mode_hi};
             for (it = 0; it < 60 && (hi - lo) * h > 1e-13; it++) {
                 double mid = 0.5 * (lo + hi);
                 solver_hermite(m->x, y1, k1, k7, h, mid, yt);
@@ -134,6 +181,11 @@ int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, 
                     hi = mid; what_hi = w; code_hi = c;
                     if (w & 1) mode_hi = mode_mid;
                 } else lo = mid;
+            }
+            if (exact_bracket(s, m, t, k1, h, at_end, &lo, &hi, &what_hi, &code_hi, &mode_hi) != 0) {
+                snprintf(msg, n, "the right-hand side failed locating the event near t = %.9g s", t + hi * h);
+                *tp = t;
+                return -1;
             }
             he = hi * h;
             te = hi == 1.0 && last ? t_end : t + he;
