@@ -7,7 +7,9 @@ all take their backends from here (by name on the command line, as ``Backend`` o
 
 ``DEFAULT`` (casadi, the reference) is the default of a single climb; ``THRESHOLD_DEFAULT``
 (native, one compiled call per simulation) that of everything that needs many simulations:
-threshold searches, the calibration of k_v, sweeps and the design studies.
+threshold searches, the calibration of k_v, sweeps and the design studies.  The free-wheel model
+has its own simulators (``free_simulator``, on FREE_BACKENDS); its threshold searches run on
+FREE_THRESHOLD_DEFAULT (native) too.
 """
 
 from __future__ import annotations
@@ -15,7 +17,8 @@ from __future__ import annotations
 from .climb.backend import CASADI, Backend, FunctionBackend
 from .core.errors import InputError
 
-__all__ = ["Backend", "BACKENDS", "get", "names", "DEFAULT", "THRESHOLD_DEFAULT", "FREE_BACKENDS", "free_simulator"]
+__all__ = ["Backend", "BACKENDS", "get", "names", "DEFAULT", "THRESHOLD_DEFAULT", "FREE_BACKENDS", "FREE_THRESHOLD_DEFAULT",
+           "free_simulator"]
 
 
 def _native():
@@ -68,7 +71,8 @@ def get(backend: str | Backend) -> Backend:
 
 # The free-wheel model (corner slip, leaving the corner, approach, rear and non-powered wheels): the
 # toolchains that return its ``freesim.FreeResult`` (the Modelica version is compared in the tests).
-FREE_BACKENDS = ("casadi", "fmu-cs", "fmu-me")
+FREE_BACKENDS = ("casadi", "native", "fmu-cs", "fmu-me")
+FREE_THRESHOLD_DEFAULT = "native"   # the free model's threshold searches (one compiled call per simulation)
 
 
 def free_simulator(backend: str):
@@ -76,6 +80,9 @@ def free_simulator(backend: str):
     if backend == "casadi":
         from .climb.freesim import simulate_free
         return simulate_free
+    if backend == "native":
+        from .native.free import simulate_free_native
+        return simulate_free_native
     if backend in ("fmu-cs", "fmu-me"):
         from .fmi.freecart import simulate_free_fmu
 

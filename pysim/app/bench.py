@@ -1,6 +1,7 @@
 """Benchmark: every climb backend (native, CasADi/IDAS, the FMUs, Modelica) against a baseline of
-scipy's solve_ivp on the same model, in one run; the Fig. 7 sweep and a Monte Carlo study on the
-native backend.
+scipy's solve_ivp on the same model, in one run; the free-wheel model's climb and threshold on the
+native backend and on IDAS, in the same run; the Fig. 7 sweep and a Monte Carlo study on the native
+backend.
 
 The baseline integrates the same equations (the CasADi function of the model's accelerations,
 evaluated from Python) with ``solve_ivp`` (LSODA, same tolerances), the same contact and top
@@ -26,7 +27,8 @@ from ..climb.simulate import DEFAULT_ATOL, DEFAULT_RTOL, energy_barrier, equilib
 from ..climb.thresholds import make_input, min_torque
 
 __all__ = ["H", "T_CLIMB", "PAPER_TABLE4_US", "UNCERTAINTY_TOLS", "BENCH_BACKENDS", "baseline_simulate", "estimator_cost",
-           "fig7_sweep_time", "uncertainty_time", "backend_times", "run_bench", "machine", "markdown_table"]
+           "fig7_sweep_time", "uncertainty_time", "backend_times",
+           "FREE_BENCH_BACKENDS", "free_backend_times", "run_bench", "machine", "markdown_table"]
 
 H = 0.016
 T_CLIMB = 3.92
@@ -208,16 +210,50 @@ def backend_times(name: str, repeat: int) -> dict:
             "threshold": thr["torque"], "verdict": first.verdict, "repeats": [rc, rt]}
 
 
+FREE_BENCH_BACKENDS = ("native", "casadi")
+FREE_MU = 1.2
+# repetitions of the free-wheel climb and threshold per backend, relative to ``repeat``
+_FREE_REPS = {"native": (40, 4), "casadi": (1, 0.2)}
+
+
+def free_backend_times(name: str, repeat: int) -> dict:
+    """Median wall time of the free-wheel model's 16 mm climb (step to T_CLIMB, corner friction
+    FREE_MU: it slips, then climbs) and of its 16 mm step-threshold search (1e-3 N m) on one backend."""
+    from .. import backends as B
+    from ..climb.freesim import FreeOptions, min_torque_free
+    P = WILHELM2007
+    sim = B.free_simulator(name)
+    opts = FreeOptions(mu=FREE_MU)
+    tin = make_input(P, "step", T_CLIMB)
+    first = sim(P, H, tin, opts)              # warm up: compile or build, both verdicts
+    sim(P, H, make_input(P, "step", 2.9), opts)
+    rc, rt = (max(1, int(round(f * repeat))) for f in _FREE_REPS[name])
+    climb = _median_time(lambda: sim(P, H, tin, opts), rc)
+    thr = {}
+
+    def search():
+        thr.update(min_torque_free(P, H, opts, "step", simulate=sim))
+    threshold = _median_time(search, rt)
+    return {"free_climb_s": climb, "free_threshold_s": threshold, "free_simulations_per_threshold": thr["simulations"],
+            "free_threshold": thr["torque"], "free_verdict": first.verdict, "free_t_top": first.t_top,
+            "free_slip_distance": float(first.slip_distance[-1]), "free_repeats": [rc, rt]}
+
+
 def run_bench(repeat: int = 5, sweep: bool = True, uncertainty: bool = True) -> dict:
     """The benchmark of ``make bench``: per backend the median wall times (s) of one climb and one
     threshold search, measured in the same run, with their speed-ups against the scipy baseline;
     the Fig. 7 sweep on 2 workers; a 1000-sample uncertainty run; the estimator cost per sample."""
     from .. import backends as B
     per = {name: backend_times(name, repeat) for name in BENCH_BACKENDS}
+    for name in FREE_BENCH_BACKENDS:
+        per[name].update(free_backend_times(name, repeat))
     base = per["scipy"]
     for name, v in per.items():
         v["climb_speedup_vs_scipy"] = base["climb_s"] / v["climb_s"]
         v["threshold_speedup_vs_scipy"] = base["threshold_s"] / v["threshold_s"]
+    nat, ida = per["native"], per["casadi"]
+    nat["free_climb_speedup_vs_casadi"] = ida["free_climb_s"] / nat["free_climb_s"]
+    nat["free_threshold_speedup_vs_casadi"] = ida["free_threshold_s"] / nat["free_threshold_s"]
     climb_default, thr_default = B.DEFAULT, B.THRESHOLD_DEFAULT
     climb, thr = per[climb_default]["climb_s"], per[thr_default]["threshold_s"]
     return {
@@ -232,12 +268,15 @@ def run_bench(repeat: int = 5, sweep: bool = True, uncertainty: bool = True) -> 
         "ratio_modelica_climb": per["modelica"]["climb_s"] / climb,
         "ratio_modelica_threshold": per["modelica"]["threshold_s"] / thr,
         "targets": {"native_climb_s": 0.0005, "native_climb_speedup_vs_scipy": 200.0, "native_threshold_s": 0.01,
-                    "native_threshold_speedup_vs_scipy": 100.0, "fig7_sweep_wall_s": 2.0, "uncertainty_wall_s": 15.0},
+                    "native_threshold_speedup_vs_scipy": 100.0, "fig7_sweep_wall_s": 2.0, "uncertainty_wall_s": 15.0,
+                    "native_free_climb_s": 0.003, "native_free_climb_speedup_vs_casadi": 100.0,
+                    "native_free_threshold_s": 0.06},
         "target_climb_s": 0.0005, "target_threshold_s": 0.01,
         "fig7_sweep": fig7_sweep_time() if sweep else None,
         "uncertainty": uncertainty_time() if uncertainty else None,
         "repeat": repeat, "case": f"h = {H} m, step {WILHELM2007.T0} -> {T_CLIMB} N m at t_step, until the top; "
-                                  f"threshold: 16 mm step input to 1e-3 N m",
+                                  f"threshold: 16 mm step input to 1e-3 N m; free-wheel model (backends.*.free_*): "
+                                  f"the same climb and threshold with corner friction {FREE_MU:g}",
         "estimator_cost_per_sample": estimator_cost(repeat),
         "jit": jit_enabled(),
         "machine": machine(),
@@ -270,6 +309,12 @@ def markdown_table(res: dict) -> str:
                     f"{v['threshold_speedup_vs_scipy']:.3g} | {v['simulations_per_threshold']} |")
     f7, un, m = res.get("fig7_sweep"), res.get("uncertainty"), res["machine"]
     lines = ["\n".join(rows), ""]
+    nat, ida = be["native"], be["casadi"]
+    if "free_climb_s" in nat and "free_climb_s" in ida:
+        lines.append(f"Free-wheel model (16 mm, corner friction {FREE_MU:g}): one climb {_ms(nat['free_climb_s'])} native, "
+                     f"{_ms(ida['free_climb_s'])} IDAS (x{nat['free_climb_speedup_vs_casadi']:.0f}); the step threshold "
+                     f"{_ms(nat['free_threshold_s'])} native, {_ms(ida['free_threshold_s'])} IDAS "
+                     f"({nat['free_simulations_per_threshold']} simulations).")
     if f7:
         lines.append(f"Fig. 7 sweep (120 step thresholds, native, {f7['workers']} processes): {f7['wall_s']:.2f} s with "
                      f"bracket continuation ({f7['simulations_per_threshold']:.1f} simulations per threshold), "

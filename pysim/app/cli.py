@@ -111,8 +111,9 @@ def _free_options(args):
 
 
 def _free_backend(args):
-    """The free-wheel model's simulate function of the chosen backend (casadi unless --backend is given)."""
-    return backends.free_simulator(args.backend if getattr(args, "explicit_backend", False) else "casadi")
+    """The free-wheel model's simulate function of the chosen backend (--backend; its default: casadi for
+    a climb, native for a threshold)."""
+    return backends.free_simulator(args.backend)
 
 
 def _parallel_args(p):
@@ -501,11 +502,10 @@ def cmd_min_torque(args):
         if args.whole:
             worst = max(res, key=lambda w: res[w]["torque"])
             out = {"torque": res[worst]["torque"], "deciding_wheel": worst, "front": res["front"], "rear": res["rear"],
-                   "whole": True, "backend": args.backend if args.explicit_backend else "casadi"}
+                   "whole": True, "backend": args.backend}
             lines.append(f"whole cart: {out['torque']:.4f} N m (the {worst} wheel decides)")
         else:
-            out = {**res[opts.wheel], "backend": args.backend if args.explicit_backend else "casadi",
-                   "model": "free-wheel"}
+            out = {**res[opts.wheel], "backend": args.backend, "model": "free-wheel"}
         emit(args, out, lines)
         return
     res = min_torque(P, args.step_height, args.input, args.rate, tol=args.tol,
@@ -835,7 +835,6 @@ def main(argv=None) -> int:
     parser = build_parser()
     raw = sys.argv[1:] if argv is None else list(argv)
     args = parser.parse_args(raw)
-    args.explicit_backend = any(a == "--backend" or a.startswith("--backend=") for a in raw)
     try:
         status = COMMANDS[args.command](args)
     except InputError as exc:

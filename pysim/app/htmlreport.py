@@ -253,7 +253,9 @@ def beyond_section(res: dict, outdir: Path) -> str:
              "paper's wheel is massless), the corner pushes only while it is pressed (the tyre can leave it and hit it "
              "again) and carries Coulomb friction with a stick/slip switch. The lower ground carries no friction, as "
              "in the paper. With a coefficient the climb never needs, the model is the paper's (tests: same events to "
-             "1e-6 s, same threshold to 1e-3 N m with a massless wheel).</p>",
+             "1e-6 s, same threshold to 1e-3 N m with a massless wheel). The thresholds of this section are searched "
+             "on the " + res.get("backend", "casadi") + " backend (native: the same verdicts and events as IDAS "
+             "within 1e-6 s on the tests' grid of cases).</p>",
              _table(["case", f"rigid static {H[0] * 1e3:.2f} mm [N m]", f"step threshold {H[0] * 1e3:.2f} mm [N m]",
                      f"rigid static {H[1] * 1e3:.2f} mm [N m]", f"step threshold {H[1] * 1e3:.2f} mm [N m]"], rows,
                     "Each effect on the paper's cart (step input 0.73 N m to T at 3 s; with an approach the torque "
@@ -267,7 +269,8 @@ def beyond_section(res: dict, outdir: Path) -> str:
                               "&ndash;" if e.get("t_top") is None else f"{e['t_top']:.7f}",
                               "&ndash;" if e.get("slip_distance") is None else f"{e['slip_distance']:.6g}",
                               e.get("corner_releases"), e.get("wall_s")] for e in res["equivalence"]],
-                            "The free-wheel model on three toolchains: IDAS, the FreeWheelCart FMU (co-simulation with "
+                            "The free-wheel model on four toolchains: IDAS, the native engine (the FMU's C code and "
+                            "solver in one compiled call), the FreeWheelCart FMU (co-simulation with "
                             "its own solver; model exchange with fmpy's CVODE) and the Modelica FreeWheelCart "
                             "(Tyres.FrictionCorner, Parts.FreeWheel) compiled and simulated by rumoca; the Modelica "
                             "slip distance is integrated from its output grid."))

@@ -1,9 +1,11 @@
 """Beyond the paper: what corner slip, the approach speed, the rear wheel and the driven axles do
 to the thresholds of the paper's cart (the free-wheel model, docs/free_model.md).
 
-Every number comes from a run of ``pysim.climb.freesim``; a case that has no threshold (the corner
-cannot hold the cart at rest under the preload, or the run leaves the model's domain) is recorded
-with its reason instead of a number.
+Every number comes from runs of the free-wheel model on ``backend`` (default
+``backends.FREE_THRESHOLD_DEFAULT``, native: the same switches, verdicts and slip as IDAS, see
+tests/native/test_native_free.py); a case that has no threshold (the corner cannot hold the cart at
+rest under the preload, or the run leaves the model's domain) is recorded with its reason instead of
+a number.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from typing import Callable
 
 import numpy as np
 
+from .. import backends
 from ..climb.domain import DomainError
 from ..climb.freesim import FreeOptions, min_torque_free, rigid_static_free
 from ..climb.params import CartParams
@@ -31,18 +34,19 @@ TABLE_V = (0.05, 0.1, 0.2)
 
 
 def threshold(P: CartParams, h: float, opts: FreeOptions, kind: str = "step", rate: float | None = None,
-              tol: float = 1e-3) -> dict:
+              tol: float = 1e-3, backend: str = backends.FREE_THRESHOLD_DEFAULT) -> dict:
     """The free model's threshold as a dict: torque (N m per driven axle) or None with the reason;
     whether the corner let go (bounce) in the climbing run at the threshold."""
+    simulate = backends.free_simulator(backend)
     try:
-        res = min_torque_free(P, h, opts, kind, rate, tol=tol)
+        res = min_torque_free(P, h, opts, kind, rate, tol=tol, simulate=simulate)
     except (DomainError, SimulationError) as exc:
         return {"torque": None, "reason": str(exc), **opts.to_dict(), "step_height": h}
-    from ..climb.freesim import approach_input, simulate_free
+    from ..climb.freesim import approach_input
     from ..climb.thresholds import make_input
     T = res["torque"]
     tin = approach_input(P, kind, T, rate) if opts.approach_speed > 0 else make_input(P, kind, T, rate)
-    run = simulate_free(P, h, tin, opts)
+    run = simulate(P, h, tin, opts)
     s = run.summary()
     ser = run.series()
     after = run.t >= tin.t_start
@@ -54,28 +58,29 @@ def threshold(P: CartParams, h: float, opts: FreeOptions, kind: str = "step", ra
             "friction_moment_ratio": float(np.max(np.abs(ser["F_fric"][after]) * ser["rho"][after]) / T) if T > 0 else None}
 
 
-def vs_mu(P: CartParams, progress: Callable | None = None) -> dict:
+def vs_mu(P: CartParams, progress: Callable | None = None, backend: str = backends.FREE_THRESHOLD_DEFAULT) -> dict:
     """Step thresholds against the corner friction coefficient for both steps, with the no-slip
     model (the paper's) beside them."""
     out = {}
     for h in HEIGHTS:
         rows = []
         for mu in MU_GRID:
-            rows.append(threshold(P, h, FreeOptions(mu=mu)))
+            rows.append(threshold(P, h, FreeOptions(mu=mu), backend=backend))
             progress and progress()
         out[f"{h:g}"] = {"step_height": h, "rows": rows, "no_slip": min_torque(P, h)["torque"],
-                         "no_slip_free": threshold(P, h, FreeOptions())["torque"]}
+                         "no_slip_free": threshold(P, h, FreeOptions(), backend=backend)["torque"]}
         progress and progress()
     return out
 
 
-def vs_approach(P: CartParams, progress: Callable | None = None) -> dict:
+def vs_approach(P: CartParams, progress: Callable | None = None,
+                backend: str = backends.FREE_THRESHOLD_DEFAULT) -> dict:
     """Step thresholds against the approach speed (no slip: mu = MU_NO_SLIP) for both steps."""
     out = {}
     for h in HEIGHTS:
         rows = []
         for V in V_GRID:
-            rows.append(threshold(P, h, FreeOptions(approach_speed=V)))
+            rows.append(threshold(P, h, FreeOptions(approach_speed=V), backend=backend))
             progress and progress()
         out[f"{h:g}"] = {"step_height": h, "rows": rows}
     return out
@@ -92,7 +97,7 @@ CASES = {
 }
 
 
-def cases(P: CartParams, progress: Callable | None = None) -> list[dict]:
+def cases(P: CartParams, progress: Callable | None = None, backend: str = backends.FREE_THRESHOLD_DEFAULT) -> list[dict]:
     """The short table of the report: rigid static torque and step threshold of each case for both
     steps, and the whole cart (the harder of its front and rear wheels, front drive)."""
     rows = []
@@ -100,7 +105,7 @@ def cases(P: CartParams, progress: Callable | None = None) -> list[dict]:
         row = {"case": name, **opts.to_dict()}
         for h in HEIGHTS:
             row[f"static_{h:g}"] = rigid_static_free(P, h, opts)["torque"]
-            row[f"step_{h:g}"] = threshold(P, h, opts)
+            row[f"step_{h:g}"] = threshold(P, h, opts, backend=backend)
             progress and progress()
         rows.append(row)
     whole = {"case": "whole cart (front, then rear wheel; front drive)", **FreeOptions().to_dict()}
@@ -115,7 +120,10 @@ def cases(P: CartParams, progress: Callable | None = None) -> list[dict]:
     return rows
 
 
-def run(P: CartParams, progress: Callable | None = None) -> dict:
-    """Everything of the report's section: thresholds against mu and against V, the case table."""
-    return {"J_w": P.J_w, "rigid_static_paper": {f"{h:g}": rigid_static(P, h)["torque"] for h in HEIGHTS},
-            "vs_mu": vs_mu(P, progress), "vs_approach": vs_approach(P, progress), "cases": cases(P, progress)}
+def run(P: CartParams, progress: Callable | None = None, backend: str = backends.FREE_THRESHOLD_DEFAULT) -> dict:
+    """Everything of the report's section: thresholds against mu and against V, the case table (the
+    free model's thresholds on ``backend``)."""
+    return {"J_w": P.J_w, "backend": backend,
+            "rigid_static_paper": {f"{h:g}": rigid_static(P, h)["torque"] for h in HEIGHTS},
+            "vs_mu": vs_mu(P, progress, backend), "vs_approach": vs_approach(P, progress, backend),
+            "cases": cases(P, progress, backend)}

@@ -47,7 +47,7 @@ def test_make_run_writes_the_report(tmp_path):
         by_case.setdefault(e["case"], []).append(e)
     assert len(by_case) == 3
     for case, rows in by_case.items():
-        assert len(rows) == 4 and len({e["verdict"] for e in rows}) == 1, rows
+        assert len(rows) == 5 and len({e["verdict"] for e in rows}) == 1, rows      # FREE_BACKENDS + Modelica
         ref = rows[0]
         for e in rows[1:]:
             assert abs(e["t_top"] - ref["t_top"]) < 1e-5, (case, e["backend"])
