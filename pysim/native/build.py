@@ -30,7 +30,7 @@ from ..core.resources import fmu_build_dir, fmu_sources
 from ..fmi import cart
 from ..fmi.build import generate_functions, write_variables_header
 
-__all__ = ["C_FILES", "FREE_C_FILES", "library_path", "ensure_built"]
+__all__ = ["C_FILES", "FREE_C_FILES", "library_path", "ensure_built", "generate_sources"]
 
 LIB_NAME = "libpysim_native.so"
 FREE_LIB_NAME = "libpysim_native_free.so"
@@ -84,6 +84,14 @@ _LIBRARIES = {
     "paper": (LIB_NAME, C_FILES, ("cart_casadi.c", "native_casadi.c"), _generate, _GENERATORS),
     "free": (FREE_LIB_NAME, FREE_C_FILES, ("freecart_casadi.c", "native_free_casadi.c"), _generate_free, _FREE_GENERATORS),
 }
+
+
+def generate_sources(gen: Path, which: str = "paper") -> list[str]:
+    """Write a library's generated C code and variables.h into gen; returns the generated C files'
+    names (for a build of one's own, e.g. the sanitizer tests')."""
+    _, _, generated, generate, _ = _LIBRARIES[which]
+    generate(gen)
+    return list(generated)
 
 
 def _fingerprint(flags: list[str], generators: list[str]) -> str:

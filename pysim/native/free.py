@@ -33,7 +33,7 @@ from . import build
 
 __all__ = ["simulate_free_native", "DEFAULT_RTOL", "DEFAULT_DT_OUT"]
 
-DEFAULT_RTOL = 1e-9            # relative tolerance (absolute 1e-11); see tests/native/test_native_free.py
+DEFAULT_RTOL = 1e-8            # relative tolerance (absolute 1e-10, as IDAS): events within 1e-7 s of IDAS (the tests)
 DEFAULT_DT_OUT = 1e-3          # s, output grid (events are recorded besides)
 MAX_SEG = 4
 MAX_ENDS = 4

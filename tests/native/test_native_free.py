@@ -25,7 +25,8 @@ from pysim.native.free import DEFAULT_RTOL, simulate_free_native
 
 EVENT_TOL = 1e-6           # s: every switch, the top, the ends and the failure proofs
 SLIP_REL = 1e-6            # relative, slip distance at the end of the run
-SLIP_FLOOR = 1e-12         # m: where IDAS's slip distance is ~0 (no slip at all: both 0 or below this)
+SLIP_FLOOR = 1e-12         # m, added where the slip distance is ~0 (below SLIP_TINY): a slip of 2e-8 m at an
+SLIP_TINY = 1e-6           # m  approach's first contact differs by 3e-13 m (1.5e-5 relative) between IDAS's rtol 1e-8 and 1e-10
 H8, H16 = 0.00842, 0.016
 
 # (mu, approach speed m/s, climbing wheel, drive, step height m, step torque N m).  Chosen from the
@@ -127,8 +128,8 @@ def _compare(o, h, tin):
     for a, b in zip(nat.events, ida.events):
         assert abs(a["t"] - b["t"]) < EVENT_TOL, (a, b)
     sd_n, sd_i = float(nat.slip_distance[-1]), float(ida.slip_distance[-1])
-    if sd_i < SLIP_FLOOR:
-        assert sd_n < SLIP_FLOOR
+    if sd_i < SLIP_TINY:
+        assert abs(sd_n - sd_i) <= SLIP_REL * sd_i + SLIP_FLOOR
     elif abs(sd_n - sd_i) > SLIP_REL * sd_i:
         # IDAS's own error at its default tolerances (rtol 1e-8) reaches 1.4e-6 relative on a
         # slip of 2 mm (case 2.0, 0.1, front, front, 8.42 mm, 2.005 N m): the referee is then IDAS at
@@ -229,12 +230,12 @@ def test_free_model_refuses_a_backend_without_it():
 ])
 def test_energy_balance_of_native_runs(name, o, tin):
     """work of the torque = change of K + U + E_tyre + dissipated, on every output row, within 1e-6 of
-    the work done.  Measured at most 7e-8 (the engine's global error at its rtol 1e-9, falling with
-    it); a missing term would show far above: the relaxing tyre's energy in the bounce is 2e-4 of
-    the work, the dissipation 0.3."""
+    the work done.  Measured at most 2.3e-7 (the engine's global error at its rtol 1e-8, falling with
+    it: 7e-8 at 1e-9); a missing term would show far above: the relaxing tyre's energy in the bounce
+    is 2e-4 of the work, the dissipation 0.3."""
     r = simulate_free_native(P, H16, tin, o)
     s = r.summary()
-    assert DEFAULT_RTOL == 1e-9
+    assert DEFAULT_RTOL == 1e-8
     assert s["energy_balance_error"] < 1e-6 * float(np.max(np.abs(r.work_in)))
     if name.startswith("bounce"):
         assert s["corner_releases"] >= 1 and float(np.max(r.tyre_energy)) > 1e-4 * float(np.max(np.abs(r.work_in)))
@@ -270,3 +271,28 @@ def test_bad_input_is_refused_like_freesim():
         simulate_free_native(P, H16, step(3.92, T0=P.T0, t_on=3.0), FreeOptions(mu=0.3))
     with pytest.raises(InputError, match="step height"):
         simulate_free_native(P, 0.2, step(3.92, T0=P.T0, t_on=3.0), o)
+
+
+def test_engine_is_clean_under_address_and_undefined_behaviour_sanitizers(tmp_path):
+    """fmu/tests/native_free_check.c drives native_free_climb through its verdicts and error returns."""
+    import shutil
+    from pysim.core.resources import fmu_sources
+    from pysim.native import build
+    if shutil.which("gcc") is None:
+        pytest.skip("gcc is not installed")
+    gen = tmp_path / "gen"
+    gen.mkdir()
+    generated = build.generate_sources(gen, "free")
+    src = fmu_sources()
+    exe = tmp_path / "native_free_check"
+    cmd = ["gcc", "-g", "-std=c99", "-O1", "-fsanitize=address,undefined", "-fno-omit-frame-pointer",
+           f"-I{src}", f"-I{gen}", str(ROOT / "fmu" / "tests" / "native_free_check.c"),
+           *(str(src / f) for f in build.FREE_C_FILES), *(str(gen / f) for f in generated), "-lm", "-o", str(exe)]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        pytest.skip(f"gcc cannot build with the sanitizers here: {proc.stderr[-200:]}")
+    p = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300,
+                       env={"ASAN_OPTIONS": "detect_leaks=1:halt_on_error=1", "UBSAN_OPTIONS": "halt_on_error=1"})
+    assert "AddressSanitizer" not in p.stderr and "runtime error" not in p.stderr, p.stderr[-2000:]
+    assert p.returncode == 0 and "0 failed checks" in p.stdout, p.stdout
+    assert p.stdout.count("ok  ") == 13
