@@ -7,8 +7,8 @@
  * applied by the model layer's model_mode and model_switched inside solver.c's solver_integrate (the
  * FMUs' event engine: Dormand-Prince, every switch located to 1e-13 s).  This file adds:
  *   - the torque profile (the solver's input hook), given as segments T = a0 + a1 t;
- *   - the ends of a run (the caller's rows of free.rules' g: a run ends where one is > 0), as the
- *     solver's event hook;
+ *   - the ends of a run (the rows of free.ENDS of free.rules' g, generated as native_free_ends: a
+ *     run ends where one is > 0), as the solver's event hook;
  *   - freesim's failure rules where freesim applies them: at the ends of its integration windows
  *     (window_first after the start and after every switch, growing tenfold up to window, cut at
  *     the ends of the torque segments), once the torque is constant: thrown back (monitor thrown > 0
@@ -65,14 +65,17 @@ static void input_hook(void *vctx, double t, Model *m) {
     m->u[0] = torque(vctx, t);
 }
 
-/* an end of the run: 1 + its position in o->end_cond where its switching function is > 0 */
+/* an end of the run: 1 + its position in free.ENDS where its switching function is > 0 (generated:
+ * native_free_ends, those rows of freecart_rules' g) */
 static int end_hook(void *vctx, const Model *m, double t, const double *x) {
     const Ctx *C = vctx;
-    double g[FREE_NCOND], mon[3];
+    double g[NFREE_MAX_ENDS], md = m->mode, T = torque(C, t);
+    const double *arg[4] = {x, m->p, &md, &T};
+    double *res[1] = {g};
     int i;
-    if (rules_at(m, x, m->mode, torque(C, t), g, mon) != 0) return 0;
+    if (native_free_ends(arg, res, NULL, NULL, 0) != 0) return 0;
     for (i = 0; i < C->o->n_ends; i++)
-        if (g[C->o->end_cond[i]] > 0) return i + 1;
+        if (g[i] > 0) return i + 1;
     return 0;
 }
 
@@ -161,6 +164,7 @@ int native_free_climb(const double *p, const NativeFreeOptions *o, double *ev_t,
     memset(res, 0, sizeof *res);
     memset(&C, 0, sizeof C);
     if (!(o->n_seg >= 1 && o->n_seg <= NFREE_MAX_SEG && o->n_ends >= 0 && o->n_ends <= NFREE_MAX_ENDS
+          && o->n_ends == native_free_ends_sparsity_out(0)[0]
           && o->dt_out > 0 && o->rtol > 0 && o->window_first > 0 && o->window >= o->window_first && o->n_grid >= 1)) {
         snprintf(msg, n, "native_free_climb: bad options (segments, ends, dt_out, rtol, windows or grid)");
         return NFREE_ERR_SIM;

@@ -39,8 +39,8 @@ typedef struct {
     double window_first, window;  /* freesim's window schedule: first window after a switch, longest, s */
     int n_grid;                   /* samples per window where the speed is judged (freesim.N_OUT) */
     int max_events;               /* more mode switches than this: chattering, an error */
-    int n_ends;                   /* the conditions that end a run (free.ENDS, in their order): */
-    int end_cond[NFREE_MAX_ENDS];  /*   their rows of freecart_rules' g (free.CONDITIONS) */
+    int n_ends;                   /* the conditions that end a run (free.ENDS, in their order, as */
+    int end_cond[NFREE_MAX_ENDS];  /*   native_free_ends gives them): their rows of freecart_rules' g */
     int end_verdict[NFREE_MAX_ENDS]; /* and the verdict each one gives (NFREE_CLIMBED, NFREE_INVALID) */
 } NativeFreeOptions;
 

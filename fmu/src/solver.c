@@ -80,50 +80,84 @@ static int happens(const Solver *s, const Model *m, double t, const double *x, i
     return what | (*code != 0 ? 2 : 0);
 }
 
-/* what happens at the exact state one step of fraction frac of h from (t, m->x) reaches; -1 if the
- * right-hand side failed */
-static int exact_happens(Solver *s, Model *m, double t, const double *k1, double h, double frac, int *code,
-                         int *next_mode) {
-    double yt[N], kt[N], err;
-    if (dp_step(s, m, t, m->x, k1, frac * h, yt, kt, &err) != 0) return -1;
-    return happens(s, m, t + frac * h, yt, code, next_mode);
+/* the exact state y (and its derivative f) one step of fraction frac of h from (t, m->x) reaches,
+ * and what happens there; -1 if the right-hand side failed */
+static int exact_happens(Solver *s, Model *m, double t, const double *k1, double h, double frac, double *y,
+                         double *f, int *code, int *next_mode) {
+    double err;
+    if (dp_step(s, m, t, m->x, k1, frac * h, y, f, &err) != 0) return -1;
+    return happens(s, m, t + frac * h, y, code, next_mode);
 }
 
 /* The interpolant's bracket [lo, hi] of the first event point (fractions of the step h from t; the
- * event seen at the step's end) checked on exact steps: where a switching function depends on
- * stiff quantities (a tyre force), the cubic interpolant can misplace it by more than the step's
- * error.  If the exact state at hi does not show the event yet, or the one at lo shows it already,
- * the bracket is bisected again on exact steps (6 right-hand sides each).  at_end: what happens at
- * the step's end (what, code, next mode).  0, or -1 if the right-hand side failed. */
-static int exact_bracket(Solver *s, Model *m, double t, const double *k1, double h, const int *at_end,
-                         double *lo, double *hi, int *what_hi, int *code_hi, int *mode_hi) {
-    double a, b;
-    int w = 0, c, mode, it;
+ * event seen at the step's end y1, f1) checked on exact steps: where a switching function depends
+ * on stiff quantities (a tyre force), the step's cubic interpolant can misplace it by more than the
+ * step's error.  If the exact state at hi does not show the event yet (or the one at lo shows it
+ * already), exact states are taken later (earlier) in strides growing eightfold from the bracket's
+ * width until two of them bracket the event, the event is located to 1e-13 s on the interpolant
+ * between those two, and that bracket is checked the same way, until exact states confirm it.
+ * at_end: what happens at the step's end (what, code, next mode).  0, or -1 if the right-hand side
+ * failed. */
+static int exact_bracket(Solver *s, Model *m, double t, const double *k1, double h, const double *y1,
+                         const double *f1, const int *at_end, double *lo, double *hi, int *what_hi, int *code_hi,
+                         int *mode_hi) {
+    double ya[N], fa[N], yb[N], fb[N], yt[N];
+    int round;
 #define SEEN(W) do { *what_hi = (W); *code_hi = c; if ((W) & 1) *mode_hi = mode; } while (0)
-    if (*hi < 1.0 && (w = exact_happens(s, m, t, k1, h, *hi, &c, &mode)) == 0) {
-        a = *hi;                                   /* later than the interpolant said */
-        b = 1.0;
-        *what_hi = at_end[0]; *code_hi = at_end[1]; *mode_hi = at_end[2];
-    } else {
-        if (w < 0) return -1;
-        if (*hi < 1.0) SEEN(w);
-        if (!(*lo > 0.0) || (w = exact_happens(s, m, t, k1, h, *lo, &c, &mode)) == 0) return 0;   /* it holds */
-        if (w < 0) return -1;
-        SEEN(w);                                   /* earlier than the interpolant said */
-        a = 0.0;
-        b = *lo;
-    }
-    for (it = 0; it < 60 && (b - a) * h > 1e-13; it++) {
-        double mid = 0.5 * (a + b);
-        if ((w = exact_happens(s, m, t, k1, h, mid, &c, &mode)) < 0) return -1;
-        if (w) {
-            b = mid;
+    for (round = 0; round < 20; round++) {
+        double a, b, d = fmax(*hi - *lo, 1e-13 / h);
+        int w = 0, c, mode, it;
+        if (*hi < 1.0 && (w = exact_happens(s, m, t, k1, h, *hi, ya, fa, &c, &mode)) == 0) {
+            a = *hi;                     /* later than the interpolant said: the first exact state that shows it */
+            for (;;) {
+                b = fmin(1.0, a + d);
+                if (b >= 1.0) {
+                    memcpy(yb, y1, sizeof yb);
+                    memcpy(fb, f1, sizeof fb);
+                    *what_hi = at_end[0]; *code_hi = at_end[1]; *mode_hi = at_end[2];
+                    break;
+                }
+                if ((w = exact_happens(s, m, t, k1, h, b, yb, fb, &c, &mode)) < 0) return -1;
+                if (w) { SEEN(w); break; }
+                a = b;
+                memcpy(ya, yb, sizeof ya);
+                memcpy(fa, fb, sizeof fa);
+                d *= 8;
+            }
+        } else {
+            if (w < 0) return -1;
+            if (*hi < 1.0) SEEN(w);
+            if (!(*lo > 0.0) || (w = exact_happens(s, m, t, k1, h, *lo, yb, fb, &c, &mode)) == 0) return 0;
+            if (w < 0) return -1;
             SEEN(w);
-        } else a = mid;
+            b = *lo;                     /* earlier than the interpolant said: the last exact state without it */
+            for (;;) {
+                a = fmax(0.0, b - d);
+                if (a <= 0.0) {
+                    memcpy(ya, m->x, sizeof ya);
+                    memcpy(fa, k1, sizeof fa);
+                    break;
+                }
+                if ((w = exact_happens(s, m, t, k1, h, a, ya, fa, &c, &mode)) < 0) return -1;
+                if (!w) break;
+                SEEN(w);
+                b = a;
+                memcpy(yb, ya, sizeof yb);
+                memcpy(fb, fa, sizeof fb);
+                d *= 8;
+            }
+        }
+        for (it = 0, *lo = a, *hi = b; it < 60 && (*hi - *lo) * h > 1e-13; it++) {
+            double mid = 0.5 * (*lo + *hi);
+            solver_hermite(ya, yb, fa, fb, (b - a) * h, (mid - a) / (b - a), yt);
+            w = happens(s, m, t + mid * h, yt, &c, &mode);
+            if (w) {
+                *hi = mid;
+                SEEN(w);
+            } else *lo = mid;
+        }
     }
 #undef SEEN
-    *lo = a;
-    *hi = b;
     return 0;
 }
 
@@ -182,7 +216,7 @@ int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, 
                     if (w & 1) mode_hi = mode_mid;
                 } else lo = mid;
             }
-            if (exact_bracket(s, m, t, k1, h, at_end, &lo, &hi, &what_hi, &code_hi, &mode_hi) != 0) {
+            if (exact_bracket(s, m, t, k1, h, y1, k7, at_end, &lo, &hi, &what_hi, &code_hi, &mode_hi) != 0) {
                 snprintf(msg, n, "the right-hand side failed locating the event near t = %.9g s", t + hi * h);
                 *tp = t;
                 return -1;

@@ -61,15 +61,21 @@ def _generate(gen: Path):
 
 def _generate_free(gen: Path):
     """freecart_casadi.c (the FMU's code) and native_free_casadi.c: the FMU's output E_tyre alone
-    (``native_free_tyre``, for the engine's output rows)."""
+    (``native_free_tyre``, for the engine's output rows) and the switching functions of the ends of
+    a run alone (``native_free_ends``: the rows of free.ENDS of freecart_rules' g, in that order;
+    evaluated after every step, far cheaper than all the rules)."""
+    from ..climb import free
     from ..fmi import freecart
     freecart.generate_casadi(gen)
     write_variables_header(gen, freecart.SPEC, freecart.SPEC.variables())
     e = freecart.symbolic()
+    args, names = [e["x"], e["p"], e["mode"], e["u"]], ["x", "p", "mode", "T"]
     i = [row[0] for row in freecart.OUTPUTS].index("E_tyre")
-    tyre = ca.Function("native_free_tyre", [e["x"], e["p"], e["mode"], e["u"]], [e["y"][i]], ["x", "p", "mode", "T"],
-                       ["E_tyre"], freecart.CSE)
-    generate_functions(gen, "native_free_casadi", (tyre,))
+    tyre = ca.Function("native_free_tyre", args, [e["y"][i]], names, ["E_tyre"], freecart.CSE)
+    g = freecart.rules_function(e)(*args)[0]
+    ends = ca.vertcat(*[g[free.CONDITIONS.index(kind)] for kind in free.ENDS])
+    ends_f = ca.Function("native_free_ends", args, [ca.densify(ends)], names, ["g"], freecart.CSE)
+    generate_functions(gen, "native_free_casadi", (tyre, ends_f))
 
 
 # the Python sources the generated C code is made from (equations, parameter defaults, variable
