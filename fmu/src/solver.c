@@ -80,6 +80,87 @@ static int happens(const Solver *s, const Model *m, double t, const double *x, i
     return what | (*code != 0 ? 2 : 0);
 }
 
+/* the exact state y (and its derivative f) one step of fraction frac of h from (t, m->x) reaches,
+ * and what happens there; -1 if the right-hand side failed */
+static int exact_happens(Solver *s, Model *m, double t, const double *k1, double h, double frac, double *y,
+                         double *f, int *code, int *next_mode) {
+    double err;
+    if (dp_step(s, m, t, m->x, k1, frac * h, y, f, &err) != 0) return -1;
+    return happens(s, m, t + frac * h, y, code, next_mode);
+}
+
+/* The interpolant's bracket [lo, hi] of the first event point (fractions of the step h from t; the
+ * event seen at the step's end y1, f1) checked on exact steps: where a switching function depends
+ * on stiff quantities (a tyre force), the step's cubic interpolant can misplace it by more than the
+ * step's error.  If the exact state at hi does not show the event yet (or the one at lo shows it
+ * already), exact states are taken later (earlier) in strides growing eightfold from the bracket's
+ * width until two of them bracket the event, the event is located to 1e-13 s on the interpolant
+ * between those two, and that bracket is checked the same way, until exact states confirm it.
+ * at_end: what happens at the step's end (what, code, next mode).  0, or -1 if the right-hand side
+ * failed. */
+static int exact_bracket(Solver *s, Model *m, double t, const double *k1, double h, const double *y1,
+                         const double *f1, const int *at_end, double *lo, double *hi, int *what_hi, int *code_hi,
+                         int *mode_hi) {
+    double ya[N], fa[N], yb[N], fb[N], yt[N];
+    int round;
+#define SEEN(W) do { *what_hi = (W); *code_hi = c; if ((W) & 1) *mode_hi = mode; } while (0)
+    for (round = 0; round < 20; round++) {
+        double a, b, d = fmax(*hi - *lo, 1e-13 / h);
+        int w = 0, c, mode, it;
+        if (*hi < 1.0 && (w = exact_happens(s, m, t, k1, h, *hi, ya, fa, &c, &mode)) == 0) {
+            a = *hi;                     /* later than the interpolant said: the first exact state that shows it */
+            for (;;) {
+                b = fmin(1.0, a + d);
+                if (b >= 1.0) {
+                    memcpy(yb, y1, sizeof yb);
+                    memcpy(fb, f1, sizeof fb);
+                    *what_hi = at_end[0]; *code_hi = at_end[1]; *mode_hi = at_end[2];
+                    break;
+                }
+                if ((w = exact_happens(s, m, t, k1, h, b, yb, fb, &c, &mode)) < 0) return -1;
+                if (w) { SEEN(w); break; }
+                a = b;
+                memcpy(ya, yb, sizeof ya);
+                memcpy(fa, fb, sizeof fa);
+                d *= 8;
+            }
+        } else {
+            if (w < 0) return -1;
+            if (*hi < 1.0) SEEN(w);
+            if (!(*lo > 0.0) || (w = exact_happens(s, m, t, k1, h, *lo, yb, fb, &c, &mode)) == 0) return 0;
+            if (w < 0) return -1;
+            SEEN(w);
+            b = *lo;                     /* earlier than the interpolant said: the last exact state without it */
+            for (;;) {
+                a = fmax(0.0, b - d);
+                if (a <= 0.0) {
+                    memcpy(ya, m->x, sizeof ya);
+                    memcpy(fa, k1, sizeof fa);
+                    break;
+                }
+                if ((w = exact_happens(s, m, t, k1, h, a, ya, fa, &c, &mode)) < 0) return -1;
+                if (!w) break;
+                SEEN(w);
+                b = a;
+                memcpy(yb, ya, sizeof yb);
+                memcpy(fb, fa, sizeof fb);
+                d *= 8;
+            }
+        }
+        for (it = 0, *lo = a, *hi = b; it < 60 && (*hi - *lo) * h > 1e-13; it++) {
+            double mid = 0.5 * (*lo + *hi);
+            solver_hermite(ya, yb, fa, fb, (b - a) * h, (mid - a) / (b - a), yt);
+            w = happens(s, m, t + mid * h, yt, &c, &mode);
+            if (w) {
+                *hi = mid;
+                SEEN(w);
+            } else *lo = mid;
+        }
+    }
+#undef SEEN
+    return 0;
+}
+
 int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, char *msg, int n) {
     double k1[N], y1[N], k7[N], err, t = *tp;
     long steps = 0;
@@ -122,10 +203,10 @@ int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, 
         s->n_steps++;
         what = happens(s, m, last ? t_end : t + h, y1, &code, &mode_hi);
         if (what) {
-            /* an event in (t, t + h]: bisect on the interpolant for its first point, then take one
-             * step exactly to it */
+            /* an event in (t, t + h]: bisect on the interpolant for its first point, check the
+             * bracket on exact steps, then take one step exactly to it */
             double lo = 0.0, hi = 1.0, yt[N], he, te;
-            int it, what_hi = what, code_hi = code, w, c, mode_mid;
+            int it, what_hi = what, code_hi = code, w, c, mode_mid, at_end[3] = {what, code, mode_hi};
             for (it = 0; it < 60 && (hi - lo) * h > 1e-13; it++) {
                 double mid = 0.5 * (lo + hi);
                 solver_hermite(m->x, y1, k1, k7, h, mid, yt);
@@ -134,6 +215,11 @@ int solver_integrate(Solver *s, Model *m, double *tp, double t_end, int *event, 
                     hi = mid; what_hi = w; code_hi = c;
                     if (w & 1) mode_hi = mode_mid;
                 } else lo = mid;
+            }
+            if (exact_bracket(s, m, t, k1, h, y1, k7, at_end, &lo, &hi, &what_hi, &code_hi, &mode_hi) != 0) {
+                snprintf(msg, n, "the right-hand side failed locating the event near t = %.9g s", t + hi * h);
+                *tp = t;
+                return -1;
             }
             he = hi * h;
             te = hi == 1.0 && last ? t_end : t + he;
