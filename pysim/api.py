@@ -141,16 +141,17 @@ def min_torque(cart: CartParams, h: float, input: str = "step", *, rate: float |
 
 def climb_free(cart: CartParams, h: float, torque: float, input: str = "step", *, rate: float | None = None,
                corner_friction: float = _freesim.MU_NO_SLIP, approach_speed: float = 0.0, wheel: str = "front",
-               drive: str = "front", t_max: float | None = None) -> FreeResult:
+               drive: str = "front", t_max: float | None = None, backend: str = "casadi") -> FreeResult:
     """One climb with the free-wheel model (docs/free_model.md): Coulomb friction at the corner
     (``corner_friction``, 1), a corner the tyre may leave and hit again, an approach at
     ``approach_speed`` (m/s; the torque input then starts at the impact), the ``wheel`` that meets the
-    step (front or rear) and the driven axles (``drive``: front, rear or all).  The result has the
-    verdict, events, ``series()`` and ``summary()`` with the slip distance (m) and time (s)."""
+    step (front or rear) and the driven axles (``drive``: front, rear or all), on a ``backend`` of
+    ``pysim.backends.FREE_BACKENDS``.  The result has the verdict, events, ``series()`` and
+    ``summary()`` with the slip distance (m) and time (s)."""
     opts = FreeOptions(mu=corner_friction, wheel=wheel, drive=drive, approach_speed=approach_speed)
     tin = (_freesim.approach_input(cart, input, torque, rate) if approach_speed > 0
            else _thresholds.make_input(cart, input, torque, rate))
-    return _freesim.simulate_free(cart, h, tin, opts, t_max=t_max)
+    return _backends.simulate("free", cart, h, tin, backend, options=opts, t_max=t_max)
 
 
 def min_torque_free(cart: CartParams, h: float, input: str = "step", *, rate: float | None = None,

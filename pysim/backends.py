@@ -7,9 +7,10 @@ all take their backends from here (by name on the command line, as ``Backend`` o
 
 ``DEFAULT`` (casadi, the reference) is the default of a single climb; ``THRESHOLD_DEFAULT``
 (native, one compiled call per simulation) that of everything that needs many simulations:
-threshold searches, the calibration of k_v, sweeps and the design studies.  The free-wheel model
-has its own simulators (``free_simulator``, on FREE_BACKENDS); its threshold searches run on
-FREE_THRESHOLD_DEFAULT (native) too.
+threshold searches, the calibration of k_v, sweeps and the design studies.  Each entry runs the
+paper's model and, where its toolchain has it (``Backend.models``: FREE_BACKENDS), the free-wheel
+model; ``simulate(model, params, h, torque_input, backend)`` is the one entry for both, and the free
+model's threshold searches run on FREE_THRESHOLD_DEFAULT (native) too.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from .climb.backend import CASADI, Backend, FunctionBackend
 from .core.errors import InputError
 
 __all__ = ["Backend", "BACKENDS", "get", "names", "DEFAULT", "THRESHOLD_DEFAULT", "FREE_BACKENDS", "FREE_THRESHOLD_DEFAULT",
-           "free_simulator"]
+           "free_simulator", "simulate"]
 
 
 def _native():
@@ -41,14 +42,30 @@ def _fmu_me():
     return simulate_me
 
 
+def _native_free():
+    from .native.free import simulate_free_native
+    return simulate_free_native
+
+
+def _fmu_free(interface: str):
+    def load():
+        from .fmi.freecart import simulate_free_fmu
+
+        def simulate(params, h, torque_input, options, t_max=None):
+            return simulate_free_fmu(params, h, torque_input, options, interface=interface, t_max=t_max)
+        return simulate
+    return load
+
+
 BACKENDS: dict[str, Backend] = {b.name: b for b in (
     CASADI,
     FunctionBackend("native", "the whole hybrid simulation in one compiled call (the FMUs' C solver and model "
-                              "code, events and failure proof in C)", _native),
+                              "code, events and failure proof in C)", _native, load_free=_native_free),
     FunctionBackend("modelica", "the Modelica library WheelGround compiled and simulated by rumoca", _modelica),
     FunctionBackend("fmu-cs", "the FMI 3.0 FMU (built on first use) through fmpy, co-simulation stepped at 1 ms",
-                    _fmu_cs),
-    FunctionBackend("fmu-me", "the FMI 3.0 FMU through fmpy, model exchange with fmpy's CVODE", _fmu_me),
+                    _fmu_cs, load_free=_fmu_free("cs")),
+    FunctionBackend("fmu-me", "the FMI 3.0 FMU through fmpy, model exchange with fmpy's CVODE", _fmu_me,
+                    load_free=_fmu_free("me")),
 )}
 DEFAULT = "casadi"               # one climb
 THRESHOLD_DEFAULT = "native"     # threshold searches, calibration, sweeps, design studies
@@ -70,24 +87,30 @@ def get(backend: str | Backend) -> Backend:
 
 
 # The free-wheel model (corner slip, leaving the corner, approach, rear and non-powered wheels): the
-# toolchains that return its ``freesim.FreeResult`` (the Modelica version is compared in the tests).
-FREE_BACKENDS = ("casadi", "native", "fmu-cs", "fmu-me")
+# toolchains whose entry has it (``models``; its Modelica version is compared in the tests).
+FREE_BACKENDS = tuple(n for n, b in BACKENDS.items() if "free" in b.models)
 FREE_THRESHOLD_DEFAULT = "native"   # the free model's threshold searches (one compiled call per simulation)
 
 
 def free_simulator(backend: str):
     """``simulate(params, h, torque_input, options, t_max=None)`` of the free-wheel model on a backend."""
-    if backend == "casadi":
-        from .climb.freesim import simulate_free
-        return simulate_free
-    if backend == "native":
-        from .native.free import simulate_free_native
-        return simulate_free_native
-    if backend in ("fmu-cs", "fmu-me"):
-        from .fmi.freecart import simulate_free_fmu
+    b = get(backend)
+    if "free" not in b.models:
+        raise InputError(f"the free-wheel model runs on {', '.join(FREE_BACKENDS)}, not {backend!r} "
+                         "(its Modelica version, modelica/WheelGround/Vehicles/FreeWheelCart.mo, is checked by the tests)")
+    return b.load_free()
 
-        def simulate(params, h, torque_input, options, t_max=None):
-            return simulate_free_fmu(params, h, torque_input, options, interface=backend[-2:], t_max=t_max)
-        return simulate
-    raise InputError(f"the free-wheel model runs on {', '.join(FREE_BACKENDS)}, not {backend!r} "
-                     "(its Modelica version, modelica/WheelGround/Vehicles/FreeWheelCart.mo, is checked by the tests)")
+
+def simulate(model: str, params, h: float, torque_input, backend: str | Backend = DEFAULT, *, options=None,
+             t_max: float | None = None):
+    """One climb of either model (``"paper"`` or ``"free"``, climb.backend.MODELS) on a backend: the one
+    entry with the same shape for both (``options``: the free model's ``freesim.FreeOptions``)."""
+    b = get(backend)
+    if model not in b.models:
+        raise InputError(f"the {model} model does not run on the {b.name} backend (it runs {', '.join(b.models)})")
+    if model == "free":
+        from .climb.freesim import FreeOptions
+        return b.simulate_free(params, h, torque_input, options or FreeOptions(), t_max=t_max)
+    if options is not None:
+        raise InputError("options belong to the free-wheel model")
+    return b.simulate(params, h, torque_input, t_max=t_max)

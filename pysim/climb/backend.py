@@ -1,4 +1,6 @@
-"""The backend contract: a toolchain that simulates one climb and returns a ``ClimbResult``.
+"""The backend contract: a toolchain that simulates one climb of either climbing model, the paper's
+(``simulate``, a ``ClimbResult``) and, where the toolchain has it, the free-wheel model
+(``simulate_free``, a ``freesim.FreeResult``); ``models`` names which.
 
 Every analysis that needs simulations (thresholds, calibration, sweeps, the report, the benchmark)
 takes a ``Backend``; the registry of all of them (CasADi/IDAS, Modelica/rumoca, the FMUs through
@@ -11,11 +13,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable, Protocol, runtime_checkable
 
+from ..core.errors import InputError
 from .inputs import TorqueInput
 from .params import CartParams
 from .result import ClimbResult
 
-__all__ = ["Backend", "FunctionBackend", "CASADI"]
+__all__ = ["Backend", "FunctionBackend", "CASADI", "MODELS"]
+
+MODELS = ("paper", "free")      # the paper's model (pysim.climb.model) and the free-wheel model (pysim.climb.free)
 
 
 @runtime_checkable
@@ -30,6 +35,16 @@ class Backend(Protocol):
         """Run from the preload equilibrium to a verdict (climbed / failed / undecided) or t_max (s)."""
         ...
 
+    @property
+    def models(self) -> tuple[str, ...]:
+        """The climbing models (of MODELS) this toolchain runs."""
+        ...
+
+    def simulate_free(self, params: CartParams, h: float, torque_input: TorqueInput, options, *,
+                      t_max: float | None = None):
+        """One run of the free-wheel model (``freesim.FreeOptions``) to a verdict or t_max (s)."""
+        ...
+
 
 @dataclass(frozen=True)
 class FunctionBackend:
@@ -40,6 +55,19 @@ class FunctionBackend:
     summary: str
     load: Callable[[], Callable[..., ClimbResult]]
     options: dict = field(default_factory=dict)
+    load_free: Callable[[], Callable] | None = None      # the free-wheel model's simulate, if the toolchain has it
+
+    @property
+    def models(self) -> tuple[str, ...]:
+        """The climbing models (of MODELS) this toolchain runs."""
+        return MODELS if self.load_free is not None else MODELS[:1]
+
+    def simulate_free(self, params: CartParams, h: float, torque_input: TorqueInput, options, *,
+                      t_max: float | None = None):
+        """Run the backend's free-wheel simulate function; see ``Backend.simulate_free``."""
+        if self.load_free is None:
+            raise InputError(f"the free-wheel model does not run on the {self.name} backend")
+        return self.load_free()(params, h, torque_input, options, t_max=t_max)
 
     def simulate(self, params: CartParams, h: float, torque_input: TorqueInput, *,
                  t_max: float | None = None, stop_at_failure: bool = True, **options) -> ClimbResult:
@@ -54,4 +82,10 @@ def _casadi():
     return simulate
 
 
-CASADI = FunctionBackend("casadi", "the CasADi model integrated by IDAS (the reference)", _casadi)
+def _casadi_free():
+    from .freesim import simulate_free
+    return simulate_free
+
+
+CASADI = FunctionBackend("casadi", "the CasADi model integrated by IDAS (the reference)", _casadi,
+                         load_free=_casadi_free)

@@ -453,10 +453,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
     accel = free.compiled("accel")
     x, mode = start_state(params, h, options, tin.T0)
     t_const = tin.t_const
-    if t_max is None:
-        t_max = (t_const if math.isfinite(t_const) else tin.t_on) + 10.0
-    if t_max <= tin.t_start:
-        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    t_max = tin.horizon(t_max)
     cols = {k: [] for k in ("t", "x", "mode", "W", "D", "SD", "ST", "T", "E_tyre")}
     release: Release | None = None
     D_release = 0.0                          # J: tyre energy dissipated off the corner, completed releases

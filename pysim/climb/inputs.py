@@ -16,7 +16,9 @@ import numpy as np
 
 from ..core.errors import InputError
 
-__all__ = ["TorqueInput", "step", "ramp", "from_callable"]
+__all__ = ["TorqueInput", "step", "ramp", "from_callable", "HORIZON"]
+
+HORIZON = 10.0           # s: a run ends undecided this long after the torque has become constant
 
 
 @dataclass(frozen=True)
@@ -48,6 +50,15 @@ class TorqueInput:
         if self.kind == "ramp":
             return self.t_on + max(self.T1 - self.T0, 0.0) / self.rate
         return math.inf
+
+    def horizon(self, t_max: float | None = None) -> float:
+        """The end of a run, s: ``t_max``, by default HORIZON s after the torque has become constant
+        (after it starts to change, for a callable); refused (InputError) unless after t_start."""
+        if t_max is None:
+            t_max = (self.t_const if math.isfinite(self.t_const) else self.t_on) + HORIZON
+        if not t_max > self.t_start:
+            raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({self.t_start} s)")
+        return float(t_max)
 
     @property
     def t_start(self) -> float:

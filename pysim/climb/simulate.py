@@ -371,10 +371,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     q0, contact = equilibrium(params, h, tin.T0)
     check_start(params, h, q0)
     t_const = tin.t_const
-    if t_max is None:
-        t_max = (t_const if math.isfinite(t_const) else tin.t_on) + 10.0
-    if t_max <= tin.t_start:
-        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    t_max = tin.horizon(t_max)
     barrier = energy_barrier(params, h, tin.T1, float(q0[0])) if math.isfinite(t_const) else None
 
     x = np.array([q0[0], q0[1], 0.0, 0.0])

@@ -226,10 +226,7 @@ def _check(params: CartParams, h: float, tin: TorqueInput, t_max):
     check_start(params, h, equilibrium(params, h, tin.T0)[0])
     if tin.kind not in ("step", "ramp"):
         raise InputError("the FMU backends take step and ramp inputs (drive the FMU yourself for others)")
-    if t_max is None:
-        t_max = tin.t_const + 10.0
-    if t_max <= tin.t_start:
-        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    t_max = tin.horizon(t_max)
     return h, t_max
 
 

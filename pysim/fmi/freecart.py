@@ -390,10 +390,7 @@ def _check(params, h, tin: TorqueInput, options, t_max):
     if tin.kind not in ("step", "ramp"):
         raise InputError("the free-wheel FMU driver takes step and ramp torque inputs")
     h = freesim.check_case(params, h, tin, options)
-    if t_max is None:
-        t_max = (tin.t_const if math.isfinite(tin.t_const) else tin.t_on) + 10.0
-    if t_max <= tin.t_start:
-        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    t_max = tin.horizon(t_max)
     return h, t_max
 
 

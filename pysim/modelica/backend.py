@@ -223,10 +223,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     wall0 = time.perf_counter()
     name = CART_MODELS[tin.kind]
     t_const = tin.t_const
-    if t_max is None:
-        t_max = t_const + 10.0
-    if t_max <= tin.t_start:
-        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    t_max = tin.horizon(t_max)
     if ground_law not in GROUND_LAWS:
         raise InputError(f"unknown ground law {ground_law!r} (one of {', '.join(GROUND_LAWS)})")
     modifiers = (("groundLaw", f"{PACKAGE}.Types.GroundLaw.{ground_law}"),)

@@ -93,10 +93,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     wall0 = time.perf_counter()
     if tin.kind not in ("step", "ramp"):
         raise InputError("the native backend takes step and ramp inputs (use --backend casadi for a callable)")
-    if t_max is None:
-        t_max = tin.t_const + 10.0
-    if not t_max > tin.t_start:
-        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    t_max = tin.horizon(t_max)
     if not (rtol > 0 and dt_out > 0):
         raise InputError("rtol and dt_out must be > 0")
     opt = Options(kind=0 if tin.kind == "step" else 1, T0=tin.T0, T1=tin.T1, t_on=tin.t_on, rate=tin.rate,

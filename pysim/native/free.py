@@ -112,10 +112,7 @@ def simulate_free_native(params: CartParams, h: float, torque_input: TorqueInput
         raise InputError("the free-wheel model takes step and ramp torque inputs")
     h = freesim.check_case(params, h, tin, options)
     wall0 = time.perf_counter()
-    if t_max is None:
-        t_max = (tin.t_const if math.isfinite(tin.t_const) else tin.t_on) + 10.0
-    if t_max <= tin.t_start:
-        raise InputError(f"t_max = {t_max} s must be after the start of the torque change ({tin.t_start} s)")
+    t_max = tin.horizon(t_max)
     if not (rtol > 0 and dt_out > 0):
         raise InputError("rtol and dt_out must be > 0")
     opt = _options(tin, options, float(t_max), rtol, dt_out, max_events)
