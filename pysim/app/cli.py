@@ -232,20 +232,32 @@ def build_parser() -> argparse.ArgumentParser:
                    help="robot heading in the global frame, for the global velocity (eqs. 4, 7)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
-    p = sub.add_parser("estimate", help="forklift odometry: estimate the path from a sensor log (CSV)")
-    p.add_argument("--log", required=True, metavar="FILE.csv", help="sensor log: t,phi1_dot,phi2_dot,beta3[,x,y,theta]")
+    p = sub.add_parser("estimate", help="forklift odometry: estimate the path from a sensor log (CSV) or a ROS bag")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--log", metavar="FILE.csv", help="sensor log: t,phi1_dot,phi2_dot,beta3[,x,y,theta]")
+    src.add_argument("--bag", metavar="BAG",
+                     help="ROS bag: a ROS 2 bag folder (sqlite3 or MCAP) or its file, or a ROS 1 .bag file")
     p.add_argument("--model", choices=["wls", "ls", "kf1", "kf2", "dm"], default="wls",
                    help="wls: weighted LS slip model (70); ls: plain LS (15); kf1/kf2: Kalman filters (73)/(74); "
                         "dm: differential-drive odometry (81) (default wls)")
-    p.add_argument("--robot", metavar="FILE.toml", help="forklift description (default examples/robots/tricycle_forklift.toml)")
+    p.add_argument("--robot", metavar="FILE.toml", help="forklift description, with its [ros] table "
+                                                        "(default examples/robots/tricycle_forklift.toml)")
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="override l12, l3, r (m) or an estimator parameter k11, k12, k14, k15, k16, k17, k18")
     p.add_argument("--net-rotation", type=_finite_float, default=None, metavar="DEG",
                    help="known net rotation of the closed path in degrees (default: the nearest whole turn)")
     p.add_argument("--csv", metavar="OUT.csv", help="write the estimated path t,x,y,theta")
+    p.add_argument("--out-bag", metavar="OUT",
+                   help="write the estimate as a ROS 2 bag folder: nav_msgs/Odometry on /odom (pose, twist, the "
+                        "Kalman filters' twist covariance) and tf2_msgs/TFMessage odom -> base_link on /tf")
+    g = p.add_argument_group("ROS bags")
+    from . import bagcli
+    bagcli.add_read_arguments(g)
+    bagcli.add_write_arguments(g)
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
-    p = sub.add_parser("simulate-forklift", help="drive the slipping forklift plant on a closed path; write a sensor log")
+    p = sub.add_parser("simulate-forklift", help="drive the slipping forklift plant on a closed path; write a sensor log "
+                                                 "(CSV) and/or a ROS 2 bag")
     p.add_argument("--path", choices=["rectangle", "eight", "turns3"], default="rectangle", help="closed path (default rectangle)")
     p.add_argument("--scenario", choices=["linear", "saturating", "ideal"], default="saturating",
                    help="traction and error sources (default saturating)")
@@ -253,7 +265,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed", type=_finite_float, default=2.0, metavar="V", help="driving speed in m/s (default 2)")
     p.add_argument("--seed", type=int, default=0, help="random seed of tyre variation and steering wander")
     p.add_argument("--robot", metavar="FILE.toml", help="forklift description (default examples/robots/tricycle_forklift.toml)")
-    p.add_argument("--csv", required=True, metavar="OUT.csv", help="sensor log with truth columns")
+    p.add_argument("--csv", metavar="OUT.csv", help="sensor log with truth columns")
+    p.add_argument("--out-bag", metavar="OUT",
+                   help="the same run as a ROS 2 bag folder: JointState on /joint_states, the true yaw rate as Imu on "
+                        "/imu/data, the true pose and body velocity as nav_msgs/Odometry on /ground_truth "
+                        "(topics and joints: the robot file's [ros] table)")
+    bagcli.add_write_arguments(p.add_argument_group("ROS bags"))
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("slip-benchmark", help="calibrate all five estimators on synthetic experiments; J on train and test")
@@ -261,6 +278,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="scenario (repeatable; default linear and saturating)")
     p.add_argument("--train", type=int, default=10, help="training experiments (default 10)")
     p.add_argument("--test", type=int, default=5, help="held-out experiments (default 5)")
+    g = p.add_argument_group("recorded runs instead of synthetic ones (ROS bags with a ground truth)")
+    g.add_argument("--bag", action="append", default=[], metavar="BAG",
+                   help="a training run (repeatable): the estimators are calibrated on these bags")
+    g.add_argument("--test-bag", action="append", default=[], metavar="BAG",
+                   help="a held-out run (repeatable)")
+    g.add_argument("--robot", metavar="FILE.toml", help="forklift description with its [ros] table (default "
+                                                        "examples/robots/tricycle_forklift.toml)")
+    bagcli.add_read_arguments(g)
     from ..wmr import studycli
     studycli.add_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -644,11 +669,8 @@ def _forklift(args):
     return forklift.load(args.robot) if getattr(args, "robot", None) else forklift.load()
 
 
-def cmd_estimate(args):
-    from ..wmr import estimators as E, evaluate as V, logs
-    if args.csv is not None:
-        check_output_file(args.csv, "--csv", not_same_as=args.log)
-    fk = _forklift(args)
+def _estimator_args(args, fk):
+    """Geometry (m) and estimator parameters of ``estimate``: the robot file's, then --param."""
     geo = dict(l12=fk.l12, l3=fk.l3, r=fk.r)
     est_params = {}
     for k, v in _pairs(args.param, "--param").items():
@@ -657,29 +679,79 @@ def cmd_estimate(args):
             geo[k] = val
         else:
             est_params[k] = val
-    log = logs.read(args.log)
+    return geo, est_params
+
+
+def cmd_estimate(args):
+    from ..wmr import estimators as E, evaluate as V, logs
+    from . import bagcli
+    source = args.log if args.bag is None else args.bag
+    if args.csv is not None:
+        check_output_file(args.csv, "--csv", not_same_as=source)
+    cfg = None
+    if args.bag is not None:
+        from ..wmr import rosbag
+        cfg = bagcli.config(args)
+        if args.out_bag is not None:
+            rosbag.check_output_bag(args.out_bag, "--out-bag", not_same_as=args.bag)
+    elif args.out_bag is not None:
+        raise InputError("--out-bag writes the odometry of a bag: give the input with --bag")
+    fk = _forklift(args)
+    geo, est_params = _estimator_args(args, fk)
+    est = E.Estimator(args.model, E.Geometry(**geo), est_params)
+    br = bagcli.read(args, args.bag, cfg) if args.bag is not None else None
+    log = logs.read(args.log) if br is None else br.log
     rot = None if args.net_rotation is None else math.radians(args.net_rotation)
-    res = V.estimate(log, args.model, E.Geometry(**geo), est_params, rot)
+    if args.out_bag is not None:
+        vel, cov = est.run_with_covariance(log.phi1, log.phi2, log.beta)
+    else:
+        vel, cov = est.run(log.phi1, log.phi2, log.beta), None
+    res = V.path_error(log, vel, rot)
     if not (math.isfinite(res.J) and res.distance > 0 and res.angle > 0):
-        raise InputError(f"{args.log}: J is undefined for this log: the estimated path travels {res.distance:.3g} m "
+        raise InputError(f"{source}: J is undefined for this log: the estimated path travels {res.distance:.3g} m "
                          f"and turns {res.angle:.3g} rad (J divides by both; it is meant for closed paths)")
-    out = {"model": args.model, "log": args.log, "final_pose": [float(v) for v in res.final_pose],
+    out = {"model": args.model, "log": source, "final_pose": [float(v) for v in res.final_pose],
            "distance": res.distance, "angle": res.angle, "J": res.J, "J_true": res.J_true,
-           "samples": int(log.t.size), "geometry": geo,
-           "params": E.Estimator(args.model, E.Geometry(**geo), est_params).params,
+           "samples": int(log.t.size), "geometry": geo, "params": est.params,
            "units": {"final_pose": ["m", "m", "rad"], "distance": "m", "angle": "rad", "J": "1"}}
+    lines = []
+    if br is not None:
+        out["bag"] = br.info
+        if br.imu_yaw_rate is not None:
+            d = vel[2] - br.imu_yaw_rate
+            out["imu"] = {"topic": br.info["imu_topic"], "yaw_rate_rms_difference": float(np.sqrt(np.mean(d * d))),
+                          "units": "rad/s"}
+            lines.append(f"IMU yaw rate against the estimate: rms difference {out['imu']['yaw_rate_rms_difference']:.3g} rad/s")
     if args.csv is not None:
         write_csv_atomic(args.csv, {"t": log.t, "x": res.poses[:, 0], "y": res.poses[:, 1], "theta": res.poses[:, 2]},
                          {"t": "s", "x": "m", "y": "m", "theta": "rad"})
         out["csv"] = args.csv
+    if args.out_bag is not None:
+        from ..wmr import rosbag
+        t_ns = br.t0_ns + np.round(log.t * 1e9).astype(np.int64)
+        with bagcli.progress_bar(args, f"writing {args.out_bag}", 2 * log.t.size) as bar:
+            out["out_bag"] = rosbag.write_odometry_bag(args.out_bag, t_ns, res.poses, vel, cov, cfg,
+                                                       storage=args.bag_storage, progress=bar.update)
+        lines.append(f"wrote {args.out_bag}: nav_msgs/Odometry on {cfg.odom_topic}, tf {cfg.odom_frame} -> "
+                     f"{cfg.base_frame} on {cfg.tf_topic} ({args.bag_storage})")
     emit(args, out, [f"{args.model}: final pose x = {res.final_pose[0]:.3f} m, y = {res.final_pose[1]:.3f} m, "
                      f"theta = {math.degrees(res.final_pose[2]):.2f} deg after {res.distance:.1f} m",
-                     f"J = {100 * res.J:.2f} %" + ("" if res.J_true is None else f", J_true = {100 * res.J_true:.2f} %")])
+                     f"J = {100 * res.J:.2f} %" + ("" if res.J_true is None else f", J_true = {100 * res.J_true:.2f} %")]
+         + lines)
 
 
 def cmd_simulate_forklift(args):
     from ..wmr import forklift as F, logs
-    check_output_file(args.csv, "--csv")
+    if args.csv is None and args.out_bag is None:
+        raise InputError("simulate-forklift writes --csv FILE and/or --out-bag FOLDER: give at least one")
+    if args.csv is not None:
+        check_output_file(args.csv, "--csv")
+    cfg = None
+    if args.out_bag is not None:
+        from ..wmr import rosbag
+        from . import bagcli
+        rosbag.check_output_bag(args.out_bag, "--out-bag")
+        cfg = bagcli.config(args)
     if not 0.2 <= args.size <= 5:
         raise InputError(f"--size must be in [0.2, 5], got {args.size}")
     if not 0.2 <= args.speed <= 4:
@@ -687,15 +759,28 @@ def cmd_simulate_forklift(args):
     fk = _forklift(args)
     res = F.simulate(fk, F.SCENARIOS[args.scenario], F.Experiment(args.path, args.size, args.speed, args.seed))
     log = logs.from_array(res["log"])
-    logs.write(args.csv, log)
-    out = {"csv": args.csv, "path": args.path, "scenario": args.scenario, "samples": int(log.t.size),
+    out = {"path": args.path, "scenario": args.scenario, "samples": int(log.t.size),
            "duration": float(log.t[-1]), "final_truth_pose": [float(v) for v in log.truth[-1]],
            "net_rotation": res["net_rotation"]}
-    emit(args, out, [f"wrote {args.csv}: {log.t.size} samples, {log.t[-1]:.1f} s ({args.path}, {args.scenario})"])
+    lines = []
+    if args.csv is not None:
+        logs.write(args.csv, log)
+        out["csv"] = args.csv
+        lines.append(f"wrote {args.csv}: {log.t.size} samples, {log.t[-1]:.1f} s ({args.path}, {args.scenario})")
+    if args.out_bag is not None:
+        st = res["states"]
+        with bagcli.progress_bar(args, f"writing {args.out_bag}", 3 * log.t.size) as bar:
+            out["out_bag"] = rosbag.write_sensor_bag(args.out_bag, log, cfg, storage=args.bag_storage,
+                                                     yaw_rate=st[:, 5], body_velocity=st[:, 3:6].T, progress=bar.update)
+        lines.append(f"wrote {args.out_bag}: {log.t.size} samples on {cfg.joint_topic}, {cfg.imu_topic} and "
+                     f"{cfg.truth_topic} ({args.bag_storage}; {args.path}, {args.scenario})")
+    emit(args, out, lines)
 
 
 def cmd_slip_benchmark(args):
     from ..wmr import evaluate as V
+    if args.bag or args.test_bag:
+        return _slip_benchmark_bags(args)
     if not (1 <= args.train <= 500 and 1 <= args.test <= 500):
         raise InputError(f"--train and --test must be between 1 and 500, got {args.train} and {args.test}")
     scen = tuple(args.scenario or ("linear", "saturating"))
@@ -708,10 +793,40 @@ def cmd_slip_benchmark(args):
     lines = []
     for sc, d in res["scenarios"].items():
         lines.append(f"{sc} ({d['description']}): ranking on the test set {', '.join(d['ranking_test'])}")
-        for m, e in d["estimators"].items():
-            lines.append(f"  {m:4s} J train {100 * e['J_train']:.2f} %  test {100 * e['J_test']:.2f} %  "
-                         f"{' '.join(f'{k}={v:.3g}' for k, v in e['params'].items())}")
+        lines += _estimator_lines(d["estimators"])
     emit(args, res, lines + study_lines)
+
+
+def _estimator_lines(est: dict) -> list[str]:
+    return [f"  {m:4s} J train {100 * e['J_train']:.2f} %  " +
+            ("" if e.get("J_test") is None else f"test {100 * e['J_test']:.2f} %  ") +
+            " ".join(f"{k}={v:.3g}" for k, v in e["params"].items()) for m, e in est.items()]
+
+
+def _slip_benchmark_bags(args):
+    """slip-benchmark on recorded runs: every estimator calibrated on the --bag runs (J against
+    their ground truth), J on the --test-bag runs."""
+    from ..wmr import estimators as E, evaluate as V
+    from . import bagcli
+    if not args.bag:
+        raise InputError("--test-bag needs training runs: give them with --bag")
+    cfg = bagcli.config(args)
+    geo = E.geometry_from_forklift(_forklift(args))
+    sets = []
+    for paths in (args.bag, args.test_bag):
+        runs = []
+        for path in paths:
+            br = bagcli.read(args, path, cfg)
+            if not br.log.has_truth:
+                raise InputError(f"{path}: no ground truth on {cfg.truth_topic!r}: slip-benchmark calibrates against "
+                                 f"the true final pose (give the topic with --truth-topic)")
+            runs.append(br.log)
+        sets.append(runs)
+    res = V.benchmark_logs(geo, sets[0], sets[1] or None)
+    res["bags"] = {"train": list(args.bag), "test": list(args.test_bag)}
+    lines = [f"{len(args.bag)} training bags, {len(args.test_bag)} held-out bags: ranking on the "
+             f"{'test' if args.test_bag else 'training'} set {', '.join(res['ranking'])}"] + _estimator_lines(res["estimators"])
+    emit(args, res, lines)
 
 
 def cmd_sweep(args):

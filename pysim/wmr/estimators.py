@@ -162,14 +162,16 @@ def _kf_chunk(kind: str, l12: float, l3: float, r: float):
     return ca.Function(f"{kind}_chunk", [S0, Z, G], [out], jit_options())
 
 
-def kf_run_compiled(kind: str, geo: Geometry, params: dict, phi1, phi2, beta) -> np.ndarray:
-    """The Kalman filter over a whole log with the compiled recursion (same x0, P0 as ``step``)."""
+def kf_run_compiled(kind: str, geo: Geometry, params: dict, phi1, phi2, beta, covariance: bool = False):
+    """The Kalman filter over a whole log with the compiled recursion (same x0, P0 as ``step``);
+    with ``covariance`` also the filter's covariance P of every sample, (n, 3, 3)."""
     f = _kf_chunk(kind, geo.l12, geo.l3, geo.r)
     sig = [params["k14"], params["k15"], 1.0] if kind == "kf1" else [params["k16"], params["k17"], params["k18"]]
     n = len(phi1)
     Z = np.vstack([phi1, phi2, beta])
     state = np.concatenate([np.zeros(3), (K13 ** 2 * np.eye(3)).ravel(order="F")])
     out = np.empty((3, n))
+    cov = np.empty((n, 3, 3)) if covariance else None
     for a in range(0, n, KF_CHUNK):
         b = min(a + KF_CHUNK, n)
         chunk = np.zeros((3, KF_CHUNK))
@@ -177,8 +179,10 @@ def kf_run_compiled(kind: str, geo: Geometry, params: dict, phi1, phi2, beta) ->
         chunk[:, b - a:] = Z[:, b - 1:b]
         res = np.array(f(state, chunk, sig))
         out[:, a:b] = res[:3, :b - a]
+        if covariance:
+            cov[a:b] = res[3:, :b - a].T.reshape(b - a, 3, 3).transpose(0, 2, 1)     # vec(P) is column-major
         state = res[:, b - a - 1]
-    return out
+    return (out, cov) if covariance else out
 
 
 @dataclass
@@ -226,6 +230,14 @@ class Estimator:
         if self.compiled:
             return kf_run_compiled(self.model, self.geo, self.params, phi1, phi2, beta)
         return np.stack([self.step(a, b, c) for a, b, c in zip(phi1, phi2, beta)], axis=1)
+
+    def run_with_covariance(self, phi1, phi2, beta) -> tuple[np.ndarray, np.ndarray | None]:
+        """Body velocities (3, n) and, for the Kalman filters, their covariance P (n, 3, 3) (m/s and
+        rad/s squared); None for the estimators without one."""
+        if self.model not in ("kf1", "kf2"):
+            return self.run(phi1, phi2, beta), None
+        self.reset()
+        return kf_run_compiled(self.model, self.geo, self.params, phi1, phi2, beta, covariance=True)
 
 
 def se2_step(pose: np.ndarray, vel: np.ndarray, dt: float) -> np.ndarray:

@@ -33,7 +33,7 @@ from . import estimators as E
 from .logs import Log, from_array
 
 __all__ = ["FIT_PARAMS", "PathError", "nearest_net_rotation", "path_error", "estimate", "Dataset",
-           "make_dataset", "J_of", "calibrate", "benchmark"]
+           "make_dataset", "J_of", "calibrate", "benchmark", "benchmark_logs"]
 
 FIT_PARAMS = {"wls": ("k11", "k12"), "kf1": ("k14", "k15"), "kf2": ("k16", "k17", "k18"), "ls": (), "dm": ()}
 
@@ -152,6 +152,35 @@ def calibrate(model: str, geo: E.Geometry, logs, rots, *, use_truth: bool = True
             "start": {k: start[k] for k in names}}
 
 
+def _score_all(geo, train_logs, train_rots, test_logs, test_rots, use_truth: bool = True) -> dict:
+    """Every estimator calibrated on the training logs; J (against the true final pose) and the
+    paper-style J (against the start pose) on the training and, if any, the test logs."""
+    res = {}
+    for model in E.MODELS:
+        cal = calibrate(model, geo, train_logs, train_rots, use_truth=use_truth)
+        p = cal["params"]
+        res[model] = {"params": p, "J_train": J_of(model, geo, train_logs, train_rots, p, True),
+                      "J_start_train": J_of(model, geo, train_logs, train_rots, p, False),
+                      "evaluations": cal["evaluations"]}
+        if test_logs:
+            res[model].update(J_test=J_of(model, geo, test_logs, test_rots, p, True),
+                              J_start_test=J_of(model, geo, test_logs, test_rots, p, False))
+    return res
+
+
+def benchmark_logs(geo: E.Geometry, train_logs: list, test_logs: list | None = None) -> dict:
+    """The benchmark on recorded logs with a ground truth (ROS bags): each estimator calibrated on
+    ``train_logs``, J on both sets; the net rotation of a run is the whole number of turns nearest
+    to its true one."""
+    def rots(logs_):
+        return [nearest_net_rotation(lg.truth[0, 2], lg.truth[-1, 2]) for lg in logs_ or ()]
+    res = _score_all(geo, train_logs, rots(train_logs), test_logs, rots(test_logs))
+    key = "J_test" if test_logs else "J_train"
+    return {"geometry": {"l12": geo.l12, "l3": geo.l3, "r": geo.r}, "train": len(train_logs),
+            "test": len(test_logs or ()), "estimators": res, "ranking": sorted(res, key=lambda m: res[m][key]),
+            "units": {"J": "1 (eq. 82, a fraction)", "geometry": "m"}}
+
+
 def benchmark(scenarios=("linear", "saturating"), n_train: int = 10, n_test: int = 5, use_truth: bool = True,
               progress=None, keep_data: bool = False) -> dict:
     """Per scenario: simulate train and test experiments, calibrate every estimator on the training
@@ -164,18 +193,7 @@ def benchmark(scenarios=("linear", "saturating"), n_train: int = 10, n_test: int
     for sc in scenarios:
         train = make_dataset(sc, n_train, seed0=0, fk=fk, progress=progress)
         test = make_dataset(sc, n_test, seed0=100, fk=fk, progress=progress)
-        res = {}
-        for model in E.MODELS:
-            cal = calibrate(model, geo, train.logs, train.net_rotations, use_truth=use_truth)
-            p = cal["params"]
-            res[model] = {
-                "params": p,
-                "J_train": J_of(model, geo, train.logs, train.net_rotations, p, True),
-                "J_test": J_of(model, geo, test.logs, test.net_rotations, p, True),
-                "J_start_train": J_of(model, geo, train.logs, train.net_rotations, p, False),
-                "J_start_test": J_of(model, geo, test.logs, test.net_rotations, p, False),
-                "evaluations": cal["evaluations"],
-            }
+        res = _score_all(geo, train.logs, train.net_rotations, test.logs, test.net_rotations, use_truth)
         out["scenarios"][sc] = {"description": F.SCENARIOS[sc].description, "train": n_train, "test": n_test,
                                 "paths_train": train.paths, "paths_test": test.paths,
                                 "simulation_seconds": train.seconds + test.seconds, "estimators": res,
