@@ -28,6 +28,7 @@ def add_read_arguments(g, required_note: str = ""):
 
 
 def add_write_arguments(g):
+    """The storage format of a bag that is written."""
     g.add_argument("--bag-storage", choices=["mcap", "sqlite3"], default="mcap",
                    help="storage format of a written ROS 2 bag (default mcap, the ROS 2 default since Iron)")
 
@@ -49,6 +50,7 @@ def config(args):
 
 
 def progress_bar(args, desc: str, total=None):
+    """A tqdm bar counting messages on stderr (off with --json or when stderr is no terminal)."""
     from tqdm import tqdm
     return tqdm(total=total, desc=desc, unit="msg", unit_scale=True,
                 disable=getattr(args, "json", False) or not sys.stderr.isatty())

@@ -373,7 +373,8 @@ def _on(t_src: np.ndarray, v_src: np.ndarray, t_dst: np.ndarray) -> np.ndarray:
     interpolation (held at the ends)."""
     if t_src.shape == t_dst.shape and np.array_equal(t_src, t_dst):
         return v_src
-    return np.interp(t_dst.astype(float), t_src.astype(float), v_src)
+    ref = t_dst[0] if t_dst.size else 0                   # ns since an epoch: float64 resolves them only
+    return np.interp((t_dst - ref).astype(float), (t_src - ref).astype(float), v_src)   # to ~0.2 us
 
 
 def _bag_error(path, exc) -> InputError:
