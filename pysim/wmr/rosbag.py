@@ -400,6 +400,8 @@ def read_bag(path: str | Path, cfg: RosConfig = RosConfig(), *, record_time: boo
     path = Path(path)
     if not path.exists():
         raise InputError(f"cannot read bag {path}: no such file or folder")
+    if path.is_dir() and not (path / "metadata.yaml").is_file():
+        raise InputError(f"{path}: not a ROS 2 bag folder (it has no metadata.yaml)")
     errors = _read_errors()
     bag = path
     if path.is_file() and path.suffix in (".db3", ".mcap") and (path.parent / "metadata.yaml").exists():
@@ -411,6 +413,8 @@ def read_bag(path: str | Path, cfg: RosConfig = RosConfig(), *, record_time: boo
         raise _bag_error(path, exc) from None
     try:
         return _read(reader, path, cfg, record_time, progress, errors)
+    except InputError:
+        raise
     except errors as exc:
         raise _bag_error(path, exc) from None
     finally:
