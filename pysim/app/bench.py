@@ -26,7 +26,7 @@ from ..climb.simulate import DEFAULT_ATOL, DEFAULT_RTOL, energy_barrier, equilib
 from ..climb.thresholds import make_input, min_torque
 
 __all__ = ["H", "T_CLIMB", "PAPER_TABLE4_US", "UNCERTAINTY_TOLS", "BENCH_BACKENDS", "baseline_simulate", "estimator_cost",
-           "fig7_sweep_time", "uncertainty_time", "backend_times", "run_bench", "machine", "markdown_table"]
+           "fig7_sweep_time", "uncertainty_time", "BAG_HOURS", "BAG_TARGET_MSG_PER_S", "bag_throughput", "backend_times", "run_bench", "machine", "markdown_table"]
 
 H = 0.016
 T_CLIMB = 3.92
@@ -160,6 +160,66 @@ def fig7_sweep_time(workers: int = 2, n_h: int = 30) -> dict:
     return out
 
 
+BAG_HOURS = 1.0
+BAG_TARGET_MSG_PER_S = 200_000
+
+
+def bag_throughput(hours: float = BAG_HOURS, storages=("sqlite3", "mcap")) -> dict:
+    """Reading a long ROS 2 bag (100 Hz JointState of both drive wheels and the steering, 100 Hz Imu:
+    360 000 + 360 000 messages an hour) into a log and running the WLS on it, per storage format:
+    messages per second of the whole (read + WLS + pose), the time of every estimator on the log,
+    and the peak memory of read + WLS (tracemalloc: Python and numpy allocations, in a run of its
+    own since tracing slows it down).  Wall and CPU time (the process's, which a shared machine's
+    other load inflates less) are both reported."""
+    import tempfile
+    import tracemalloc
+    from ..wmr import estimators as E, forklift as F, logs, rosbag
+    n = int(round(hours * 3600 * 100))
+    t = np.arange(n) * 0.01
+    beta = 0.4 * np.sin(2 * math.pi * t / 60.0)                  # a slow slalom, 2 m/s
+    geo = E.geometry_from_forklift(F.load())
+    w = -np.tan(beta) * 2.0 / geo.l3
+    log = logs.Log(t, -(2.0 + geo.l12 * w) / geo.r, -(2.0 - geo.l12 * w) / geo.r, beta, None)
+    out = {"hours": hours, "samples": n, "messages": 2 * n, "target_messages_per_s": BAG_TARGET_MSG_PER_S,
+           "what": "read_bag (JointState + Imu) + WLS velocities + pose integration", "storages": {}}
+    with tempfile.TemporaryDirectory(prefix="bench_bag_") as tmp:
+        for storage in storages:
+            path = f"{tmp}/hour_{storage}"
+            t0 = time.perf_counter()
+            rosbag.write_sensor_bag(path, log, storage=storage, yaw_rate=w)
+            write_s = time.perf_counter() - t0
+
+            def read_wls():
+                br = rosbag.read_bag(path)
+                vel = E.Estimator("wls", geo).run(br.log.phi1, br.log.phi2, br.log.beta)
+                return br, E.integrate(br.log.t, vel)
+            best = best_cpu = math.inf
+            for _ in range(2):
+                t0, c0 = time.perf_counter(), time.process_time()
+                br, poses = read_wls()
+                best = min(best, time.perf_counter() - t0)
+                best_cpu = min(best_cpu, time.process_time() - c0)
+            est = {}
+            for m in E.MODELS:
+                t0 = time.perf_counter()
+                E.Estimator(m, geo).run(br.log.phi1, br.log.phi2, br.log.beta)
+                est[m] = time.perf_counter() - t0
+            del br, poses
+            tracemalloc.start()
+            read_wls()
+            peak = tracemalloc.get_traced_memory()[1]
+            tracemalloc.stop()
+            out["storages"][storage] = {"write_s": write_s, "read_wls_s": best, "messages_per_s": 2 * n / best,
+                                        "read_wls_cpu_s": best_cpu, "messages_per_cpu_s": 2 * n / best_cpu,
+                                        "estimators_s": est, "peak_memory_MB": peak / 2 ** 20,
+                                        "peak_bytes_per_sample": peak / n}
+    first = out["storages"][storages[0]]
+    out.update(storage=storages[0], messages_per_s=first["messages_per_s"], peak_memory_MB=first["peak_memory_MB"],
+               messages_per_cpu_s=first["messages_per_cpu_s"],
+               meets_target=first["messages_per_s"] >= BAG_TARGET_MSG_PER_S)
+    return out
+
+
 UNCERTAINTY_TOLS = ("m=0.5", "c_y=0.24:0.26", "K=130:160", "k_v=60000:67000")
 
 
@@ -208,10 +268,11 @@ def backend_times(name: str, repeat: int) -> dict:
             "threshold": thr["torque"], "verdict": first.verdict, "repeats": [rc, rt]}
 
 
-def run_bench(repeat: int = 5, sweep: bool = True, uncertainty: bool = True) -> dict:
+def run_bench(repeat: int = 5, sweep: bool = True, uncertainty: bool = True, bag: bool = True) -> dict:
     """The benchmark of ``make bench``: per backend the median wall times (s) of one climb and one
     threshold search, measured in the same run, with their speed-ups against the scipy baseline;
-    the Fig. 7 sweep on 2 workers; a 1000-sample uncertainty run; the estimator cost per sample."""
+    the Fig. 7 sweep on 2 workers; a 1000-sample uncertainty run; the estimator cost per sample;
+    reading a one-hour ROS 2 bag with the WLS (``bag.messages_per_s``, ``bag.peak_memory_MB``)."""
     from .. import backends as B
     per = {name: backend_times(name, repeat) for name in BENCH_BACKENDS}
     base = per["scipy"]
@@ -239,6 +300,7 @@ def run_bench(repeat: int = 5, sweep: bool = True, uncertainty: bool = True) -> 
         "repeat": repeat, "case": f"h = {H} m, step {WILHELM2007.T0} -> {T_CLIMB} N m at t_step, until the top; "
                                   f"threshold: 16 mm step input to 1e-3 N m",
         "estimator_cost_per_sample": estimator_cost(repeat),
+        "bag": bag_throughput() if bag else None,
         "jit": jit_enabled(),
         "machine": machine(),
     }
@@ -279,6 +341,13 @@ def markdown_table(res: dict) -> str:
         lines.append(f"Monte Carlo of the 16 mm step threshold ({un['samples']} samples, {un['workers']} processes, "
                      f"tolerances {', '.join(un['tolerances'])}): {un['wall_s']:.1f} s, "
                      f"{un['simulations_per_threshold']:.1f} simulations per threshold.")
+    bg = res.get("bag")
+    if bg:
+        lines.append(f"ROS 2 bag, one hour at 100 Hz ({bg['messages']} JointState and Imu messages), read + WLS: " +
+                     ", ".join(f"{k} {v['messages_per_s'] / 1e3:.0f} k messages/s ({v['read_wls_s']:.2f} s; "
+                               f"{v['messages_per_cpu_s'] / 1e3:.0f} k per CPU second; peak "
+                               f"{v['peak_memory_MB']:.0f} MB)" for k, v in bg["storages"].items()) +
+                     f" (target {bg['target_messages_per_s'] / 1e3:.0f} k messages/s).")
     lines.append(f"Machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, load average "
                  f"{m['load_average_1min']:.1f} during the run (the machine was shared).")
     return "\n".join(lines)

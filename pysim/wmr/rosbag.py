@@ -292,7 +292,7 @@ def decode(msgtype: str, raws: list, deserialize) -> list[tuple[tuple, np.ndarra
     """Decode a chunk of raw messages of one type into groups (key, message indices, stamps ns,
     {field: (m, count) array}); same-layout messages at once with numpy, the rest through
     ``deserialize(raw)`` (the library's deserialiser)."""
-    lengths = np.fromiter((len(r) for r in raws), np.int64, len(raws))
+    lengths = np.fromiter(map(len, raws), np.int64, len(raws))
     groups, slow = [], []
     for L in np.unique(lengths):
         idx = np.flatnonzero(lengths == L)
@@ -486,13 +486,14 @@ def _read(reader, path: Path, cfg: RosConfig, record_time: bool, progress, error
     # one connection after the other, CHUNK messages at a time (islice and list run in C): every
     # stream is sorted by time afterwards, so the bag's interleaving of topics is not needed
     for c in conns:
-        it = reader.messages(connections=[c])
+        it = c.owner.messages(connections=[c])     # the connection's own bag reader: no merge of bags
         while True:
             batch = list(islice(it, CHUNK))
             if not batch:
                 break
             counts[role[c.id]] += len(batch)
-            flush(c, [b[2] for b in batch], np.fromiter((b[1] for b in batch), np.int64, len(batch)))
+            _, recs, raws = zip(*batch)
+            flush(c, raws, np.array(recs, np.int64))
             if progress:
                 progress(len(batch))
     return _assemble(path, cfg, streams, seen_names, counts, record_time, imu is not None, truth)
