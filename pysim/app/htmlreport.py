@@ -195,6 +195,14 @@ def write(outdir: Path, results: dict) -> Path:
                              "calibrated parameters"], srows,
                             "J (eq. 82) against the true final pose, calibrated on 10 runs, tested on 5 held-out runs; "
                             "also the paper-style J against the start pose."))
+        bp = slip.get("bag_path")
+        if bp:
+            parts.append(f"<p>The same numbers come through the ROS bag path: the {bp['runs']} held-out runs were written "
+                         f"as ROS 2 bags ({bp['storage']}, {bp['messages']} JointState and ground-truth Odometry messages), "
+                         f"read back with <code>pysim.wmr.rosbag</code> (what <code>pysim estimate --bag</code> does) "
+                         f"and every calibrated estimator's test J computed again from them: the largest difference "
+                         f"from the table is {bp['max_abs_J_difference']:.1e} (J is a fraction; the table shows "
+                         f"percent to two decimals).</p>")
         for name in ("fig_slip_paths_rectangle.png", "fig_slip_paths_eight.png", "fig_slip_paths_turns3.png",
                      "fig_slip_sensors.png"):
             if (outdir / name).exists():

@@ -25,7 +25,7 @@ from ..climb.statics import nondimensional_static, quasi_static_threshold, rigid
 from ..climb.thresholds import make_input, min_torque
 
 __all__ = ["plot_beyond", "RAMP_RATE", "FIG7_K", "FIG7_H_OVER_R", "STIFF", "PUBLISHED", "table2", "fig7", "plot_all",
-           "slip_odometry", "run_all"]
+           "slip_odometry", "slip_bag_path", "run_all"]
 
 RAMP_RATE = 0.5            # N m/s, Table II ramp input
 FIG7_K = (50.0, 146.0, 500.0, 2000.0)
@@ -261,6 +261,7 @@ def slip_odometry(outdir: Path) -> dict:
     data = res.pop("_data")
     fk = F.load()
     geo = E.geometry_from_forklift(fk)
+    res["bag_path"] = slip_bag_path(geo, res, data)
     test = data["saturating"][1]
     cal = res["scenarios"]["saturating"]["estimators"]
     styles = {"wls": "-", "ls": "--", "kf1": ":", "kf2": "-.", "dm": (0, (5, 1, 1, 1))}
@@ -302,6 +303,31 @@ def slip_odometry(outdir: Path) -> dict:
     res["figures"] = figures
     write_json(outdir / "slip_benchmark.json", res, indent=2)
     return res
+
+
+def slip_bag_path(geo, res: dict, data: dict, storage: str = "mcap") -> dict:
+    """The held-out runs of every scenario through the ROS bag path: each written as a ROS 2 bag
+    (JointState, the truth as Odometry), read back, and every calibrated estimator's J on the
+    test set computed again from the bags; the largest difference from the table's J."""
+    import tempfile
+    from ..wmr import evaluate as V, rosbag
+    out = {"storage": storage, "runs": 0, "messages": 0, "max_abs_J_difference": 0.0, "per_scenario": {}}
+    with tempfile.TemporaryDirectory(prefix="slip_bags_") as tmp:
+        for sc, (_, test) in data.items():
+            bag_logs = []
+            for k, log in enumerate(test.logs):
+                path = Path(tmp) / f"{sc}_{k}"
+                w = rosbag.write_sensor_bag(path, log, storage=storage)
+                out["messages"] += sum(w["messages"].values())
+                bag_logs.append(rosbag.read_bag(path).log)
+            diffs = {}
+            for m, e in res["scenarios"][sc]["estimators"].items():
+                J_bag = V.J_of(m, geo, bag_logs, test.net_rotations, e["params"], True)
+                diffs[m] = abs(J_bag - e["J_test"])
+            out["per_scenario"][sc] = {"runs": len(bag_logs), "max_abs_J_difference": max(diffs.values())}
+            out["runs"] += len(bag_logs)
+            out["max_abs_J_difference"] = max(out["max_abs_J_difference"], max(diffs.values()))
+    return out
 
 
 def run_all(P: CartParams, out: str) -> dict:

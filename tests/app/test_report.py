@@ -34,6 +34,9 @@ def test_make_run_writes_the_report(tmp_path):
         assert section in text, section
     assert text.count("<figcaption>") == len(images)
     res = json.loads((tmp_path / "results.json").read_text())
+    bp = res["slip_odometry"]["bag_path"]                     # the slip table's J again through ROS 2 bags
+    assert "The same numbers come through the ROS bag path" in text
+    assert bp["runs"] == 10 and bp["max_abs_J_difference"] < 1e-9
     eq = res["equivalence"]
     assert set(eq) == {"casadi", "fmu-me", "fmu-cs", "modelica"}
     for name, v in eq.items():

@@ -313,3 +313,21 @@ def test_slip_benchmark_calibrates_on_several_bags(forklift_run, tmp_path):
     assert math.isclose(V.J_of("wls", GEO, logs_, [0, 0], wls["params"]), wls["J_train"], rel_tol=1e-12)
     J_one = V.J_of("wls", GEO, [RB.read_bag(d / "run_sqlite3").log], [0], wls["params"])
     assert math.isclose(J_one, wls["J_test"], rel_tol=1e-12)
+
+
+def test_the_reports_bag_path_gives_the_tables_J(forklift_run):
+    """report.slip_bag_path writes held-out runs as bags and recomputes the table's J from them."""
+    from pysim.app.report import slip_bag_path
+    from pysim.wmr import evaluate as V
+    d, _ = forklift_run
+    full = logs.read(d / "run.csv")
+    half = logs.Log(full.t[:900], full.phi1[:900], full.phi2[:900], full.beta[:900], full.truth[:900])
+    test = V.Dataset("linear", [full, half], [2 * math.pi, 0.0], ["rectangle", "rectangle"], 0.0)
+    est = {m: {"params": dict(E.DEFAULTS[m]), "J_test": V.J_of(m, GEO, test.logs, test.net_rotations, E.DEFAULTS[m])}
+           for m in E.MODELS}
+    out = slip_bag_path(GEO, {"scenarios": {"linear": {"estimators": est}}}, {"linear": (None, test)})
+    assert out["runs"] == 2 and out["messages"] == 2 * (full.t.size + 900)
+    assert 0 <= out["max_abs_J_difference"] < 1e-9
+    # and the check can fail: a table J that the bags do not give is found
+    est["wls"]["J_test"] += 1e-6
+    assert slip_bag_path(GEO, {"scenarios": {"linear": {"estimators": est}}}, {"linear": (None, test)})["max_abs_J_difference"] > 9e-7
