@@ -20,8 +20,8 @@ Subpackages: ``core`` (errors, files, JSON), ``climb`` (the step-climbing model 
 from .core.version import __version__  # noqa: E402
 from .api import (ESTIMATORS, WILHELM2007, CartParams, ClimbResult, FreeOptions, FreeResult, Geometry, Log,  # noqa: E402
                   Mobility, PathError, Robot, StaticTorque, Threshold, climb, climb_free, estimate, load_cart,
-                  load_robot, min_torque, min_torque_free, mobility, read_log, static_torque)
+                  load_robot, min_torque, min_torque_free, mobility, read_bag, read_log, static_torque)
 
 __all__ = ["__version__", "WILHELM2007", "CartParams", "ClimbResult", "StaticTorque", "Threshold", "Mobility",
            "Robot", "Geometry", "Log", "PathError", "ESTIMATORS", "load_cart", "static_torque", "climb",
-           "min_torque", "FreeOptions", "FreeResult", "climb_free", "min_torque_free", "load_robot", "mobility", "read_log", "estimate"]
+           "min_torque", "FreeOptions", "FreeResult", "climb_free", "min_torque_free", "load_robot", "mobility", "read_log", "read_bag", "estimate"]

@@ -35,7 +35,7 @@ from .wmr.robot import Robot
 
 __all__ = ["WILHELM2007", "CartParams", "ClimbResult", "StaticTorque", "Threshold", "Mobility", "Robot",
            "Geometry", "Log", "PathError", "ESTIMATORS", "load_cart", "static_torque", "climb", "min_torque",
-           "FreeOptions", "FreeResult", "climb_free", "min_torque_free", "load_robot", "mobility", "read_log", "estimate"]
+           "FreeOptions", "FreeResult", "climb_free", "min_torque_free", "load_robot", "mobility", "read_log", "read_bag", "estimate"]
 
 ESTIMATORS = ("wls", "ls", "kf1", "kf2", "dm")
 
@@ -183,6 +183,17 @@ def read_log(path: str | Path) -> Log:
     """A forklift sensor log (CSV: t [s], phi1_dot, phi2_dot [rad/s], beta3 [rad], optionally the
     true pose x, y [m], theta [rad])."""
     return _logs.read(path)
+
+
+def read_bag(path: str | Path, robot: str | Path | None = None, *, record_time: bool = False) -> Log:
+    """A forklift sensor log from a ROS bag (ROS 2 sqlite3 or MCAP, or ROS 1): JointState wheel
+    rates and steering angle, and the ground truth if the bag has one, on the encoder stamps (t in
+    s from the first one), in this project's frame and sign conventions; joints, topics and signs
+    from the robot file's ``[ros]`` table (default: the example forklift's).  ``record_time``: time
+    the messages by the bag's record time instead of their header stamps."""
+    from .wmr import forklift, rosbag
+    cfg = rosbag.load_config(robot or forklift.DEFAULT_FILE)
+    return rosbag.read_bag(path, cfg, record_time=record_time).log
 
 
 def estimate(log: Log, model: str = "wls", geometry: Geometry | None = None, params: dict | None = None,

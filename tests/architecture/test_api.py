@@ -9,6 +9,7 @@ import inspect
 import pkgutil
 import re
 
+import numpy as np
 import pytest
 
 from conftest import ROOT
@@ -86,3 +87,8 @@ def test_the_api_estimates_a_path_from_a_log(tmp_path):
     from pysim.core.errors import InputError
     with pytest.raises(InputError, match="unknown estimator"):
         pysim.estimate(log, "nonsense")
+    from pysim.wmr import rosbag
+    rosbag.write_sensor_bag(tmp_path / "bag", log)
+    from_bag = pysim.read_bag(tmp_path / "bag")
+    assert np.allclose(from_bag.phi1, log.phi1) and np.allclose(from_bag.truth, log.truth)
+    assert pysim.estimate(from_bag, "dm", net_rotation=run["net_rotation"]).J_true == pytest.approx(est.J_true, abs=1e-9)
