@@ -11,9 +11,11 @@ answer the same question.  Every figure is the median of ``repeat`` runs.
 from __future__ import annotations
 
 import math
+import os
 import platform
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -169,7 +171,8 @@ def bag_throughput(hours: float = BAG_HOURS, storages=("sqlite3", "mcap")) -> di
     360 000 + 360 000 messages an hour) into a log and running the WLS on it, per storage format:
     messages per second of the whole (read + WLS + pose), the time of every estimator on the log,
     and the peak memory of read + WLS (tracemalloc: Python and numpy allocations, in a run of its
-    own since tracing slows it down).  Wall and CPU time (the process's, which a shared machine's
+    own since tracing slows it down); beside it the library's reader alone on the same bag (every
+    message fetched, none decoded), the floor of any reader built on it.  Wall and CPU time (the process's, which a shared machine's
     other load inflates less) are both reported."""
     import tempfile
     import tracemalloc
@@ -199,6 +202,14 @@ def bag_throughput(hours: float = BAG_HOURS, storages=("sqlite3", "mcap")) -> di
                 br, poses = read_wls()
                 best = min(best, time.perf_counter() - t0)
                 best_cpu = min(best_cpu, time.process_time() - c0)
+            # the library's reader alone on the same bag (every message fetched, nothing decoded)
+            from rosbags.highlevel import AnyReader
+            t0, c0 = time.perf_counter(), time.process_time()
+            with AnyReader([Path(path)]) as rd:
+                for c in rd.connections:
+                    for _ in c.owner.messages(connections=[c]):
+                        pass
+            lib_wall, lib_cpu = time.perf_counter() - t0, time.process_time() - c0
             est = {}
             for m in E.MODELS:
                 t0 = time.perf_counter()
@@ -211,11 +222,13 @@ def bag_throughput(hours: float = BAG_HOURS, storages=("sqlite3", "mcap")) -> di
             tracemalloc.stop()
             out["storages"][storage] = {"write_s": write_s, "read_wls_s": best, "messages_per_s": 2 * n / best,
                                         "read_wls_cpu_s": best_cpu, "messages_per_cpu_s": 2 * n / best_cpu,
+                                        "library_read_only_messages_per_s": 2 * n / lib_wall,
+                                        "library_read_only_messages_per_cpu_s": 2 * n / lib_cpu,
                                         "estimators_s": est, "peak_memory_MB": peak / 2 ** 20,
                                         "peak_bytes_per_sample": peak / n}
     first = out["storages"][storages[0]]
     out.update(storage=storages[0], messages_per_s=first["messages_per_s"], peak_memory_MB=first["peak_memory_MB"],
-               messages_per_cpu_s=first["messages_per_cpu_s"],
+               messages_per_cpu_s=first["messages_per_cpu_s"], load_average_1min=os.getloadavg()[0],
                meets_target=first["messages_per_s"] >= BAG_TARGET_MSG_PER_S)
     return out
 
@@ -308,7 +321,6 @@ def run_bench(repeat: int = 5, sweep: bool = True, uncertainty: bool = True, bag
 
 def machine() -> dict:
     """The machine the benchmark ran on: CPU, cores, load, Python."""
-    import os
     cpu = platform.processor() or platform.machine()
     try:
         for line in open("/proc/cpuinfo"):
@@ -345,7 +357,8 @@ def markdown_table(res: dict) -> str:
     if bg:
         lines.append(f"ROS 2 bag, one hour at 100 Hz ({bg['messages']} JointState and Imu messages), read + WLS: " +
                      ", ".join(f"{k} {v['messages_per_s'] / 1e3:.0f} k messages/s ({v['read_wls_s']:.2f} s; "
-                               f"{v['messages_per_cpu_s'] / 1e3:.0f} k per CPU second; peak "
+                               f"{v['messages_per_cpu_s'] / 1e3:.0f} k per CPU second, the library's reader alone "
+                               f"{v['library_read_only_messages_per_cpu_s'] / 1e3:.0f} k; peak "
                                f"{v['peak_memory_MB']:.0f} MB)" for k, v in bg["storages"].items()) +
                      f" (target {bg['target_messages_per_s'] / 1e3:.0f} k messages/s).")
     lines.append(f"Machine: {m['cpu']}, {m['cores']} cores, Python {m['python']}, load average "

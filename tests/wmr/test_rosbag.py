@@ -331,3 +331,13 @@ def test_the_reports_bag_path_gives_the_tables_J(forklift_run):
     # and the check can fail: a table J that the bags do not give is found
     est["wls"]["J_test"] += 1e-6
     assert slip_bag_path(GEO, {"scenarios": {"linear": {"estimators": est}}}, {"linear": (None, test)})["max_abs_J_difference"] > 9e-7
+
+
+def test_the_bench_measures_reading_a_bag_with_the_wls():
+    """``pysim bench``'s bag figure on a 36-second log (structure and counts; no timing asserted)."""
+    from pysim.app.bench import bag_throughput
+    b = bag_throughput(hours=0.01)
+    assert b["samples"] == 3600 and b["messages"] == 7200 and set(b["storages"]) == {"sqlite3", "mcap"}
+    for v in b["storages"].values():
+        assert v["messages_per_s"] > 0 and v["peak_memory_MB"] > 0 and set(v["estimators_s"]) == set(E.MODELS)
+    assert b["messages_per_s"] == b["storages"]["sqlite3"]["messages_per_s"] and isinstance(b["meets_target"], bool)
