@@ -36,6 +36,7 @@ deserialiser (so are ROS 1 bags).  Only the numbers needed are kept (about 100 b
 
 from __future__ import annotations
 
+import gc
 import math
 import os
 import shutil
@@ -411,13 +412,19 @@ def read_bag(path: str | Path, cfg: RosConfig = RosConfig(), *, record_time: boo
         reader.open()
     except errors as exc:
         raise _bag_error(path, exc) from None
+    # the cyclic garbage collector would walk the chunk's ~65 000 message tuples again and again
+    # (a third of the reading time); reading makes no reference cycles, so it pauses meanwhile
+    collecting = gc.isenabled()
+    gc.disable()
     try:
-        return _read(reader, path, cfg, record_time, progress, errors)
+        return _read(reader, path, cfg, record_time, progress)
     except InputError:
         raise
     except errors as exc:
         raise _bag_error(path, exc) from None
     finally:
+        if collecting:
+            gc.enable()
         try:
             reader.close()
         except errors:
@@ -437,7 +444,7 @@ def _topic(reader, path, name: str, types: tuple, required: bool):
     return conns
 
 
-def _read(reader, path: Path, cfg: RosConfig, record_time: bool, progress, errors) -> BagRead:
+def _read(reader, path: Path, cfg: RosConfig, record_time: bool, progress) -> BagRead:
     js = _topic(reader, path, cfg.joint_topic, (JOINT_STATE,), True)
     imu = _topic(reader, path, cfg.imu_topic, (IMU,), "imu" in cfg.required)
     truth = _topic(reader, path, cfg.truth_topic, TRUTH_TYPES, "truth" in cfg.required)
@@ -618,8 +625,9 @@ class _TemplateWriter:
             for k, (o, n) in flds.items():
                 if k in vals:
                     mat[:, o:o + 8 * n] = np.ascontiguousarray(vals[k], "<f8").view(np.uint8).reshape(m, 8 * n)
-        for i in range(m):
-            self.w.write(self.conn, int(stamps_ns[i]), mat[i].tobytes())
+        buf, L, write, conn = mat.tobytes(), mat.shape[1], self.w.write, self.conn
+        for i, ns in enumerate(stamps_ns.tolist()):
+            write(conn, ns, buf[i * L:(i + 1) * L])
 
 
 def _write_bag(path: Path, storage: str, fill):
