@@ -62,7 +62,7 @@ ODOMETRY = "nav_msgs/msg/Odometry"
 POSE_STAMPED = "geometry_msgs/msg/PoseStamped"
 TF_MESSAGE = "tf2_msgs/msg/TFMessage"
 TRUTH_TYPES = (ODOMETRY, POSE_STAMPED, TF_MESSAGE)
-CHUNK = 65536                # messages read before a chunk is decoded
+CHUNK = 16384                # messages read before a chunk is decoded
 GAP_FACTOR = 1.5             # a period above 1.5 x the median period is a gap (one lost message is one)
 STORAGES = ("mcap", "sqlite3")
 NS = 1_000_000_000
@@ -355,8 +355,11 @@ class _Stream:
         if not self.t:
             return np.zeros(0, np.int64), np.zeros((0,) + (() if not self.v else self.v[0].shape[1:]))
         t, v, o = np.concatenate(self.t), np.concatenate(self.v), np.concatenate(self.order)
-        k = np.argsort(o, kind="stable")                   # back into the order of the bag
-        return t[k], v[k]
+        self.t, self.v, self.order = [], [], []            # the pieces are not needed any more
+        if o.size > 1 and np.any(np.diff(o) < 0):          # back into the order of the bag
+            k = np.argsort(o, kind="stable")
+            t, v = t[k], v[k]
+        return t, v
 
 
 def _ordered(t: np.ndarray, v: np.ndarray, what: str, info: dict):
