@@ -60,7 +60,10 @@ def read(args, path, cfg):
     """Read one bag with a progress bar; gaps and out-of-order messages are reported on stderr."""
     from ..wmr import rosbag
     with progress_bar(args, f"reading {path}") as bar:
-        br = rosbag.read_bag(path, cfg, record_time=args.record_time, progress=bar.update)
+        def total(n):
+            bar.total = n
+            bar.refresh()
+        br = rosbag.read_bag(path, cfg, record_time=args.record_time, progress=bar.update, total=total)
     warn_gaps(br.info)
     return br
 

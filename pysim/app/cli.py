@@ -707,14 +707,20 @@ def cmd_estimate(args):
     else:
         vel, cov = est.run(log.phi1, log.phi2, log.beta), None
     res = V.path_error(log, vel, rot)
-    if not (math.isfinite(res.J) and res.distance > 0 and res.angle > 0):
-        raise InputError(f"{source}: J is undefined for this log: the estimated path travels {res.distance:.3g} m "
-                         f"and turns {res.angle:.3g} rad (J divides by both; it is meant for closed paths)")
+    undefined = not (math.isfinite(res.J) and res.distance > 0 and res.angle > 0)
+    why = (f"J is undefined for this log: the estimated path travels {res.distance:.3g} m and turns "
+           f"{res.angle:.3g} rad (J divides by both; it is meant for closed paths)")
+    if undefined and br is None:
+        raise InputError(f"{source}: {why}")
+    if undefined:                          # a recorded drive still gets its odometry, without J
+        res.J = res.J_true = None
     out = {"model": args.model, "log": source, "final_pose": [float(v) for v in res.final_pose],
            "distance": res.distance, "angle": res.angle, "J": res.J, "J_true": res.J_true,
            "samples": int(log.t.size), "geometry": geo, "params": est.params,
            "units": {"final_pose": ["m", "m", "rad"], "distance": "m", "angle": "rad", "J": "1"}}
-    lines = []
+    lines = [why] if undefined else []
+    if undefined:
+        out["J_note"] = why
     if br is not None:
         out["bag"] = br.info
         if br.imu_yaw_rate is not None:
@@ -735,9 +741,9 @@ def cmd_estimate(args):
         lines.append(f"wrote {args.out_bag}: nav_msgs/Odometry on {cfg.odom_topic}, tf {cfg.odom_frame} -> "
                      f"{cfg.base_frame} on {cfg.tf_topic} ({args.bag_storage})")
     emit(args, out, [f"{args.model}: final pose x = {res.final_pose[0]:.3f} m, y = {res.final_pose[1]:.3f} m, "
-                     f"theta = {math.degrees(res.final_pose[2]):.2f} deg after {res.distance:.1f} m",
-                     f"J = {100 * res.J:.2f} %" + ("" if res.J_true is None else f", J_true = {100 * res.J_true:.2f} %")]
-         + lines)
+                     f"theta = {math.degrees(res.final_pose[2]):.2f} deg after {res.distance:.1f} m"] +
+         ([] if undefined else [f"J = {100 * res.J:.2f} %" +
+                                ("" if res.J_true is None else f", J_true = {100 * res.J_true:.2f} %")]) + lines)
 
 
 def cmd_simulate_forklift(args):

@@ -397,9 +397,11 @@ def _read_errors():
             KeyError, IndexError, ValueError, UnicodeDecodeError, AssertionError)
 
 
-def read_bag(path: str | Path, cfg: RosConfig = RosConfig(), *, record_time: bool = False, progress=None) -> BagRead:
+def read_bag(path: str | Path, cfg: RosConfig = RosConfig(), *, record_time: bool = False, progress=None,
+             total=None) -> BagRead:
     """Read a bag (a ROS 2 bag folder or its .db3 / .mcap file, or a ROS 1 .bag file) into a sensor
-    log on the encoder stamps; ``progress(n)`` is called with the messages read."""
+    log on the encoder stamps; ``total(n)`` is told how many messages will be read, ``progress(n)``
+    is called with the messages read."""
     from rosbags.highlevel import AnyReader
     path = Path(path)
     if not path.exists():
@@ -420,7 +422,7 @@ def read_bag(path: str | Path, cfg: RosConfig = RosConfig(), *, record_time: boo
     collecting = gc.isenabled()
     gc.disable()
     try:
-        return _read(reader, path, cfg, record_time, progress)
+        return _read(reader, path, cfg, record_time, progress, total)
     except InputError:
         raise
     except errors as exc:
@@ -447,12 +449,14 @@ def _topic(reader, path, name: str, types: tuple, required: bool):
     return conns
 
 
-def _read(reader, path: Path, cfg: RosConfig, record_time: bool, progress) -> BagRead:
+def _read(reader, path: Path, cfg: RosConfig, record_time: bool, progress, total) -> BagRead:
     js = _topic(reader, path, cfg.joint_topic, (JOINT_STATE,), True)
     imu = _topic(reader, path, cfg.imu_topic, (IMU,), "imu" in cfg.required)
     truth = _topic(reader, path, cfg.truth_topic, TRUTH_TYPES, "truth" in cfg.required)
     conns = js + (imu or []) + (truth or [])
     role = {c.id: ("js" if c in js else "imu" if imu and c in imu else "truth") for c in conns}
+    if total:
+        total(sum(c.msgcount for c in conns))
     joints = {cfg.right_wheel: "right", cfg.left_wheel: "left", cfg.steering: "steer"}
     streams = {k: _Stream() for k in ("right", "left", "steer", "right_pos", "left_pos", "imu", "truth")}
     seen_names: set = set()

@@ -341,3 +341,16 @@ def test_the_bench_measures_reading_a_bag_with_the_wls():
     for v in b["storages"].values():
         assert v["messages_per_s"] > 0 and v["peak_memory_MB"] > 0 and set(v["estimators_s"]) == set(E.MODELS)
     assert b["messages_per_s"] == b["storages"]["sqlite3"]["messages_per_s"] and isinstance(b["meets_target"], bool)
+
+
+def test_a_straight_recorded_drive_gets_its_odometry_without_J(tmp_path):
+    """J divides by the angle turned: a CSV log that does not turn is refused (it is meant for closed
+    paths), a bag still gets its odometry, with J null and the reason."""
+    t, vr, vl, _, pose = drive(200, 0.01, 1.5, 0.0, GEO.r, GEO.l12, GEO.l3)
+    write_ros2(tmp_path / "straight", [("/joint_states", T0 + round(t[k] * 1e9),
+                                        joint_state(T0 + round(t[k] * 1e9), JOINTS, [0, 0, 0], [vr, vl, 0]))
+                                       for k in range(200)])
+    out, _ = run_json(["estimate", "--bag", str(tmp_path / "straight"), "--out-bag", str(tmp_path / "odo")])
+    assert out["J"] is None and "J is undefined" in out["J_note"]
+    assert math.isclose(out["final_pose"][1], 1.5 * t[-1], rel_tol=1e-12) and abs(out["final_pose"][0]) < 1e-12
+    assert (tmp_path / "odo" / "metadata.yaml").is_file()
