@@ -96,7 +96,7 @@ def _to_ros1(msg, store1):
     for f in dataclasses.fields(cls):
         v = getattr(msg, f.name, None)
         if f.name == "seq":
-            v = 0
+            v = 256                 # its bytes 00 01 00 00 begin the message like a CDR header would
         elif f.name == "stamp" and hasattr(v, "nanosec"):
             v = store1.types["builtin_interfaces/msg/Time"](sec=v.sec, nanosec=v.nanosec)
         elif dataclasses.is_dataclass(v):

@@ -289,12 +289,14 @@ def _from_message(msgtype: str, msg) -> list[tuple[tuple, int, dict]]:
     return [((msg.header.frame_id, ""), ns(msg.header), pose(msg.pose.position, msg.pose.orientation))]
 
 
-def decode(msgtype: str, raws: list, deserialize) -> list[tuple[tuple, np.ndarray, np.ndarray, dict]]:
+def decode(msgtype: str, raws: list, deserialize, cdr: bool = True) -> list[tuple[tuple, np.ndarray, np.ndarray, dict]]:
     """Decode a chunk of raw messages of one type into groups (key, message indices, stamps ns,
-    {field: (m, count) array}); same-layout messages at once with numpy, the rest through
-    ``deserialize(raw)`` (the library's deserialiser)."""
+    {field: (m, count) array}); same-layout CDR messages (``cdr``: a ROS 2 bag) at once with numpy,
+    the rest (and every ROS 1 message) through ``deserialize(raw)`` (the library's deserialiser)."""
     lengths = np.fromiter(map(len, raws), np.int64, len(raws))
     groups, slow = [], []
+    if not cdr:
+        slow, lengths = list(range(len(raws))), lengths[:0]
     for L in np.unique(lengths):
         idx = np.flatnonzero(lengths == L)
         lay = _layout(msgtype, raws[idx[0]])
@@ -464,7 +466,7 @@ def _read(reader, path: Path, cfg: RosConfig, record_time: bool, progress, total
 
     def flush(c, raws, rec):
         mt = c.msgtype
-        for key, idx, st, f in decode(mt, raws, lambda raw: reader.deserialize(raw, mt)):
+        for key, idx, st, f in decode(mt, raws, lambda raw: reader.deserialize(raw, mt), cdr=reader.is2):
             t = rec[idx] if record_time else st
             order = rec[idx]                      # the bag's order: its record time
             r = role[c.id]
