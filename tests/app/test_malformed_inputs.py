@@ -125,7 +125,7 @@ CASES = {
     "unknown climbing wheel": ["climb", *H, "--torque", "4", "--wheel", "middle"],
     "unknown drive": ["static", *H, "--drive", "four"],
     "free-wheel model without spin inertia": ["climb", *H, "--torque", "4", "--wheel", "rear", "--param", "J_w=0"],
-    "free-wheel model on a backend without it": ["climb", *H, "--torque", "4", "--corner-friction", "1", "--backend", "native"],
+    "free-wheel model on a backend without it": ["climb", *H, "--torque", "4", "--corner-friction", "1", "--backend", "modelica"],
     "whole cart with one wheel chosen": ["climb", *H, "--torque", "4", "--whole", "--wheel", "rear"],
     "whole cart into one csv": ["climb", *H, "--torque", "4", "--whole", "--csv", "x.csv"],
     "animation not a gif": ["climb", *H, "--torque", "4", "--animate", "x.png"],
