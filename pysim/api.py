@@ -141,28 +141,30 @@ def min_torque(cart: CartParams, h: float, input: str = "step", *, rate: float |
 
 def climb_free(cart: CartParams, h: float, torque: float, input: str = "step", *, rate: float | None = None,
                corner_friction: float = _freesim.MU_NO_SLIP, approach_speed: float = 0.0, wheel: str = "front",
-               drive: str = "front", t_max: float | None = None) -> FreeResult:
+               drive: str = "front", t_max: float | None = None, backend: str = _backends.DEFAULT) -> FreeResult:
     """One climb with the free-wheel model (docs/free_model.md): Coulomb friction at the corner
     (``corner_friction``, 1), a corner the tyre may leave and hit again, an approach at
     ``approach_speed`` (m/s; the torque input then starts at the impact), the ``wheel`` that meets the
-    step (front or rear) and the driven axles (``drive``: front, rear or all).  The result has the
-    verdict, events, ``series()`` and ``summary()`` with the slip distance (m) and time (s)."""
+    step (front or rear) and the driven axles (``drive``: front, rear or all), on ``backend`` (one of
+    ``backends.FREE_BACKENDS``).  The result has the verdict, events, ``series()`` and ``summary()``
+    with the slip distance (m) and time (s)."""
     opts = FreeOptions(mu=corner_friction, wheel=wheel, drive=drive, approach_speed=approach_speed)
     tin = (_freesim.approach_input(cart, input, torque, rate) if approach_speed > 0
            else _thresholds.make_input(cart, input, torque, rate))
-    return _freesim.simulate_free(cart, h, tin, opts, t_max=t_max)
+    return _backends.free_simulator(backend)(cart, h, tin, opts, t_max=t_max)
 
 
 def min_torque_free(cart: CartParams, h: float, input: str = "step", *, rate: float | None = None,
                     corner_friction: float = _freesim.MU_NO_SLIP, approach_speed: float = 0.0, wheel: str = "front",
-                    drive: str = "front", tol: float = _thresholds.DEFAULT_TOL) -> Threshold:
+                    drive: str = "front", tol: float = _thresholds.DEFAULT_TOL,
+                    backend: str = _backends.FREE_THRESHOLD_DEFAULT) -> Threshold:
     """The smallest torque (N m per driven axle, to ``tol``) with which the free-wheel model climbs
-    (options as ``climb_free``)."""
+    (options as ``climb_free``; searched on ``backend``, native by default)."""
     opts = FreeOptions(mu=corner_friction, wheel=wheel, drive=drive, approach_speed=approach_speed)
-    res = _freesim.min_torque_free(cart, h, opts, input, rate, tol=tol)
+    res = _freesim.min_torque_free(cart, h, opts, input, rate, tol=tol, simulate=_backends.free_simulator(backend))
     return Threshold(torque=res["torque"], bracket=tuple(res["bracket"]), simulations=res["simulations"],
                      input=res["input"], rate=res["rate"], step_height=res["step_height"], tol=res["tol"],
-                     backend="casadi (free-wheel model)")
+                     backend=f"{backend} (free-wheel model)")
 
 
 def load_robot(path: str | Path) -> Robot:
