@@ -15,6 +15,8 @@ model's threshold searches run on FREE_THRESHOLD_DEFAULT (native) too.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from .climb.backend import CASADI, Backend, FunctionBackend
 from .core.errors import InputError
 
@@ -42,6 +44,11 @@ def _fmu_me():
     return simulate_me
 
 
+def _casadi_free():
+    from .climb.freesim import simulate_free
+    return simulate_free
+
+
 def _native_free():
     from .native.free import simulate_free_native
     return simulate_free_native
@@ -58,7 +65,7 @@ def _fmu_free(interface: str):
 
 
 BACKENDS: dict[str, Backend] = {b.name: b for b in (
-    CASADI,
+    replace(CASADI, load_free=_casadi_free),
     FunctionBackend("native", "the whole hybrid simulation in one compiled call (the FMUs' C solver and model "
                               "code, events and failure proof in C)", _native, load_free=_native_free),
     FunctionBackend("modelica", "the Modelica library WheelGround compiled and simulated by rumoca", _modelica),

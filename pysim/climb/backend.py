@@ -82,10 +82,4 @@ def _casadi():
     return simulate
 
 
-def _casadi_free():
-    from .freesim import simulate_free
-    return simulate_free
-
-
-CASADI = FunctionBackend("casadi", "the CasADi model integrated by IDAS (the reference)", _casadi,
-                         load_free=_casadi_free)
+CASADI = FunctionBackend("casadi", "the CasADi model integrated by IDAS (the reference)", _casadi)

@@ -54,7 +54,7 @@ def residual_function(law: str, centripetal: bool, file: str = str(F.DEFAULT_FIL
     else:
         ax, ay = 0.0, 0.0
     x = ca.vertcat(0, 0, 0, vx, vy, w, z[0], z[1], 0, 0, z[2], ax, ay)
-    xdot, _ = F._rhs(x, ca.vertcat(0, 0, z[2]), P, law, fk)
+    xdot, _ = F.plant_rhs(x, ca.vertcat(0, 0, z[2]), P, law, fk)
     vxd, vyd, wd = xdot[3], xdot[4], xdot[5]
     if centripetal:
         r = ca.vertcat(vxd, vyd, wd)

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..core.errors import InputError
 
-__all__ = ["MODELS", "DEFAULTS", "Geometry", "geometry_from_forklift", "wls_velocity",
+__all__ = ["check_params", "MODELS", "DEFAULTS", "Geometry", "geometry_from_forklift", "wls_velocity",
            "wls_velocity_normal_equations", "dm_velocity", "kf_matrices", "K13", "KF_CHUNK",
            "kf_run_compiled", "Estimator", "se2_step", "integrate", "path_length_and_angle"]
 
@@ -56,7 +56,9 @@ def geometry_from_forklift(fk) -> Geometry:
     return Geometry(l12=fk.l12, l3=fk.l3, r=fk.r)
 
 
-def _check_params(model: str, params: dict) -> dict:
+def check_params(model: str, params: dict) -> dict:
+    """The estimator's parameters: the given ones over its defaults, each checked (InputError names
+    an unknown estimator or a bad value)."""
     if model not in MODELS:
         raise InputError(f"unknown estimator {model!r} ({', '.join(MODELS)})")
     out = dict(DEFAULTS[model])
@@ -195,7 +197,7 @@ class Estimator:
     compiled: bool = True           # run(): the compiled Kalman recursion (False: step() per sample)
 
     def __post_init__(self):
-        self.params = _check_params(self.model, self.params)
+        self.params = check_params(self.model, self.params)
         self.Q = K13 ** 2 * np.eye(3)
         self.reset()
 

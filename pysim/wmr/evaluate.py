@@ -32,7 +32,7 @@ from ..core.errors import InputError
 from . import estimators as E
 from .logs import Log, from_array
 
-__all__ = ["FIT_PARAMS", "PathError", "nearest_net_rotation", "path_error", "estimate", "Dataset",
+__all__ = ["path_error_terms", "FIT_PARAMS", "PathError", "nearest_net_rotation", "path_error", "estimate", "Dataset",
            "make_dataset", "J_of", "calibrate", "benchmark", "benchmark_logs"]
 
 FIT_PARAMS = {"wls": ("k11", "k12"), "kf1": ("k14", "k15"), "kf2": ("k16", "k17", "k18"), "ls": (), "dm": ()}
@@ -54,7 +54,7 @@ def nearest_net_rotation(theta0: float, theta_end: float) -> float:
     return 2 * math.pi * round((theta_end - theta0) / (2 * math.pi))
 
 
-def _terms(end, D: float, A: float, ref_xy, ref_th: float) -> tuple[float, float]:
+def path_error_terms(end, D: float, A: float, ref_xy, ref_th: float) -> tuple[float, float]:
     """The two terms of J_i: position error / distance and heading error / angle travelled."""
     e_pos = math.hypot(end[0] - ref_xy[0], end[1] - ref_xy[1])
     e_head = abs(end[2] - ref_th)
@@ -68,8 +68,8 @@ def path_error(log: Log, vel: np.ndarray, net_rotation: float | None = None) -> 
     D, A = E.path_length_and_angle(poses)
     end = poses[-1]
     rot = nearest_net_rotation(pose0[2], end[2]) if net_rotation is None else net_rotation
-    J = 0.5 * sum(_terms(end, D, A, pose0[:2], pose0[2] + rot))
-    J_true = 0.5 * sum(_terms(end, D, A, log.truth[-1, :2], log.truth[-1, 2])) if log.has_truth else None
+    J = 0.5 * sum(path_error_terms(end, D, A, pose0[:2], pose0[2] + rot))
+    J_true = 0.5 * sum(path_error_terms(end, D, A, log.truth[-1, :2], log.truth[-1, 2])) if log.has_truth else None
     return PathError(final_pose=end, distance=D, angle=A, J=J, J_true=J_true, poses=poses)
 
 
@@ -124,7 +124,7 @@ def _residuals(model, geo, logs, rots, params, use_truth: bool) -> np.ndarray:
             ref_xy, ref_th = log.truth[-1, :2], log.truth[-1, 2]
         else:
             ref_xy, ref_th = pose0[:2], pose0[2] + rot
-        res += [math.sqrt(term / (2 * n)) for term in _terms(end, D, A, ref_xy, ref_th)]
+        res += [math.sqrt(term / (2 * n)) for term in path_error_terms(end, D, A, ref_xy, ref_th)]
     return np.array(res)
 
 

@@ -41,7 +41,7 @@ from ..core.resources import robot_file
 from . import traction
 from .robot import Robot
 
-__all__ = ["DEFAULT_FILE", "SUBSTEPS", "STATE", "PLANT_PARAMS", "Forklift", "from_robot", "load",
+__all__ = ["plant_rhs", "DEFAULT_FILE", "SUBSTEPS", "STATE", "PLANT_PARAMS", "Forklift", "from_robot", "load",
            "rhs_function", "plant_functions", "Scenario", "SCENARIOS", "plant_parameters", "PATHS",
            "NET_ROTATION", "path_points", "Experiment", "speed_control", "simulate", "experiments",
            "steady_turn"]
@@ -129,7 +129,7 @@ def load(path: str | Path = DEFAULT_FILE) -> Forklift:
 # ----------------------------------------------------------------------------------------------
 # The plant in CasADi
 # ----------------------------------------------------------------------------------------------
-def _rhs(x, u, P, law: str, fk: Forklift):
+def plant_rhs(x, u, P, law: str, fk: Forklift):
     """Right-hand side of the plant; P is a dict of symbolic parameters."""
     X, Y, th, vx, vy, w, p1d, p2d, p1, p2, b3, axf, ayf = (x[i] for i in range(len(STATE)))
     tau1, tau2, bcmd = u[0], u[1], u[2]
@@ -213,7 +213,7 @@ def rhs_function(law: str, file: str = str(DEFAULT_FILE)) -> ca.Function:
     u = ca.SX.sym("u", 3)
     p = ca.SX.sym("p", len(PLANT_PARAMS))
     P = {n: p[i] for i, n in enumerate(PLANT_PARAMS)}
-    xdot, extra = _rhs(x, u, P, law, fk)
+    xdot, extra = plant_rhs(x, u, P, law, fk)
     return ca.Function("rhs", [x, u, p], [xdot, extra], ["x", "u", "p"], ["xdot", "extra"])
 
 

@@ -45,7 +45,7 @@ from scipy.optimize import least_squares
 
 from ..core.errors import InputError
 from . import estimators as E
-from .evaluate import FIT_PARAMS, _terms
+from .evaluate import FIT_PARAMS, path_error_terms
 
 __all__ = ["GEOMETRY", "SCALE", "UNITS", "UNDETERMINED", "USES_STEERING", "FullGeometry", "nominal",
            "velocities", "run_errors", "J_runs", "calibrate"]
@@ -130,7 +130,7 @@ def _kf_run(kind: str, params: dict, l12: float, l3: float, u1, u2, beta) -> np.
 
 def velocities(model: str, g: FullGeometry, params: dict, log) -> np.ndarray:
     """Body velocities (3, n) of the estimator with the geometry g (all five estimators)."""
-    p = E._check_params(model, params)
+    p = E.check_params(model, params)
     u1, u2, beta = g.r1 * log.phi1, g.r2 * log.phi2, log.beta - g.beta0
     unit = E.Geometry(l12=g.l12, l3=g.l3, r=1.0)
     if model == "dm":
@@ -152,7 +152,7 @@ def run_errors(model: str, g: FullGeometry, params: dict, logs, open_runs=None) 
         vel = velocities(model, g, params, log)
         poses = E.integrate(log.t, vel, tuple(log.truth[0]))
         D, A = E.path_length_and_angle(poses)
-        a, b = _terms(poses[-1], D, A, log.truth[-1, :2], log.truth[-1, 2])
+        a, b = path_error_terms(poses[-1], D, A, log.truth[-1, :2], log.truth[-1, 2])
         out.append((2 * a, 0.0) if is_open else (a, b))
     return np.array(out)
 

@@ -453,7 +453,7 @@ def approximation_levels(fk, cal_wls: dict, train, test, *, law="magic") -> dict
             r["pos_err"].append(float(np.hypot(*(poses[-1, :2] - log.truth[-1, :2]))))
             r["head_err"].append(float(abs(poses[-1, 2] - log.truth[-1, 2])))
             D, A = E.path_length_and_angle(poses)
-            r["J"].append(0.5 * sum(V._terms(poses[-1], D, A, log.truth[-1, :2], log.truth[-1, 2])))
+            r["J"].append(0.5 * sum(V.path_error_terms(poses[-1], D, A, log.truth[-1, :2], log.truth[-1, 2])))
     sp, cv = np.concatenate(speed_all), np.concatenate(curv_all)
     out = {}
     for lv, r in res.items():
