@@ -109,6 +109,15 @@ def fig7_points(results: dict) -> list:
     return [(K, x) for K in f7["dynamic"] for x in f7["h_over_r"]]
 
 
+def _run_time(rt: dict | None) -> str:
+    """The run's own wall time, whole and by section (results["run_time"])."""
+    if not rt:
+        return ""
+    secs = ", ".join(f"{html.escape(k)} {v:.1f} s" for k, v in rt["sections_s"].items())
+    return (f"<p>This run took {rt['total_s']:.1f} s of wall time on {rt['cores']} cores (before writing this page): "
+            f"{secs}.</p>")
+
+
 def write(outdir: Path, results: dict) -> Path:
     """Write ``outdir/report.html`` from the results of ``make run``; returns its path."""
     t2 = results["table2"]
@@ -130,6 +139,7 @@ def write(outdir: Path, results: dict) -> Path:
     parts = [f"<h1>pysim {__version__}: wheel&ndash;ground interaction report</h1>",
              f"<p>Generated {time.strftime('%Y-%m-%d %H:%M:%S')} on {html.escape(platform.node())} "
              f"({html.escape(platform.machine())}, Python {platform.python_version()}). All quantities SI.</p>",
+             _run_time(results.get("run_time")),
              "<h2>1. Step climbing with an elastic wheel (Wilhelm et al. 2007)</h2>",
              _table(["step height [mm]", "rigid static [N m]", "published static [N m]", "quasi-static elastic [N m]"],
                     static_rows, "Table II, static column: the rigid-wheel torque at the base of the step (virtual "

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -330,11 +331,29 @@ def slip_bag_path(geo, res: dict, data: dict, storage: str = "mcap") -> dict:
     return out
 
 
+class _Clock:
+    """Wall time of each section of the run (s), and of the whole run."""
+
+    def __init__(self):
+        self.t0 = self.t = time.perf_counter()
+        self.sections: dict[str, float] = {}
+
+    def lap(self, name: str):
+        now = time.perf_counter()
+        self.sections[name] = self.sections.get(name, 0.0) + now - self.t
+        self.t = now
+
+    def summary(self) -> dict:
+        return {"total_s": time.perf_counter() - self.t0, "sections_s": dict(self.sections), "cores": os.cpu_count()}
+
+
 def run_all(P: CartParams, out: str) -> dict:
     """Everything ``make run`` writes into ``out``: results.json, Table II, figures, report.html."""
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
+    clock = _Clock()
     rows = table2(P)
+    clock.lap("Table II")
     row16 = next(r for r in rows if abs(r["step_height"] - 0.016) < 1e-12)
     T_fig = row16["step"] + 0.01
     climb = simulate(P, 0.016, make_input(P, "step", T_fig))
@@ -342,8 +361,11 @@ def run_all(P: CartParams, out: str) -> dict:
     T_rigid = rigid_static(P, 0.016)["torque"] + 0.01
     rigid = simulate(stiff, 0.016, make_input(stiff, "step", T_rigid))
     climb_392 = simulate(P, 0.016, make_input(P, "step", 3.92))
+    clock.lap("paper's climbs")
     f7 = fig7(P)
+    clock.lap("Fig. 7")
     plot_all(P, outdir, climb, rigid, f7)
+    clock.lap("paper's figures")
 
     cells = table2_cells(rows)
     write_csv(outdir / "table2.csv",
@@ -386,13 +408,18 @@ def run_all(P: CartParams, out: str) -> dict:
     from . import beyondreport
     results["beyond"] = beyondreport.run(P, outdir)
     plot_beyond(results["beyond"], outdir)
+    clock.lap("beyond the paper")
     slip = slip_odometry(outdir)
     results["slip_odometry"] = slip
+    clock.lap("slip odometry")
     from . import bench, htmlreport
     results["equivalence"] = htmlreport.equivalence(P)
     results["mobility"] = htmlreport.mobility_table(robots_dir())
+    clock.lap("toolchains and mobility")
     results["bench"] = bench.run_bench(repeat=1, uncertainty=False)
+    clock.lap("benchmark")
     results["figures"] = sorted(p.name for p in outdir.glob("fig*.png"))
+    results["run_time"] = clock.summary()         # the report states its own wall time
     write_json(outdir / "results.json", results, indent=2)
     results["report"] = str(htmlreport.write(outdir, results))
     for sc, d in slip["scenarios"].items():
