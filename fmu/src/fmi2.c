@@ -127,7 +127,7 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     CHECK_INSTANCE();
     if (check_arrays(INST, "fmi2GetBoolean", vr, nvr, value) != ST_OK) return fmi2Error;
     for (i = 0; i < nvr; i++) {
-        int v;
+        int v = 0;
         if (instance_get_bool(INST, "fmi2GetBoolean", vr[i], &v) != ST_OK) return fmi2Error;
         value[i] = v ? fmi2True : fmi2False;
     }

@@ -141,7 +141,7 @@ fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference vr[], 
     CHECK_INSTANCE();
     if (check_arrays(INST, "GetBoolean", vr, nvr, values, nValues) != ST_OK) return fmi3Error;
     for (i = 0; i < nvr; i++) {
-        int v;
+        int v = 0;
         if (instance_get_bool(INST, "GetBoolean", vr[i], &v) != ST_OK) return fmi3Error;
         values[i] = v ? fmi3True : fmi3False;
     }

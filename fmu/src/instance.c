@@ -318,25 +318,40 @@ int instance_do_step(Instance *inst, double t, double h) {
 }
 
 /* --- FMU state ---------------------------------------------------------------------------- */
-#define STATE_MAGIC "PYSIMFS1"
+#define STATE_MAGIC "PYSIMFS2"
+#ifndef MODEL_BUILD
+#define MODEL_BUILD ""          /* a build outside pysim.fmi.build: tagged by model and version only */
+#endif
 
+/* A state names what wrote it: the model, the FMI version (2.0 and 3.0 binaries differ in their
+ * interface and their instance data), the build (a hash of the sources, generated code and
+ * variable table the binary was made from) and the instantiation token / GUID.  A state is taken
+ * only by an instance of the same model, version and build. */
 typedef struct {
     char magic[8];
-    char token[40];             /* the FMI 3 instantiation token of the FMU that wrote it */
+    char model[48];             /* MODEL_ID */
+    int fmi_version;            /* 2 or 3 */
+    char build[40];             /* MODEL_BUILD */
+    char token[40];             /* the FMI 3 instantiation token or the FMI 2 GUID */
     int co_simulation;
     Mode mode;
-    Model model;
+    Model model_data;
     double time, tolerance;
     Solver solver;
 } InstanceState;
 
+static const char *own_token(const Instance *inst) { return inst->fmi_version == 3 ? MODEL_TOKEN3 : MODEL_GUID2; }
+
 static void state_fill(const Instance *inst, InstanceState *s) {
     memset(s, 0, sizeof *s);
     memcpy(s->magic, STATE_MAGIC, 8);
-    strncpy(s->token, MODEL_TOKEN3, sizeof s->token - 1);
+    strncpy(s->model, MODEL_ID, sizeof s->model - 1);
+    s->fmi_version = inst->fmi_version;
+    strncpy(s->build, MODEL_BUILD, sizeof s->build - 1);
+    strncpy(s->token, own_token(inst), sizeof s->token - 1);
     s->co_simulation = inst->co_simulation;
     s->mode = inst->mode;
-    s->model = inst->model;
+    s->model_data = inst->model;
     s->time = inst->time;
     s->tolerance = inst->tolerance;
     s->solver = inst->solver;
@@ -362,8 +377,16 @@ int instance_get_state(Instance *inst, const char *fn, void **state) {
 }
 
 static int state_valid(Instance *inst, const char *fn, const InstanceState *s) {
-    if (memcmp(s->magic, STATE_MAGIC, 8) != 0 || strncmp(s->token, MODEL_TOKEN3, sizeof s->token) != 0)
-        return instance_error(inst, fn, "the FMU state was not made by this FMU (%s)", MODEL_ID);
+    if (memcmp(s->magic, STATE_MAGIC, 8) != 0)
+        return instance_error(inst, fn, "the data is not an FMU state of %s (FMI %d.0)", MODEL_ID, inst->fmi_version);
+    if (strncmp(s->model, MODEL_ID, sizeof s->model) != 0)
+        return instance_error(inst, fn, "the FMU state is of the model %.47s, this FMU is %s", s->model, MODEL_ID);
+    if (s->fmi_version != inst->fmi_version)
+        return instance_error(inst, fn, "the FMU state was written by the FMI %d.0 FMU of %s, this is its FMI %d.0 FMU",
+                              s->fmi_version, MODEL_ID, inst->fmi_version);
+    if (strncmp(s->build, MODEL_BUILD, sizeof s->build) != 0 || strncmp(s->token, own_token(inst), sizeof s->token) != 0)
+        return instance_error(inst, fn, "the FMU state was written by another build of %s (build %.39s, this is %s)",
+                              MODEL_ID, s->build, MODEL_BUILD);
     if (s->co_simulation != inst->co_simulation)
         return instance_error(inst, fn, "the FMU state is of a %s instance, this one is %s",
                               s->co_simulation ? "Co-Simulation" : "Model Exchange",
@@ -379,7 +402,7 @@ int instance_set_state(Instance *inst, const char *fn, const void *state) {
     if (!s) return instance_error(inst, fn, "NULL state");
     if (state_valid(inst, fn, s) != ST_OK) return ST_ERROR;
     inst->mode = s->mode;
-    inst->model = s->model;
+    inst->model = s->model_data;
     inst->time = s->time;
     inst->tolerance = s->tolerance;
     inst->solver = s->solver;

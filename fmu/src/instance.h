@@ -30,55 +30,55 @@ typedef struct Instance {
     void *callbacks;            /* FMI 2: the callback struct */
 } Instance;
 
-Instance *instance_new(const char *name, int co_simulation, int fmi_version, int logging_on, LogFn log, void *env);
-void instance_free(Instance *inst);
-void instance_reset(Instance *inst);
-int instance_error(Instance *inst, const char *function, const char *fmt, ...);
-void instance_debug(Instance *inst, const char *fmt, ...);
+FMU_INTERNAL Instance *instance_new(const char *name, int co_simulation, int fmi_version, int logging_on, LogFn log, void *env);
+FMU_INTERNAL void instance_free(Instance *inst);
+FMU_INTERNAL void instance_reset(Instance *inst);
+FMU_INTERNAL int instance_error(Instance *inst, const char *function, const char *fmt, ...);
+FMU_INTERNAL void instance_debug(Instance *inst, const char *fmt, ...);
 
 /* mode checks: returns ST_OK or logs and returns ST_ERROR */
-int instance_require(Instance *inst, const char *function, unsigned mode_mask);
+FMU_INTERNAL int instance_require(Instance *inst, const char *function, unsigned mode_mask);
 #define MASK(m) (1u << (m))
 
-int instance_get_real(Instance *inst, const char *function, unsigned vr, double *value);
-int instance_set_real(Instance *inst, const char *function, unsigned vr, double value);
-int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *value);
-int instance_set_bool(Instance *inst, const char *function, unsigned vr, int value);
+FMU_INTERNAL int instance_get_real(Instance *inst, const char *function, unsigned vr, double *value);
+FMU_INTERNAL int instance_set_real(Instance *inst, const char *function, unsigned vr, double value);
+FMU_INTERNAL int instance_get_bool(Instance *inst, const char *function, unsigned vr, int *value);
+FMU_INTERNAL int instance_set_bool(Instance *inst, const char *function, unsigned vr, int value);
 
-int instance_enter_initialization(Instance *inst, int tolerance_defined, double tolerance, double start_time);
-int instance_exit_initialization(Instance *inst);
-int instance_terminate(Instance *inst);
+FMU_INTERNAL int instance_enter_initialization(Instance *inst, int tolerance_defined, double tolerance, double start_time);
+FMU_INTERNAL int instance_exit_initialization(Instance *inst);
+FMU_INTERNAL int instance_terminate(Instance *inst);
 
 /* Model Exchange */
-int instance_set_time(Instance *inst, double t);
-int instance_set_states(Instance *inst, const double *x, size_t nx);
-int instance_get_states(Instance *inst, const char *function, double *x, size_t nx);
-int instance_get_derivatives(Instance *inst, double *dx, size_t nx);
-int instance_get_indicators(Instance *inst, double *z, size_t nz);
+FMU_INTERNAL int instance_set_time(Instance *inst, double t);
+FMU_INTERNAL int instance_set_states(Instance *inst, const double *x, size_t nx);
+FMU_INTERNAL int instance_get_states(Instance *inst, const char *function, double *x, size_t nx);
+FMU_INTERNAL int instance_get_derivatives(Instance *inst, double *dx, size_t nx);
+FMU_INTERNAL int instance_get_indicators(Instance *inst, double *z, size_t nz);
 /* the mode the state calls for (and the states that jump with it: *states_changed) */
-int instance_update_discrete(Instance *inst, int *values_changed, int *states_changed);
-int instance_enter_event_mode(Instance *inst, const char *function);
-int instance_enter_continuous_mode(Instance *inst);
-int instance_completed_step(Instance *inst);
+FMU_INTERNAL int instance_update_discrete(Instance *inst, int *values_changed, int *states_changed);
+FMU_INTERNAL int instance_enter_event_mode(Instance *inst, const char *function);
+FMU_INTERNAL int instance_enter_continuous_mode(Instance *inst);
+FMU_INTERNAL int instance_completed_step(Instance *inst);
 
 /* Co-Simulation */
-int instance_do_step(Instance *inst, double t, double h);
+FMU_INTERNAL int instance_do_step(Instance *inst, double t, double h);
 
 /* FMU state: a copy of everything that evolves (model, time, state machine, solver step size), so
  * a restored instance continues bit for bit.  The serialized form is a fixed-size record tagged
  * with the FMU's instantiation token: it is valid for the same FMU binary on the same platform. */
-int instance_get_state(Instance *inst, const char *function, void **state);
-int instance_set_state(Instance *inst, const char *function, const void *state);
-void instance_free_state(void *state);
-size_t instance_serialized_size(void);
-int instance_serialize(Instance *inst, const char *function, const void *state, unsigned char *bytes, size_t size);
-int instance_deserialize(Instance *inst, const char *function, const unsigned char *bytes, size_t size, void **state);
+FMU_INTERNAL int instance_get_state(Instance *inst, const char *function, void **state);
+FMU_INTERNAL int instance_set_state(Instance *inst, const char *function, const void *state);
+FMU_INTERNAL void instance_free_state(void *state);
+FMU_INTERNAL size_t instance_serialized_size(void);
+FMU_INTERNAL int instance_serialize(Instance *inst, const char *function, const void *state, unsigned char *bytes, size_t size);
+FMU_INTERNAL int instance_deserialize(Instance *inst, const char *function, const unsigned char *bytes, size_t size, void **state);
 
 /* Directional (adjoint = 0) or adjoint (adjoint = 1) derivatives of state derivatives, outputs and
  * output states with respect to states and inputs, from the CasADi-generated Jacobian:
  * forward: sens[i] = sum_j J[unknown_i, known_j] seed[j] (nseed = nk, nsens = nu);
  * adjoint: sens[j] = sum_i seed[i] J[unknown_i, known_j] (nseed = nu, nsens = nk). */
-int instance_derivatives(Instance *inst, const char *function, const unsigned *unknowns, size_t nu,
+FMU_INTERNAL int instance_derivatives(Instance *inst, const char *function, const unsigned *unknowns, size_t nu,
                          const unsigned *knowns, size_t nk, const double *seed, size_t nseed, double *sens,
                          size_t nsens, int adjoint);
 

@@ -10,6 +10,16 @@
 
 #include "variables.h"
 
+/* Linkage of everything below the FMI API (model.h, solver.h, instance.h).  An FMU is compiled as
+ * one translation unit (sources/all.c, written by pysim.fmi.build), which defines FMU_INTERNAL as
+ * `static` before including the parts: a function declared static here keeps internal linkage at
+ * its definition (C99 6.2.2), so the binary exports only the FMI functions and two FMUs can be
+ * linked into one program.  Compiled as separate files (the native engine, the misuse test) the
+ * functions have external linkage as usual. */
+#ifndef FMU_INTERNAL
+#define FMU_INTERNAL
+#endif
+
 typedef struct {
     double p[MODEL_NP];       /* parameters */
     double x[MODEL_NX];       /* continuous states */
@@ -21,21 +31,21 @@ typedef struct {
 
 /* parameters, inputs, aux values and flags set to the start values of the variable table
  * (model_common.c) */
-void model_apply_starts(Model *m);
-void model_defaults(Model *m);
+FMU_INTERNAL void model_apply_starts(Model *m);
+FMU_INTERNAL void model_defaults(Model *m);
 /* dx = f(x) in the present mode; 0, or -1 if not finite */
-int model_derivatives(const Model *m, const double *x, double *dx);
+FMU_INTERNAL int model_derivatives(const Model *m, const double *x, double *dx);
 /* the outputs, in the order of variables.h */
-int model_outputs(const Model *m, double *y);
+FMU_INTERNAL int model_outputs(const Model *m, double *y);
 /* event indicators (MODEL_NZ of them) */
-void model_indicators(const Model *m, const double *x, double *z);
+FMU_INTERNAL void model_indicators(const Model *m, const double *x, double *z);
 /* the mode the state calls for */
-int model_mode(const Model *m, const double *x);
+FMU_INTERNAL int model_mode(const Model *m, const double *x);
 /* after a switch from old_mode to m->mode: reset the states that jump there; 1 if any changed */
-int model_switched(Model *m, int old_mode);
+FMU_INTERNAL int model_switched(Model *m, int old_mode);
 /* parameter sanity: 0 or -1 with a message */
-int model_check_parameters(const Model *m, char *msg, int msg_len);
+FMU_INTERNAL int model_check_parameters(const Model *m, char *msg, int msg_len);
 /* the initial state (and mode) from parameters and inputs: 0 or -1 with a message */
-int model_initialize(Model *m, char *msg, int msg_len);
+FMU_INTERNAL int model_initialize(Model *m, char *msg, int msg_len);
 
 #endif

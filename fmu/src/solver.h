@@ -32,18 +32,18 @@ typedef struct {
 #define SOLVER_END 0             /* solver_integrate reached t_end */
 #define SOLVER_MODE_SWITCH (-1)  /* it stopped at a mode switch (the mode is changed already) */
 
-void solver_init(Solver *s, double rtol);
+FMU_INTERNAL void solver_init(Solver *s, double rtol);
 /* Integrate m->x from t to t_end with the inputs held constant; on a mode switch the step is cut
  * at the switch (located to 1e-13 s) and the mode changed.  Returns 0, or -1 with a message. */
-int solver_advance(Solver *s, Model *m, double t, double t_end, char *msg, int msg_len);
+FMU_INTERNAL int solver_advance(Solver *s, Model *m, double t, double t_end, char *msg, int msg_len);
 /* The event engine under solver_advance: integrate from *t towards t_end and stop at the first
  * event, located to 1e-13 s on the step's interpolant and then stepped to exactly.  *event is
  * SOLVER_END, SOLVER_MODE_SWITCH or the caller's code (s->event; checked at *t first, so a
  * condition that holds at the start returns at once).  *t is the time reached.  Returns 0, or -1
  * with a message. */
-int solver_integrate(Solver *s, Model *m, double *t, double t_end, int *event, char *msg, int msg_len);
+FMU_INTERNAL int solver_integrate(Solver *s, Model *m, double *t, double t_end, int *event, char *msg, int msg_len);
 /* the cubic Hermite interpolant of a step [0, h] at fraction th */
-void solver_hermite(const double *y0, const double *y1, const double *f0, const double *f1, double h,
+FMU_INTERNAL void solver_hermite(const double *y0, const double *y1, const double *f0, const double *f1, double h,
                     double th, double *y);
 
 #endif

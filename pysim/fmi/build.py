@@ -13,6 +13,7 @@ import datetime
 import hashlib
 import html
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -29,7 +30,7 @@ from ..core.errors import InputError, SimulationError
 from ..core.resources import fmu_build_dir, fmu_sources
 
 __all__ = ["Var", "Spec", "UNITS", "PLATFORM3", "PLATFORM2", "WIN_PLATFORM", "SRC", "C_SOURCES", "C_HEADERS",
-           "FMI_SOURCES", "JAC_NAME", "generate_functions", "generate_jacobian", "structure", "write_variables_header",
+           "FMI_SOURCES", "JAC_NAME", "UNIT", "PARTS", "unit_source", "stage_sources", "generate_functions", "generate_jacobian", "structure", "write_variables_header",
            "model_description3", "model_description2", "build_description", "fmi_sources", "fmi_headers", "sources",
            "compile_library", "compile_windows", "mingw", "build", "fmu_path", "ensure_built"]
 
@@ -72,11 +73,25 @@ def generate_functions(dest: Path, name: str, functions) -> Path:
         cg.generate()
     finally:
         os.chdir(cwd)
-    return dest / f"{name}.c"
+    path = dest / f"{name}.c"
+    path.write_text(_static_helpers(path.read_text()))
+    return path
 
 
-def write_variables_header(dest: Path, spec: "Spec", vars_: list[Var]) -> Path:
-    """variables.h: sizes, value references and their meaning for the C layer (generated)."""
+# CasADi defines its small helpers (casadi_sq, casadi_fmin, ...) with external linkage under a
+# per-file prefix (cart_casadi_sq): used only inside their own file, they are made static, so they
+# are never exported and never meet the helpers of another model's code
+_HELPER = re.compile(r"^((?:casadi_real|casadi_int|int|void)\s*\*?\s*casadi_\w+\()", re.M)
+
+
+def _static_helpers(code: str) -> str:
+    return _HELPER.sub(r"static \1", code)
+
+
+def write_variables_header(dest: Path, spec: "Spec", vars_: list[Var], build_id: str = "") -> Path:
+    """variables.h: sizes, value references and their meaning for the C layer (generated).
+    ``build_id`` names the build (a hash of what the binary is made of, ``_build_id``): the FMU
+    layer tags its serialized states with it."""
     kinds = {"time": "V_TIME", "param": "V_PARAM", "flag": "V_FLAG", "aux": "V_AUX", "input": "V_INPUT",
              "state": "V_STATE", "deriv": "V_DERIV", "output": "V_OUTPUT", "mode": "V_MODE", "pflag": "V_PFLAG"}
     count = lambda k: sum(v.kind == k for v in vars_)
@@ -88,7 +103,8 @@ def write_variables_header(dest: Path, spec: "Spec", vars_: list[Var]) -> Path:
              f"#define MODEL_NU_REAL {count('input')}", f"#define MODEL_NY_REAL {count('output')}",
              f"#define MODEL_NAUX {max(count('aux'), 1)}", f"#define MODEL_NFLAGS {max(count('flag'), 1)}",
              f"#define MODEL_NZ {spec.nz}", f"#define MODEL_NVARS {len(vars_)}", f'#define MODEL_ID "{spec.id}"',
-             f'#define MODEL_TOKEN3 "{{{_guid(vars_, "3")}}}"', f'#define MODEL_GUID2 "{{{_guid(vars_, "2")}}}"', "",
+             f'#define MODEL_TOKEN3 "{{{_guid(vars_, "3")}}}"', f'#define MODEL_GUID2 "{{{_guid(vars_, "2")}}}"',
+             f'#define MODEL_BUILD "{build_id[:32]}"', "",
              "typedef enum { V_TIME, V_PARAM, V_FLAG, V_AUX, V_INPUT, V_STATE, V_DERIV, V_OUTPUT, V_MODE, V_PFLAG } VarKind;",
              "typedef struct { const char *name; VarKind kind; int index; int tunable; double start; } VarInfo;",
              "", "static const VarInfo MODEL_VARS[MODEL_NVARS] = {"]
@@ -209,10 +225,14 @@ def structure(spec: Spec, vars_: list[Var]) -> dict[str, list[tuple[str, str]]]:
     for name, expr in rows.items():
         J = ca.jacobian(expr, xu)
         deps = []
-        for j, (kname, _) in enumerate(knowns):
+        for j, (kname, sym) in enumerate(knowns):
             e = J[0, j]
             if J.sparsity().has_nz(0, j) and not (e.is_constant() and float(e) == 0.0):
                 deps.append((kname, _entry_kind(e, xu, s["mode"], s["has_mode"], p_tun, p)))
+            elif ca.depends_on(expr, sym):
+                # zero derivative, yet the value depends on it: piecewise constant with jumps
+                # that are no events (e.g. the cart's mu_c_valid, a step at F_N = 0)
+                deps.append((kname, "dependent"))
         out[name] = deps
     for v in vars_:                 # the discrete mode changes only at events: no continuous dependency
         if v.kind == "mode":
@@ -295,8 +315,9 @@ def _is_bool(v: Var) -> bool:
 
 
 def fmi_sources(spec: Spec, version: str) -> list[str]:
-    """The C files (names in the FMU's sources/ folder) that make one FMI version's binary."""
-    return ([FMI_SOURCES[version]] + C_SOURCES + [Path(spec.c_source).name, f"{spec.generated}.c", f"{JAC_NAME}.c"])
+    """The C files an importer compiles (names in the FMU's sources/ folder): all.c alone, which
+    includes the rest (``unit_source``)."""
+    return [UNIT]
 
 
 def build_description(spec: Spec) -> str:
@@ -450,24 +471,61 @@ def fmi_headers() -> Path:
     return path
 
 
+UNIT = "all.c"        # an FMU's one translation unit (its only .c file at the top of sources/)
+PARTS = "src"         # the folder of sources/ with the files all.c includes
+
+
 def sources(spec: Spec, version: str, gen: Path) -> list[Path]:
-    """The C files of one FMI version's binary of one model."""
-    return ([SRC / s for s in C_SOURCES] + [SRC / spec.c_source, SRC / FMI_SOURCES[version]] +
-            [gen / f"{spec.generated}.c", gen / f"{JAC_NAME}.c"])
+    """The C files of one FMI version's binary of one model, in the order all.c includes them:
+    the generated code, the model layer, the solver, the instance layer, the FMI file last (its
+    macros then reach no other part)."""
+    return (sorted(gen.glob("*.c")) + [SRC / "model_common.c", SRC / spec.c_source, SRC / "solver.c",
+                                       SRC / "instance.c", SRC / FMI_SOURCES[version]])
+
+
+def unit_source(spec: Spec, version: str, gen: Path) -> str:
+    """all.c: the whole FMU as one translation unit.  Every function below the FMI API gets
+    internal linkage (FMU_INTERNAL for the hand-written layers, see model.h; CASADI_SYMBOL_EXPORT
+    for the generated code), so the binary exports only the FMI functions, with or without
+    -fvisibility=hidden, on Linux and Windows alike, and two FMUs (FMI3_FUNCTION_PREFIX) link
+    into one program."""
+    lines = [f"/* {spec.id} (FMI {version}.0) in one translation unit; written by pysim.fmi.build.",
+             " * Compile this file only: cc -shared -fPIC -std=c99 -I<FMI headers> all.c -lm */",
+             "#define FMU_INTERNAL static", "#undef CASADI_SYMBOL_EXPORT", "#define CASADI_SYMBOL_EXPORT static",
+             "#if defined(__GNUC__)",
+             '#pragma GCC diagnostic ignored "-Wunused-function"   /* CasADi\'s unused entry points */',
+             "#endif"]
+    for f in sources(spec, version, gen):
+        lines.append(f'#include "{PARTS}/{f.name}"')
+        if f.parent == gen:
+            lines.append("#undef CASADI_PREFIX")             # each generated file defines its own
+        elif f.name == "solver.c":
+            lines.append("#undef N")
+    return "\n".join(lines) + "\n"
+
+
+def stage_sources(spec: Spec, version: str, gen: Path, dest: Path) -> Path:
+    """The sources/ folder of one FMU version in dest: all.c and, in src/, every file it includes
+    (C files and headers).  The binaries are compiled from exactly this folder."""
+    parts = dest / PARTS
+    parts.mkdir(parents=True)
+    for f in sources(spec, version, gen) + [SRC / h for h in C_HEADERS] + sorted(gen.glob("*.h")):
+        shutil.copyfile(f, parts / f.name)
+    unit = dest / UNIT
+    unit.write_text(unit_source(spec, version, gen))
+    return unit
 
 
 COMMON_FLAGS = ["-shared", "-O2", "-std=c99", "-Wall", "-Wextra", "-Wno-unused-parameter"]
 
 
-def compile_library(spec: Spec, version: str, gen: Path, out: Path, extra_flags: list[str] | None = None) -> Path:
-    """gcc: the FMI layer of one version + the shared instance layer + the model layer + its
-    generated code.  Linked against the oldest glibc symbol versions (glibc_compat.h), so the
-    binary loads on glibc 2.17-era systems."""
+def compile_library(spec: Spec, version: str, unit: Path, out: Path, extra_flags: list[str] | None = None) -> Path:
+    """gcc on an FMU's all.c (``stage_sources``).  Linked against the oldest glibc symbol versions
+    (glibc_compat.h), so the binary loads on glibc 2.17-era systems."""
     if shutil.which("gcc") is None:
         raise SimulationError("gcc is needed to build the FMUs")
     cmd = ["gcc", *COMMON_FLAGS, "-fPIC", "-fvisibility=hidden", "-include", str(SRC / GLIBC_COMPAT),
-           f"-I{SRC}", f"-I{gen}", f"-I{fmi_headers()}", *(extra_flags or []),
-           "-o", str(out), *map(str, sources(spec, version, gen)), "-lm"]
+           f"-I{fmi_headers()}", *(extra_flags or []), "-o", str(out), str(unit), "-lm"]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         raise SimulationError(f"gcc failed building the FMI {version} binary of {spec.id}:\n{proc.stderr.strip()}")
@@ -483,32 +541,32 @@ def mingw() -> str | None:
     return shutil.which(MINGW)
 
 
-def compile_windows(spec: Spec, version: str, gen: Path, out: Path) -> Path:
-    """The Windows x86_64 DLL of one FMI version, cross-compiled with mingw-w64 (statically linked
-    libgcc: the DLL needs only KERNEL32 and msvcrt)."""
+def compile_windows(spec: Spec, version: str, unit: Path, out: Path) -> Path:
+    """The Windows x86_64 DLL of one FMI version, cross-compiled with mingw-w64 from the same
+    all.c (statically linked libgcc: the DLL needs only KERNEL32 and msvcrt).  The generated code
+    is static there (CASADI_SYMBOL_EXPORT), so only the FMI functions, dllexport in the FMI
+    headers, are exported."""
     cc = mingw()
     if cc is None:
         raise SimulationError(f"{MINGW} is needed for the Windows binaries (Debian package gcc-mingw-w64-x86-64)")
-    cmd = [cc, *COMMON_FLAGS, "-static-libgcc", f"-I{SRC}", f"-I{gen}", f"-I{fmi_headers()}",
-           "-o", str(out), *map(str, sources(spec, version, gen))]
+    cmd = [cc, *COMMON_FLAGS, "-static-libgcc", f"-I{fmi_headers()}", "-o", str(out), str(unit)]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         raise SimulationError(f"mingw-w64 failed building the FMI {version} DLL of {spec.id}:\n{proc.stderr.strip()}")
     return out
 
 
-def _pack(spec: Spec, vars_, fmu_path: Path, md: str, version: str, binaries: dict[str, Path], gen: Path, docs: Path):
+def _pack(spec: Spec, vars_, fmu_path: Path, md: str, version: str, binaries: dict[str, Path], staged: Path,
+          docs: Path):
     tmp = fmu_path.with_suffix(".tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("modelDescription.xml", md)
         for platform, binary in binaries.items():
             ext = ".dll" if "win" in platform else ".so"
             z.write(binary, f"binaries/{platform}/{spec.id}{ext}")
-        # one FMI version's sources only: compiling all of sources/ gives this FMU's binary
-        for s in [FMI_SOURCES[version]] + C_SOURCES + C_HEADERS + [spec.c_source]:
-            z.write(SRC / s, f"sources/{Path(s).name}")
-        for s in (f"{spec.generated}.c", f"{spec.generated}.h", f"{JAC_NAME}.c", f"{JAC_NAME}.h", "variables.h"):
-            z.write(gen / s, f"sources/{s}")
+        # one FMI version's sources only: compiling sources/all.c gives this FMU's binary
+        for f in sorted(p for p in staged.rglob("*") if p.is_file()):
+            z.write(f, f"sources/{f.relative_to(staged).as_posix()}")
         if version == "3":
             z.writestr("sources/buildDescription.xml", build_description(spec))
         for f in sorted(docs.iterdir()):
@@ -574,9 +632,9 @@ def build(specs: list[Spec], out_dir: Path | None = None, *, only_if_changed: bo
             gen = Path(tmp) / "gen"
             spec.generate(gen)
             generate_jacobian(gen, spec)
-            write_variables_header(gen, spec, vars_)
             stamp = out_dir / f"{spec.id}.fingerprint"
-            fp = _fingerprint(spec, gen, vars_)
+            fp = _fingerprint(spec, gen, vars_)                # before variables.h, which carries it
+            write_variables_header(gen, spec, vars_, build_id=fp)
             if (only_if_changed and all(p.exists() for p in paths.values()) and stamp.exists()
                     and stamp.read_text() == fp):
                 continue
@@ -591,11 +649,13 @@ def build(specs: list[Spec], out_dir: Path | None = None, *, only_if_changed: bo
                 (docs / "index.html").write_text(_documentation(spec, vars_, version))
                 if spec.draw:
                     spec.draw(docs / "model.png")
-                bins = {platform: compile_library(spec, version, gen, Path(tmp) / f"{spec.id}_fmi{version}.so")}
+                staged = Path(tmp) / f"sources{version}"
+                unit = stage_sources(spec, version, gen, staged)
+                bins = {platform: compile_library(spec, version, unit, Path(tmp) / f"{spec.id}_fmi{version}.so")}
                 if mingw():
-                    bins[WIN_PLATFORM[version]] = compile_windows(spec, version, gen,
+                    bins[WIN_PLATFORM[version]] = compile_windows(spec, version, unit,
                                                                   Path(tmp) / f"{spec.id}_fmi{version}.dll")
-                _pack(spec, vars_, paths[version], md, version, bins, gen, docs)
+                _pack(spec, vars_, paths[version], md, version, bins, staged, docs)
             stamp.write_text(fp)
             rebuilt.append(spec.key)
     return {"fmus": results, "interfaces": interfaces, "rebuilt": rebuilt}

@@ -52,10 +52,12 @@ OUTPUTS = [
     ("F_ground", "N", "vertical force of the lower ground on the tyre"),
     ("F_N", "N", "normal force of the step corner on the tyre, along corner -> wheel centre"),
     ("F_T", "N", "tangential force of the step corner on the tyre (T / R)"),
-    ("mu_c", "1", "friction coefficient the corner must provide, F_T / F_N (NaN while F_N <= 0: no corner load)"),
+    ("mu_c", "1", "friction coefficient the corner must provide, F_T / F_N while F_N > 0; 0 while the corner "
+                  "carries no load (mu_c_valid = 0)"),
     ("x_F", "m", "x of the wheel centre (step corner at the origin, climbing towards +x)"),
     ("y_F", "m", "y of the wheel centre (lower ground at y = -h)"),
     ("H", "J", "K + U - T (al - th); cannot rise while T is constant"),
+    ("mu_c_valid", "1", "1 while the corner carries load (F_N > 0) and mu_c = F_T / F_N is defined, 0 otherwise"),
 ]
 TUNABLE = {"k_d", "k_dv"}          # changing damping mid-run keeps the state consistent
 # typical magnitudes of the states: the tyre compression is ~2e-4 m, its rate ~1e-2 m/s, so an
@@ -126,8 +128,12 @@ def _expressions() -> dict:
     qdd = f["accel"](q, qd, p, contact, T)
     o = f["outputs"](q=q, qd=qd, p=p, contact=contact, T=T)
     H = f["monitor"](q, qd, p, T)[2]
-    mu_c = ca.if_else(o["F_N"] > 0, o["F_T"] / o["F_N"], math.nan)     # undefined without corner load
-    y = ca.vertcat(o["al"], o["d"], o["F_ground"], o["F_N"], o["F_T"], mu_c, o["xF"], o["yF"], H)
+    # F_T / F_N is undefined without corner load: no output may be NaN (importers drop such rows),
+    # so mu_c is 0 there and the separate flag mu_c_valid says which rows hold the ratio
+    loaded = o["F_N"] > 0
+    mu_c = ca.if_else(loaded, o["F_T"] / o["F_N"], 0.0)
+    mu_c_valid = ca.if_else(loaded, 1.0, 0.0)
+    y = ca.vertcat(o["al"], o["d"], o["F_ground"], o["F_N"], o["F_T"], mu_c, o["xF"], o["yF"], H, mu_c_valid)
     return {"x": x, "u": T, "p": p, "mode": contact, "dx": ca.vertcat(qd, qdd), "y": y, "d_d": o["d_d"],
             "q": q, "f": f}
 
@@ -232,7 +238,10 @@ _MEASURED = {"th": "th", "c": "c", "th_dot": "th_dot", "c_dot": "c_dot", "al": "
 
 
 def _measured(cols: dict) -> dict:
-    return {key: cols[col] for key, col in _MEASURED.items()}
+    out = {key: cols[col] for key, col in _MEASURED.items()}
+    # pysim's series keep "undefined" as NaN: the FMU's 0 where its validity flag is 0
+    out["mu_c"] = np.where(np.asarray(cols["mu_c_valid"]) > 0.5, cols["mu_c"], math.nan)
+    return out
 
 
 def simulate_cs(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,

@@ -19,7 +19,7 @@ from ..core.resources import fmu_build_dir
 from .build import (AUTHOR, COPYRIGHT, LICENSE, MINGW, PLATFORM2, SRC, WIN_PLATFORM, _attrs, _log_categories, _version,
                     fmi_headers, mingw)
 
-__all__ = ["MODEL_ID", "SOURCE", "VARIABLES", "guid", "model_description", "build", "fmu_path"]
+__all__ = ["MODEL_ID", "SOURCE", "VARIABLES", "INITIAL_T_DEPENDENCIES", "guid", "model_description", "build", "fmu_path"]
 
 MODEL_ID = "LiftOffController"
 SOURCE = "controllers/liftoff_controller.c"
@@ -37,6 +37,8 @@ VARIABLES = [
     ("holding", 7, "Boolean", "output", "discrete", "calculated", None, None,
      "the lift-off has been seen and the torque is held"),
 ]
+# what the initial torque command is computed from (law(t_start) with the tyre on the ground)
+INITIAL_T_DEPENDENCIES = ("T0", "rate", "t_on", "T_max")
 _UNITS = {"N.m": {"kg": 1, "m": 2, "s": -2}, "N.m/s": {"kg": 1, "m": 2, "s": -3}, "s": {"s": 1}, "1": {}}
 
 
@@ -65,6 +67,10 @@ def model_description() -> str:
             inner["start"] = ("true" if start else "false") if typ == "Boolean" else repr(float(start))
         rows.append(f"    <ScalarVariable {_attrs(name=name, valueReference=vr, description=doc, causality=caus, variability=var, initial=init)}>"
                     f"<{typ} {_attrs(**inner)}/></ScalarVariable>")
+    # the first command depends on the parameters of the law only, not on the measured contact
+    # (the controller takes no measurement before its first step), and `holding` starts false:
+    # no algebraic loop through the cart, whose contact depends on T
+    init_T = " ".join(str(index[n]) for n in INITIAL_T_DEPENDENCIES)
     head = (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiModelDescription fmiVersion="2.0" '
             f'{_attrs(modelName=MODEL_ID, guid=guid(), description="the lift-off torque controller of pysim.app.cosim (sampled, one step of delay in a fixed-step master)", author=AUTHOR, version=_version(), copyright=COPYRIGHT, license=LICENSE, generationTool="pysim", generationDateAndTime=now, variableNamingConvention="flat", numberOfEventIndicators=0)}>\n'
             f'  <CoSimulation modelIdentifier="{MODEL_ID}" canHandleVariableCommunicationStepSize="true">\n'
@@ -74,8 +80,8 @@ def model_description() -> str:
                                                     f'      <Unknown index="{index["T"]}" dependencies=""/>',
                                                     f'      <Unknown index="{index["holding"]}" dependencies=""/>',
                                                     "    </Outputs>", "    <InitialUnknowns>",
-                                                    f'      <Unknown index="{index["T"]}"/>',
-                                                    f'      <Unknown index="{index["holding"]}"/>',
+                                                    f'      <Unknown index="{index["T"]}" dependencies="{init_T}"/>',
+                                                    f'      <Unknown index="{index["holding"]}" dependencies=""/>',
                                                     "    </InitialUnknowns>", "  </ModelStructure>"]
     return head + "\n".join(body) + "\n</fmiModelDescription>\n"
 

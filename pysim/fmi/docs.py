@@ -30,8 +30,9 @@ vertical spring-damper on the lower ground (<code>k_v</code>, <code>k_dv</code>)
 penetrates it (<code>d</code> &gt; 0): a hybrid model with one contact mode (<code>contact</code>) switched
 by the event indicator <code>d</code>.</li>
 <li>No slip at the step corner: the corner provides whatever tangential force the torque needs
-(<code>F_T</code> = T / R); <code>mu_c</code> = F_T / F_N is the friction this requires (NaN while the
-corner carries no load, F_N &le; 0).</li>
+(<code>F_T</code> = T / R); <code>mu_c</code> = F_T / F_N is the friction this requires; while the
+corner carries no load (F_N &le; 0) it is 0 and <code>mu_c_valid</code> is 0 (1 otherwise): no output is
+ever NaN or infinite.</li>
 <li>The drive torque <code>T</code> acts between cart and wheel; with <code>equilibrium_start</code> the cart
 starts at rest in the static equilibrium under the torque at initialisation.</li>
 </ul>

@@ -7,7 +7,11 @@
  * starts at t and sets the output `T` for the step that starts at t + dt.  In a fixed-step master
  * that exchanges values between steps (libcosim, ecos), the plant thus sees the measurement one
  * communication step later than in pysim's Python loop (which calls the controller between
- * measuring and stepping).
+ * measuring and stepping).  Its first command, at initialisation, is taken before any
+ * measurement: it depends on the parameters only (the law with the tyre on the ground), never on
+ * `contact`, so a master that orders the initialisation by the declared dependencies
+ * (InitialUnknowns) finds no algebraic loop through the cart's `contact` output, which depends on
+ * the torque.  The lift-off is seen from the first fmi2DoStep on.
  *
  * Variables (value references): 0 T0, 1 rate, 2 t_on, 3 margin, 4 T_max (parameters, fixed),
  * 5 contact (Boolean input), 6 T (output, N m), 7 holding (Boolean output). */
@@ -116,7 +120,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
     if (c->state != S_INIT) return fail(c, "fmi2ExitInitializationMode", "not in initialization mode");
     if (!(c->rate > 0 && c->margin >= 0 && c->T_max >= c->T0))
         return fail(c, "fmi2ExitInitializationMode", "rate > 0, margin >= 0 and T_max >= T0 are required");
-    c->T = law(c, c->time, c->contact);
+    c->T = law(c, c->time, 1);             /* before any measurement: see the top of the file */
     c->state = S_STEP;
     return fmi2OK;
 }
@@ -146,7 +150,7 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
         case VR_T:
             if (c->state == S_INIT) {          /* what initialisation will give, without committing it */
                 Controller copy = *c;
-                v[i] = law(&copy, c->time, c->contact);
+                v[i] = law(&copy, c->time, 1);
             } else {
                 v[i] = c->T;
             }
