@@ -30,7 +30,7 @@ from ..core.errors import InputError, SimulationError
 from ..core.resources import fmu_build_dir, fmu_sources
 
 __all__ = ["Var", "Spec", "UNITS", "PLATFORM3", "PLATFORM2", "WIN_PLATFORM", "SRC", "C_SOURCES", "C_HEADERS",
-           "FMI_SOURCES", "JAC_NAME", "UNIT", "PARTS", "unit_source", "stage_sources", "generate_functions", "generate_jacobian", "structure", "write_variables_header",
+           "FMI_SOURCES", "JAC_NAME", "fmi_function_names", "UNIT", "PARTS", "unit_source", "stage_sources", "generate_functions", "generate_jacobian", "structure", "write_variables_header",
            "model_description3", "model_description2", "build_description", "fmi_sources", "fmi_headers", "sources",
            "compile_library", "compile_windows", "mingw", "build", "fmu_path", "ensure_built"]
 
@@ -473,6 +473,17 @@ def fmi_headers() -> Path:
 
 UNIT = "all.c"        # an FMU's one translation unit (its only .c file at the top of sources/)
 PARTS = "src"         # the folder of sources/ with the files all.c includes
+
+
+def fmi_function_names(version: str) -> set[str]:
+    """Every function of the FMI API of one version (2 or 3), read from the standard headers: the
+    symbols an FMU binary may export."""
+    header = fmi_headers() / ("fmi3Functions.h" if version == "3" else "fmi2Functions.h")
+    names = set(re.findall(r"FMI%s_Export\s+fmi%s\w+TYPE\s+(fmi%s\w+)\s*;" % (version, version, version),
+                           header.read_text()))
+    if len(names) < (60 if version == "3" else 40):
+        raise SimulationError(f"{header} does not declare the FMI {version} API ({len(names)} functions found)")
+    return names
 
 
 def sources(spec: Spec, version: str, gen: Path) -> list[Path]:

@@ -152,7 +152,8 @@ def initial_state_deps(vars_: list[Var]) -> dict[str, list[str]]:
     res = e["f"]["static"](q, p, contact, T)
     used = [v.name for v in vars_ if v.kind == "param" and ca.depends_on(res, p[v.index])]
     deps = used + ["equilibrium_start", "th_start", "c_start", "T"]
-    return {v.name: deps for v in vars_ if v.kind in ("state", "mode")}
+    at_rest = {"th_dot", "c_dot"}                 # both starts are at rest: 0 whatever is set
+    return {v.name: [] if v.name in at_rest else deps for v in vars_ if v.kind in ("state", "mode")}
 
 
 # common subexpression elimination in the generated code: the expression graphs repeat sin th,

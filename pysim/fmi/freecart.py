@@ -216,13 +216,24 @@ def generate_casadi(dest: Path) -> Path:
     return generate_functions(dest, "freecart_casadi", (ode, outs, static, ground))
 
 
+# freesim's quadratures start at 0 in every start; the rest of the start state (stick statics or
+# the rolling approach) is computed from the parameters and the torque
+_INTEGRALS = ("W_torque", "E_dissipated", "slip_distance", "slip_time")
+
+
+def initial_state_deps(vars_: list[Var]) -> dict[str, list[str]]:
+    """What each start state and the mode are computed from at initialisation."""
+    every = [v.name for v in vars_ if v.causality in ("parameter", "input")]
+    return {v.name: [] if v.name in _INTEGRALS else every for v in vars_ if v.kind in ("state", "mode")}
+
+
 SPEC = Spec(key="freecart", id=MODEL_ID,
             description="Free-wheel cart climbing a step: free wheel centre and spin, unilateral corner with "
                         "Coulomb stick/slip (CasADi model equations, pysim FMI layer)",
             generated="freecart_casadi", variables=variables, generate=generate_casadi,
             p_names=tuple(free.PARAM_NAMES), p_default=_p_default, extra_defines=_extra, nz=5,
             indicator=("d", "z_corner", "z_friction", "z_top", "z_domain"),
-            symbolic=symbolic, about=lambda: _docs.freecart_about(),
+            symbolic=symbolic, initial_state_deps=initial_state_deps, about=lambda: _docs.freecart_about(),
             draw=lambda path: _docs.draw_freecart(path))
 
 

@@ -278,9 +278,12 @@ def test_declared_dependencies_are_the_numerical_sparsity(fmus, model):
         J, _, _, _ = _jacobians(inst, x, u, states, derivs, outputs, inputs)
         seen |= J != 0
     knowns = states + inputs
+    steps = {"mu_c_valid"}      # piecewise constant: zero derivative, a jump at F_N = 0 (checked below)
     for i, name in enumerate(derivs + outputs):
         numerical = {knowns[j] for j in range(len(knowns)) if seen[i, j]}
-        assert numerical == declared[name], name
+        assert numerical == (set() if name in steps else declared[name]), name
+    if model == "cart":                                 # the flag's jump: across F_N = k_c c + k_d c' = 0
+        assert declared["mu_c_valid"] == declared["F_N"] == {"c", "c_dot"}
     if model == "forklift":                             # no direct feedthrough at all
         assert not any(set(inputs) & declared[o] for o in outputs)
     else:                                               # the cart's feedthrough: only F_T, mu_c and H
@@ -308,22 +311,28 @@ def test_nominals_reach_the_importer(fmus):
         inst.close()
 
 
-def test_mu_c_is_nan_without_corner_load(fmus):
-    """No numeric sentinel: with the tyre not pressed on the corner (c < 0) mu_c is NaN."""
+def test_mu_c_is_zero_and_flagged_without_corner_load(fmus):
+    """No output is ever NaN: with the tyre not pressed on the corner (c < 0, F_N < 0) mu_c is 0 and
+    mu_c_valid 0; pressed, mu_c is F_T / F_N and mu_c_valid 1."""
     from fmpy import extract, read_model_description
     from fmpy.fmi3 import FMU3Slave
     md = read_model_description(fmus["fmi3"])
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    f = FMU3Slave(guid=md.guid, unzipDirectory=extract(fmus["fmi3"]), modelIdentifier=md.coSimulation.modelIdentifier)
-    f.instantiate()
-    f.enterInitializationMode()
-    f.setBoolean([vr["equilibrium_start"]], [False])
-    f.setFloat64([vr["c_start"]], [-1e-4])
-    f.exitInitializationMode()
-    F_N, mu = f.getFloat64([vr["F_N"], vr["mu_c"]])
-    assert F_N < 0 and math.isnan(mu)
-    f.terminate()
-    f.freeInstance()
+    unz = extract(fmus["fmi3"])
+    for c_start, loaded in ((-1e-4, False), (1e-4, True)):
+        f = FMU3Slave(guid=md.guid, unzipDirectory=unz, modelIdentifier=md.coSimulation.modelIdentifier)
+        f.instantiate()
+        f.enterInitializationMode()
+        f.setBoolean([vr["equilibrium_start"]], [False])
+        f.setFloat64([vr["c_start"]], [c_start])
+        f.exitInitializationMode()
+        F_N, F_T, mu, valid = f.getFloat64([vr["F_N"], vr["F_T"], vr["mu_c"], vr["mu_c_valid"]])
+        if loaded:
+            assert F_N > 0 and valid == 1.0 and mu == F_T / F_N
+        else:
+            assert F_N < 0 and valid == 0.0 and mu == 0.0
+        f.terminate()
+        f.freeInstance()
 
 
 def test_nominals_make_model_exchange_accurate_at_a_loose_tolerance(cart, fmus):

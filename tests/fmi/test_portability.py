@@ -136,15 +136,6 @@ def test_fmpys_builder_compiles_the_source_fmu(fmus, key, tmp_path):
 # ---------------------------------------------------------------------------------------------
 # Windows
 # ---------------------------------------------------------------------------------------------
-def _fmi_function_names(version: str) -> set[str]:
-    """Every function of the FMI API of one version, read from the standard headers."""
-    header = fmubuild.fmi_headers() / ("fmi3Functions.h" if version == "3" else "fmi2Functions.h")
-    names = set(re.findall(r"FMI%s_Export\s+fmi%s\w+TYPE\s+(fmi%s\w+)\s*;" % (version, version, version),
-                           header.read_text()))
-    assert len(names) > (60 if version == "3" else 40)
-    return names
-
-
 def _objdump():
     exe = shutil.which("x86_64-w64-mingw32-objdump")
     if exe is None:
@@ -171,7 +162,7 @@ def test_windows_dll_exports_the_full_fmi_function_set(fmus, key, tmp_path):
                                                        text=True).stdout
     table = dump.split("[Ordinal/Name Pointer] Table", 1)[1]
     exported = set(re.findall(r"\]\s+(fmi[23]\w+)", table))
-    missing = _fmi_function_names(_version(key)) - exported
+    missing = fmubuild.fmi_function_names(_version(key)) - exported
     assert not missing, missing
     imports = {m.lower() for m in re.findall(r"DLL Name:\s+(\S+)", dump)}
     assert imports <= {"kernel32.dll", "msvcrt.dll"} or all(
