@@ -66,7 +66,8 @@ FMU_INTERNAL int instance_do_step(Instance *inst, double t, double h);
 
 /* FMU state: a copy of everything that evolves (model, time, state machine, solver step size), so
  * a restored instance continues bit for bit.  The serialized form is a fixed-size record tagged
- * with the FMU's instantiation token: it is valid for the same FMU binary on the same platform. */
+ * with the model, the FMI version, the build (MODEL_BUILD) and the instantiation token / GUID: it is
+ * taken only by the same FMU binary (on the same platform); any other is refused with a message. */
 FMU_INTERNAL int instance_get_state(Instance *inst, const char *function, void **state);
 FMU_INTERNAL int instance_set_state(Instance *inst, const char *function, const void *state);
 FMU_INTERNAL void instance_free_state(void *state);
