@@ -31,11 +31,12 @@ from ..climb.scene import Scene, resample
 from ..core.errors import InputError
 from ..core.fileio import atomic_target, check_output_file
 
-__all__ = ["FIGSIZE", "DEFAULT_MAX_FRAMES", "check_gif_path", "frame_times", "default_time_range",
+__all__ = ["FIGSIZE", "DEFAULT_MAX_FRAMES", "SPEED_RANGE", "check_gif_path", "frame_times", "default_time_range",
            "exaggeration", "frame_size", "write_gif"]
 
 FIGSIZE = (10.0, 6.0)              # inches; the frame is FIGSIZE * dpi pixels
 DEFAULT_MAX_FRAMES = 400
+SPEED_RANGE = (1e-3, 1e3)          # playback speeds accepted (1 real time): beyond, a frame step over/underflows
 LEAD = 0.2                         # s of scene time shown before the motion starts (default range)
 _FOLLOW = 1.6                      # a view follows the motion when the union of its boxes exceeds this factor
 
@@ -164,6 +165,8 @@ def write_gif(scene: Scene, path, *, fps: float = 25, speed: float = 1.0, max_fr
     for name, value in (("fps", fps), ("speed", speed), ("dpi", dpi)):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
             raise InputError(f"write_gif: {name} must be a finite number > 0, got {value!r}")
+    if not SPEED_RANGE[0] <= speed <= SPEED_RANGE[1]:
+        raise InputError(f"write_gif: speed must be between {SPEED_RANGE[0]:g} and {SPEED_RANGE[1]:g}, got {speed!r}")
     if isinstance(max_frames, bool) or not isinstance(max_frames, int) or max_frames < 2:
         raise InputError(f"write_gif: max_frames must be an integer >= 2, got {max_frames!r}")
     d0, d1 = default_time_range(scene)

@@ -15,8 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from .. import backends
+from ..climb import keys
 from ..core.errors import InputError, SimulationError
-from ..core.fileio import check_output_dir, check_output_file
+from ..core.fileio import check_distinct, check_output_dir, check_output_file
 from ..core.jsonutil import jsonable
 from ..core.version import __version__
 
@@ -92,7 +93,9 @@ def _beyond_args(p, dynamic: bool = True):
                    help="the driven axle(s), the same torque on each: a non-driven climbing wheel is pushed by the other axle")
     if dynamic:
         g.add_argument("--corner-friction", type=_finite_float, default=None, metavar="MU",
-                       help="Coulomb friction coefficient at the corner: the wheel may slip (default: no slip)")
+                       help="Coulomb friction coefficient at the corner: the wheel may slip (default: no slip). "
+                            "JSON of climb: " + keys.MU_NEEDED_DOC + "; " + keys.ENERGY_BALANCE_DOC
+                            + "; the other keys' units under 'units'")
         g.add_argument("--approach-speed", type=_finite_float, default=0.0, metavar="V",
                        help="roll towards the step at V m/s; the tyre meets the corner at t = 0 and the torque "
                             "input starts there (default 0: standing start against the corner)")
@@ -132,6 +135,8 @@ def _pairs(items: list[str], what: str) -> dict[str, str]:
         if "=" not in item:
             raise InputError(f"{what} expects NAME=VALUE, got {item!r}")
         key, _, val = item.partition("=")
+        if key.strip() in out:
+            raise InputError(f"{what} {key.strip()} given twice: give each one once")
         out[key.strip()] = val.strip()
     return out
 
@@ -424,10 +429,12 @@ def cmd_climb(args):
     if args.csv is not None:
         check_output_file(args.csv, "--csv")
     if args.animate is not None:
-        from .animate import check_gif_path
+        from .animate import SPEED_RANGE, check_gif_path
         check_gif_path(args.animate, "--animate")
-        if not args.animate_speed > 0:
-            raise InputError(f"--animate-speed must be > 0, got {args.animate_speed:g}")
+        lo, hi = SPEED_RANGE
+        if not lo <= args.animate_speed <= hi:
+            raise InputError(f"--animate-speed must be between {lo:g} and {hi:g}, got {args.animate_speed:g}")
+    check_distinct({"--csv": args.csv, "--animate": args.animate})
     if args.whole and args.wheel != "front":
         raise InputError("--whole climbs both wheels, one after the other: leave out --wheel")
     if args.whole and (args.csv is not None or args.animate is not None):
@@ -698,6 +705,11 @@ def cmd_slip_benchmark(args):
     from ..wmr import evaluate as V
     if not (1 <= args.train <= 500 and 1 <= args.test <= 500):
         raise InputError(f"--train and --test must be between 1 and 500, got {args.train} and {args.test}")
+    if not args.no_study:
+        from ..wmr import studycli
+        studycli.check(args)
+        if args.cache:
+            check_output_dir(args.cache, "--cache")
     scen = tuple(args.scenario or ("linear", "saturating"))
     total = len(scen) * (args.train + args.test)
     from tqdm import tqdm
@@ -716,14 +728,17 @@ def cmd_slip_benchmark(args):
 
 def cmd_sweep(args):
     from ..studies import sweep
-    from ..climb.params import load_toml, preset
+    from ..climb.params import check_exclusive, load_toml, preset
     base = load_toml(args.robot) if args.robot else preset("wilhelm2007")
     params = {}
     for item in args.param:
         if "=" not in item:
             raise InputError(f"--param expects NAME=LIST, got {item!r}")
         k, _, v = item.partition("=")
+        if k.strip() in params:
+            raise InputError(f"--param {k.strip()} given twice: give each parameter once")
         params[k.strip()] = sweep.parse_values(v, f"--param {k.strip()}")
+    check_exclusive(params, "--param")
     qs = [q.strip() for q in args.quantities.split(",") if q.strip()]
     bad = [q for q in qs if q not in sweep.QUANTITIES]
     if bad or not qs:

@@ -36,13 +36,14 @@ from ..core.jit import in_jit_folder, jit_options
 from ..core.newton import damped_newton
 from .domain import HALF_PI, TORQUE_LIMIT_FACTOR, DomainError, check_step_height, theta_init_rigid
 from .inputs import TorqueInput
+from .keys import SUMMARY_UNITS
 from .params import CartParams
 from .result import RunOutcome, param_vector
 from .simulate import _advance, _Integrator
 
 __all__ = ["RTOL", "ATOL", "MU_NO_SLIP", "WHEELS", "DRIVES", "FreeOptions", "V_REST", "free_vector",
            "equilibrium_free", "start_state", "FreeResult", "simulate_free", "rigid_static_free",
-           "approach_input", "SCAN_POINTS", "min_torque_free", "FREE_SERIES_UNITS", "Release"]
+           "approach_input", "min_torque_free", "FREE_SERIES_UNITS", "Release", "mu_needed"]
 
 MU_NO_SLIP = 100.0       # a coefficient the paper's cart never needs (its largest need is about 7.4)
 WHEELS = ("front", "rear")
@@ -281,9 +282,7 @@ class FreeResult(RunOutcome):
     def summary(self) -> dict:
         """The run in one dict (SI units)."""
         s = self.series()
-        pushing = s["F_N"] > 0
-        stick = pushing & (s["stick"] > 0)
-        need = np.abs(s["F_fric"][stick]) / s["F_N"][stick] if np.any(stick) else np.array([np.nan])
+        need = mu_needed(s, self.options.mu)
         n_release = sum(ev["kind"] == "corner released" for ev in self.events)
         E = s["kinetic"] + s["U_corner"] + s["U_ground"] + s["U_gravity"] + s["E_tyre"]
         balance = (E - E[0]) - (self.work_in - self.dissipated)
@@ -294,10 +293,21 @@ class FreeResult(RunOutcome):
             "t_liftoff": self.t_liftoff, "t_top": self.t_top, "t_end": self.t_end,
             "slip_distance": float(self.slip_distance[-1]), "time_slipping": float(self.slip_time[-1]),
             "corner_releases": n_release, "c_max": float(np.max(s["c"])),
-            "F_N_max": float(np.max(s["F_N"])), "mu_needed_max": float(np.nanmax(need)),
+            "F_N_max": float(np.max(s["F_N"])), "mu_needed_max": float(np.max(need)) if need.size else None,
             "energy_balance_error": float(np.max(np.abs(balance))),
-            "events": self.events, "stats": self.stats,
+            "events": self.events, "stats": self.stats, "units": SUMMARY_UNITS,
         }
+
+
+
+def mu_needed(series: dict, mu: float) -> np.ndarray:
+    """|F_T| / F_N (1) at the samples where the tyre sticks to the corner with F_N > 0 and sticking is
+    consistent (|F_T| <= mu F_N): the samples of a switch still in the mode being left (a torque step
+    taken in stick before the slip starts, an impact at c = 0 with F_N ~ 0) are left out, so every value
+    is <= mu by construction (keys.MU_NEEDED_DOC)."""
+    F_N, F_T = series["F_N"], np.abs(series["F_fric"])
+    stick = (series["stick"] > 0) & (series["kappa"] > 0) & (F_N > 0) & (F_T <= mu * F_N)
+    return F_T[stick] / F_N[stick]
 
 
 # ----------------------------------------------------------------------------------------------

@@ -21,7 +21,8 @@ from ..core.errors import InputError
 from ..core.fileio import read_toml
 
 __all__ = ["Spec", "SPECS", "OPTIONAL", "DERIVED", "CartParams", "with_overrides", "KV_CALIBRATED", "KV_PROVENANCE",
-           "WILHELM2007", "PRESETS", "STEP_HEIGHTS_PAPER", "preset", "load_toml", "parse_overrides"]
+           "WILHELM2007", "PRESETS", "STEP_HEIGHTS_PAPER", "preset", "load_toml", "parse_overrides",
+           "EXCLUSIVE", "check_exclusive"]
 
 
 @dataclass(frozen=True)
@@ -131,8 +132,22 @@ class CartParams:
         return {"name": self.name, **self.values(), "K": self.K, "K_v": self.K_v}
 
 
+EXCLUSIVE = (("K", "k_c"), ("K_v", "k_v"))   # a derived key and the stiffness it sets
+
+
+def check_exclusive(names, what: str) -> None:
+    """Refuse a set of parameter names that sets one stiffness twice (K with k_c, K_v with k_v):
+    one of the two would silently win."""
+    names = set(names)
+    for derived, target in EXCLUSIVE:
+        if {derived, target} <= names:
+            raise InputError(f"{what}: give {derived} or {target}, not both (both set {target})")
+
+
 def with_overrides(base: CartParams, changes: dict, source: str) -> CartParams:
-    """Return ``base`` with ``changes`` applied (derived keys K and K_v allowed)."""
+    """Return ``base`` with ``changes`` applied (derived keys K and K_v allowed, not with the
+    stiffness they set)."""
+    check_exclusive(changes, source)
     values = base.values()
     sources = dict(base.sources)
     derived = {}
@@ -246,6 +261,9 @@ def load_toml(path: str | Path) -> CartParams:
     table = dict(table)
     name = table.pop("name", path.stem)
     base_name = table.pop("preset", None)
+    for k, v in table.items():
+        if isinstance(v, dict) and (k in SPECS or k in DERIVED):
+            raise InputError(f"{path}: parameter {k} must be a number, got a table")
     table = {k: v for k, v in table.items() if not isinstance(v, dict)}   # other robot sections
     if base_name is None:
         given = set(table) | ({"k_c"} if "K" in table else set()) | ({"k_v"} if "K_v" in table else set())
@@ -268,6 +286,8 @@ def parse_overrides(items: list[str]) -> dict[str, float]:
             raise InputError(f"--param expects name=value, got {item!r}")
         key, _, raw = item.partition("=")
         key = key.strip()
+        if key in out:
+            raise InputError(f"--param {key} given twice: give each parameter once")
         try:
             value = float(raw)
         except ValueError:

@@ -141,8 +141,9 @@ def calibrate_kv(params: CartParams, h: float, target: float, kind: str = "step"
     a, b = kv_range
     fa, fb = thr(a), thr(b)
     if fa * fb > 0:
-        raise SimulationError(f"target {target} N m is not reached for k_v in [{a:g}, {b:g}] N/m "
-                              f"(thresholds {fa + target:.4f} and {fb + target:.4f} N m)")
+        lo, hi = sorted((fa + target, fb + target))
+        raise InputError(f"target {target} N m is not reachable: k_v in [{a:g}, {b:g}] N/m gives thresholds from "
+                         f"{lo:.4f} to {hi:.4f} N m at this step height; give a target in that range")
     for _ in range(60):
         m = math.sqrt(a * b)
         fm = thr(m)

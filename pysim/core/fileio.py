@@ -14,7 +14,8 @@ from pathlib import Path
 from .errors import InputError
 from .jsonutil import jsonable
 
-__all__ = ["atomic_target", "write_csv", "write_json", "read_toml", "check_output_file", "check_output_dir"]
+__all__ = ["atomic_target", "write_csv", "write_json", "read_toml", "check_output_file", "check_output_dir",
+           "check_distinct"]
 
 
 @contextlib.contextmanager
@@ -52,6 +53,8 @@ def check_output_file(path: str | Path, what: str = "output file", not_same_as: 
     name, a directory, a missing or read-only folder, or (``not_same_as``) an input file."""
     if str(path).strip() == "":
         raise InputError(f"{what}: empty file name")
+    if str(path).endswith(("/", os.sep)):
+        raise InputError(f"{what} {path} ends in a path separator: give a file name, not a folder")
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{what} {path} is a directory")
@@ -64,6 +67,19 @@ def check_output_file(path: str | Path, what: str = "output file", not_same_as: 
             os.path.samefile(path, not_same_as):
         raise InputError(f"{what} {path} is the input file {not_same_as}: it would be overwritten")
     return path
+
+
+def check_distinct(targets: dict) -> None:
+    """Refuse two outputs of one command that name the same file (one would overwrite the other):
+    ``targets`` maps each option (e.g. ``--csv``) to its path or None."""
+    seen = {}
+    for what, path in targets.items():
+        if path is None:
+            continue
+        key = os.path.normcase(os.path.abspath(str(path)))
+        if key in seen:
+            raise InputError(f"{what} {path} is the same file as {seen[key]}: one output would overwrite the other")
+        seen[key] = what
 
 
 def check_output_dir(path: str | Path, what: str = "output folder") -> Path:

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import backends
-from ..climb.params import DERIVED, SPECS, CartParams, with_overrides
+from ..climb.params import DERIVED, SPECS, CartParams, check_exclusive, with_overrides
 from ..climb.statics import rigid_static
 from ..climb.thresholds import DEFAULT_TOL, min_torque
 from ..core.errors import InputError, SimulationError
@@ -90,8 +90,7 @@ def sample(cart: CartParams, tols: list[Tolerance], n: int, seed: int = 0) -> li
     """n parameter sets (dicts NAME -> value) drawn independently from the tolerances."""
     if len({t.name for t in tols}) != len(tols):
         raise InputError("--tol: each parameter at most once")
-    if {"K", "k_c"} <= {t.name for t in tols} or {"K_v", "k_v"} <= {t.name for t in tols}:
-        raise InputError("--tol: give K or k_c (K_v or k_v), not both")
+    check_exclusive((t.name for t in tols), "--tol")
     rng = np.random.default_rng(seed)
     cols = {t.name: t.draw(rng, nominal_value(cart, t.name), n) for t in tols}
     return [{k: float(v[i]) for k, v in cols.items()} for i in range(n)]

@@ -223,3 +223,22 @@ def test_slip_below_the_no_slip_threshold_is_energy_pumped_into_the_spin():
         peak[J] = np.max(0.5 * J * run.x[5] ** 2)
         assert peak[J] > s["U_gravity"][-1] - s["U_gravity"][0]          # more than the climb's potential energy
     assert peak[1e-4] > 10 * peak[2e-3]
+
+
+@pytest.mark.parametrize("opts, tin", [
+    (FreeOptions(mu=1.2), STEP16),                                          # slips at the torque step
+    (FreeOptions(approach_speed=1e-300), approach_input(P, "step", 3.92)),  # meets the corner with F_N ~ 0
+])
+def test_the_reported_friction_need_never_exceeds_mu(opts, tin):
+    """mu_needed_max counts the sticking samples only where sticking is consistent: it is <= mu,
+    and every sticking sample that would need more than mu lies at a mode switch (an event, or the
+    torque step), where the sample is still in the mode being left."""
+    fr = simulate_free(P, H16, tin, opts)
+    s = fr.summary()
+    assert s["mu_needed_max"] is None or s["mu_needed_max"] <= opts.mu
+    ser = fr.series()
+    stick = (ser["stick"] > 0) & (ser["kappa"] > 0) & (ser["F_N"] > 0)
+    over = stick & (np.abs(ser["F_fric"]) > opts.mu * ser["F_N"])
+    switches = np.array([ev["t"] for ev in fr.events] + [tin.t_on])
+    for t in fr.t[over]:
+        assert np.min(np.abs(switches - t)) < 1e-9, t
