@@ -73,7 +73,11 @@ class Threshold(_Record):
 
     torque: N m, the smallest torque seen to climb; bracket: [fails, climbs] in N m, narrower than
     tol (N m); simulations: runs used; input: "step" or "ramp"; rate: N m/s for a ramp (else
-    None); step_height: m; backend: the backend's name."""
+    None); step_height: m; backend: the backend's name; all_above: N m, the torque above which every
+    scanned torque climbs, with all_above_bracket [fails, climbs] (None where the highest scanned
+    torque fails); windows: the climbing stretches below it ({"from": [fails, climbs], "to": [climbs,
+    fails]}, N m); scan_resolution: N m between scanned torques (None: no scan, a monotone verdict
+    trusted)."""
     torque: float
     bracket: tuple[float, float]
     simulations: int
@@ -82,6 +86,18 @@ class Threshold(_Record):
     step_height: float
     tol: float
     backend: str
+    all_above: float | None = None
+    all_above_bracket: tuple[float, float] | None = None
+    windows: tuple = ()
+    scan_resolution: float | None = None
+
+
+def _threshold(res: dict, backend: str) -> Threshold:
+    ab = res.get("all_above_bracket")
+    return Threshold(torque=res["torque"], bracket=tuple(res["bracket"]), simulations=res["simulations"],
+                     input=res["input"], rate=res["rate"], step_height=res["step_height"], tol=res["tol"],
+                     backend=backend, all_above=res.get("all_above"), all_above_bracket=None if ab is None else tuple(ab),
+                     windows=tuple(res.get("windows", ())), scan_resolution=res.get("scan_resolution"))
 
 
 @dataclass(frozen=True)
@@ -128,15 +144,15 @@ def climb(cart: CartParams, h: float, torque: float, input: str = "step", *, rat
 
 
 def min_torque(cart: CartParams, h: float, input: str = "step", *, rate: float | None = None,
-               tol: float = _thresholds.DEFAULT_TOL, backend: str | Backend = _backends.THRESHOLD_DEFAULT) -> Threshold:
+               tol: float = _thresholds.DEFAULT_TOL, backend: str | Backend = _backends.THRESHOLD_DEFAULT,
+               resolution: float | None = None) -> Threshold:
     """The smallest torque (N m, to ``tol`` N m) that climbs a step of height ``h`` (m) with a
     step input (or a ramp at ``rate`` N m/s), by bisection between simulated verdicts (default
-    backend: native, one compiled call per simulation)."""
+    backend: native, one compiled call per simulation); ``resolution`` (N m) scans the torques first
+    (``thresholds.threshold_scan``; None trusts the no-slip model's verdict to be monotone)."""
     b = _backends.get(backend)
-    res = _thresholds.min_torque(cart, h, input, rate, tol=tol, backend=b)
-    return Threshold(torque=res["torque"], bracket=tuple(res["bracket"]), simulations=res["simulations"],
-                     input=res["input"], rate=res["rate"], step_height=res["step_height"], tol=res["tol"],
-                     backend=b.name)
+    res = _thresholds.min_torque(cart, h, input, rate, tol=tol, backend=b, resolution=resolution)
+    return _threshold(res, b.name)
 
 
 def climb_free(cart: CartParams, h: float, torque: float, input: str = "step", *, rate: float | None = None,
@@ -155,14 +171,13 @@ def climb_free(cart: CartParams, h: float, torque: float, input: str = "step", *
 
 def min_torque_free(cart: CartParams, h: float, input: str = "step", *, rate: float | None = None,
                     corner_friction: float = _freesim.MU_NO_SLIP, approach_speed: float = 0.0, wheel: str = "front",
-                    drive: str = "front", tol: float = _thresholds.DEFAULT_TOL) -> Threshold:
-    """The smallest torque (N m per driven axle, to ``tol``) with which the free-wheel model climbs
-    (options as ``climb_free``)."""
+                    drive: str = "front", tol: float = _thresholds.DEFAULT_TOL, resolution: float | None = 0.05) -> Threshold:
+    """The lowest torque (N m per driven axle, to ``tol``) seen to climb with the free-wheel model
+    (options as ``climb_free``), after a scan every ``resolution`` N m: with slip the verdict need not
+    be monotone, see ``Threshold.all_above`` and ``Threshold.windows``."""
     opts = FreeOptions(mu=corner_friction, wheel=wheel, drive=drive, approach_speed=approach_speed)
-    res = _freesim.min_torque_free(cart, h, opts, input, rate, tol=tol)
-    return Threshold(torque=res["torque"], bracket=tuple(res["bracket"]), simulations=res["simulations"],
-                     input=res["input"], rate=res["rate"], step_height=res["step_height"], tol=res["tol"],
-                     backend="casadi (free-wheel model)")
+    res = _freesim.min_torque_free(cart, h, opts, input, rate, tol=tol, resolution=resolution)
+    return _threshold(res, "casadi (free-wheel model)")
 
 
 def load_robot(path: str | Path) -> Robot:

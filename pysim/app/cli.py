@@ -29,6 +29,9 @@ EXIT_STATUSES = ("exit status: 0 success; 1 a check found a problem (modelica ch
                  "did not converge (no verdict); 130 interrupted")
 
 
+SCAN_RESOLUTION = 0.05     # N m: min-torque's default scan where the verdict need not be monotone
+
+
 class _Help(argparse.HelpFormatter):
     """Shows each option's default unless its help already states it."""
 
@@ -190,6 +193,13 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     _input_args(p, backends.THRESHOLD_DEFAULT)
     p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bracket width in N m (default 1e-3)")
+    p.add_argument("--resolution", type=_finite_float, default=None, metavar="DT",
+                   help="scan the torques from the preload to 1.05 x the rigid static peak every DT N m before "
+                        "bisecting (with slip or an approach speed the verdict need not be monotone): JSON torque is "
+                        "the lowest torque seen to climb, all_above the torque above which every scanned torque "
+                        "climbs (each with its bracket [fails, climbs]), windows the climbing stretches below "
+                        f"all_above; a window narrower than DT can be missed (default {SCAN_RESOLUTION:g} N m with "
+                        "--corner-friction or --approach-speed, else no scan: the no-slip verdict is monotone)")
     _beyond_args(p)
 
     p = sub.add_parser("modelica", help="check the Modelica library with rumoca, or rewrite its reference trajectories")
@@ -500,11 +510,14 @@ def cmd_min_torque(args):
         if args.whole and args.wheel != "front":
             raise InputError("--whole climbs both wheels, one after the other: leave out --wheel")
         wheels = ("front", "rear") if args.whole else (opts.wheel,)
+        resolution = args.resolution
+        if resolution is None and (args.corner_friction is not None or opts.approach_speed > 0):
+            resolution = SCAN_RESOLUTION
         res = {w: min_torque_free(P, args.step_height, dataclasses.replace(opts, wheel=w), args.input, args.rate,
-                                  tol=args.tol, simulate=sim) for w in wheels}
+                                  tol=args.tol, simulate=sim, resolution=resolution) for w in wheels}
         lines = [f"minimum {args.input} torque ({w} wheel climbs, {opts.drive} drive, corner friction {opts.mu:g}, "
                  f"approach {opts.approach_speed:g} m/s) for {args.step_height * 1e3:.2f} mm: {r['torque']:.4f} N m "
-                 f"per driven axle ({r['simulations']} simulations)" for w, r in res.items()]
+                 f"per driven axle ({r['simulations']} simulations)" + _window_text(r) for w, r in res.items()]
         if args.whole:
             worst = max(res, key=lambda w: res[w]["torque"])
             out = {"torque": res[worst]["torque"], "deciding_wheel": worst, "front": res["front"], "rear": res["rear"],
@@ -516,11 +529,22 @@ def cmd_min_torque(args):
         emit(args, out, lines)
         return
     res = min_torque(P, args.step_height, args.input, args.rate, tol=args.tol,
-                     backend=backends.get(args.backend))
+                     backend=backends.get(args.backend), resolution=args.resolution)
     res["backend"] = args.backend
     emit(args, res, [f"minimum {args.input} torque to climb {args.step_height * 1e3:.2f} mm: "
                      f"{res['torque']:.4f} N m (bracket {res['bracket'][0]:.4f} .. {res['bracket'][1]:.4f} N m, "
-                     f"{res['simulations']} simulations)"])
+                     f"{res['simulations']} simulations)" + _window_text(res)])
+
+
+def _window_text(res: dict) -> str:
+    """The non-monotone part of a threshold search's result, for the text output."""
+    if "windows" not in res or (not res["windows"] and res["all_above"] == res["torque"]):
+        return ""
+    above = ("no torque above which it always climbs" if res["all_above"] is None
+             else f"climbs at every scanned torque above {res['all_above']:.4f} N m")
+    wins = ", ".join(f"{w['from'][1]:.4f}..{w['to'][0]:.4f}" for w in res["windows"])
+    return (f"; not monotone at the scan resolution {res['scan_resolution']:g} N m: {above}; "
+            f"climbing windows below it {wins} N m")
 
 
 def cmd_calibrate(args):

@@ -142,7 +142,7 @@ def _free_fill(cart: CartParams, h: float, mgb: float) -> dict:
     otherwise)."""
     from ..climb.freesim import FreeOptions, min_torque_free
     try:
-        T = min_torque_free(cart.replace(J_w=1e-6), h, FreeOptions(), "step", tol=1e-3)["torque"]
+        T = min_torque_free(cart.replace(J_w=1e-6), h, FreeOptions(), "step", tol=1e-3, resolution=None)["torque"]
         return {"free_model_nd": T / mgb, "free_model_torque": T}
     except (SimulationError, InputError) as exc:
         return {"free_model_nd": None, "free_model_reason": str(exc)}

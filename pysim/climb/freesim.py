@@ -596,20 +596,20 @@ def rigid_static_free(params: CartParams, h: float, options: FreeOptions = FreeO
 # ----------------------------------------------------------------------------------------------
 # thresholds
 # ----------------------------------------------------------------------------------------------
-SCAN_POINTS = 8
 
 
 def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOptions(), kind: str = "step",
-                    rate: float | None = None, tol: float = 1e-3, simulate=None, **sim_kw) -> dict:
-    """Smallest torque (to ``tol``, N m per driven axle) with which the free-wheel cart climbs.
+                    rate: float | None = None, tol: float = 1e-3, simulate=None, resolution: float | None = 0.05,
+                    **sim_kw) -> dict:
+    """Climbing thresholds (N m per driven axle) of the free-wheel cart, by ``thresholds.threshold_scan``.
 
-    Slip makes the verdict need not be monotonic in the torque, so the search first scans
-    SCAN_POINTS torques between the lower end (the preload T0 for a standing start, 0 for an
-    approach) and 1.05 times the rigid static peak (growing by 1.5 while nothing climbs), then
-    bisects between the last failing torque and the first climbing one.  A run that leaves the
-    model's domain or stays undecided stops the search with an error, as for the paper's model.
+    With slip the verdict need not be monotone in the torque, so the torques between the lower end (the
+    preload T0 for a standing start, 0 for an approach) and 1.05 times the rigid static peak are scanned
+    every ``resolution`` N m before the edges are bisected to ``tol``: ``torque`` is the lowest torque
+    seen to climb, ``all_above`` the torque above which every scanned torque climbs, ``windows`` the
+    climbing stretches below it.  A run that stays undecided stops the search with an error.
     ``simulate`` (default ``simulate_free``) runs one climb: another toolchain's, e.g. the FMU's."""
-    from .thresholds import _outcome, make_input
+    from .thresholds import threshold_result, threshold_scan, verdict_of, make_input
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InputError(f"tolerance must be > 0 N m, got {tol!r}")
     n = 0
@@ -624,38 +624,20 @@ def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOpt
         n += 1
         return (simulate or simulate_free)(params, h, make(T), options, **{**sim_kw, **extra})
 
-    def climbs(T):
-        verdict, res = _outcome(run, T)
-        if verdict == "invalid":
-            raise DomainError(f"at T = {T:.6g} N m the run leaves the model's domain, so no threshold is given: "
-                              f"{res.invalid_reason}")
-        return verdict == "climbed"
-
+    climbs = verdict_of(run)
     lo = 0.0 if options.approach_speed > 0 else params.T0
-    if climbs(lo):
+    v0 = climbs(lo)
+    if v0 is None:
+        raise DomainError(f"at T = {lo:.6g} N m the run leaves the model's domain, so no threshold is given")
+    if v0:
         if options.approach_speed > 0:
             return {"torque": 0.0, "bracket": [0.0, 0.0], "simulations": n, "input": kind, "rate": rate,
                     "step_height": h, "tol": tol, **options.to_dict(), "note": "climbs without torque (momentum)"}
         raise SimulationError(f"the cart climbs already under the preload T0 = {lo} N m")
-    hi = 1.05 * rigid_static_free(params, h, options, n=101)["torque_peak"]
-    for _ in range(8):
-        grid = np.linspace(lo, hi, SCAN_POINTS + 1)[1:]
-        first = next((T for T in grid if climbs(T)), None)
-        if first is not None:
-            below = [T for T in grid if T < first]
-            lo, hi = (below[-1] if below else lo), first
-            break
-        lo, hi = hi, 1.5 * hi
-    else:
-        raise SimulationError(f"no climb found up to {hi:.4g} N m")
-    while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        if climbs(mid):
-            hi = mid
-        else:
-            lo = mid
-    return {"torque": hi, "bracket": [lo, hi], "simulations": n, "input": kind, "rate": rate, "step_height": h,
-            "tol": tol, **options.to_dict()}
+    scan = threshold_scan(climbs, lo, 1.05 * rigid_static_free(params, h, options, n=101)["torque_peak"],
+                          resolution=resolution, tol=tol)
+    return {**threshold_result(scan), "simulations": n, "input": kind, "rate": rate, "step_height": h,
+            **options.to_dict()}
 
 
 FREE_SERIES_UNITS = {

@@ -12,7 +12,8 @@ from ..core.errors import InputError, SimulationError
 from .params import CartParams
 from .statics import rigid_static
 
-__all__ = ["DEFAULT_TOL", "make_input", "upper_end", "bisect", "min_torque", "calibrate_kv"]
+__all__ = ["DEFAULT_TOL", "MAX_SCAN", "make_input", "bisect", "threshold_scan", "verdict_of",
+           "threshold_result", "min_torque", "calibrate_kv"]
 
 DEFAULT_TOL = 1e-3      # N m
 
@@ -53,33 +54,6 @@ def _verdict(run: Callable, T: float) -> bool:
     return verdict == "climbed"
 
 
-def upper_end(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, float]:
-    """A verified bracket [lo fails, hi climbs] from a failing lo and a first guess hi: hi grows by
-    1.5 while it fails; once a run leaves the model's domain (a torque step so large that the wheel
-    would leave the corner), the search for a climbing torque bisects between the highest failing
-    torque and the lowest invalid one instead, and gives up (an error) when they are tol apart."""
-    grow = 0
-    invalid = None                       # (lowest torque seen invalid, its run)
-    while True:
-        verdict, res = _outcome(run, hi)
-        if verdict == "climbed":
-            return lo, hi
-        if verdict == "failed":
-            lo = hi
-            if invalid is None:
-                grow += 1
-                if grow > 8:
-                    raise SimulationError(f"no climb found up to {hi:.4g} N m")
-                hi = 1.5 * hi
-                continue
-        else:
-            invalid = (hi, res)
-        if invalid[0] - lo <= tol:
-            raise DomainError(f"at T = {invalid[0]:.6g} N m the run leaves the model's domain, so no threshold is "
-                              f"given (no climbing torque inside it above {lo:.6g} N m): {invalid[1].invalid_reason}")
-        hi = 0.5 * (lo + invalid[0])
-
-
 def bisect(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, float]:
     """Bisection of a verified bracket [lo fails, hi climbs] down to a width <= tol."""
     while hi - lo > tol:
@@ -91,20 +65,131 @@ def bisect(run: Callable, lo: float, hi: float, tol: float) -> tuple[float, floa
     return lo, hi
 
 
-def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | None = None,
-               tol: float = DEFAULT_TOL, backend: Backend = CASADI, **sim_kw) -> dict:
-    """Smallest torque (to ``tol``) with which the cart climbs, for a step or capped-ramp input.
+MAX_SCAN = 2000         # scanned torques at most (a finer --resolution over the range is refused)
 
-    The lower end of the bracket is the preload T0 (the cart rests there), checked to fail; the
-    upper end starts at the rigid static torque and grows until a climb is seen (or, where a run
-    leaves the model's domain, is halved towards the lower end).  Every bisection point is
-    simulated to a verdict; an undecided simulation stops the search with an error (SimulationError),
-    an invalid one inside the bracket too (DomainError: no threshold inside the model's domain).
-    Returns a dict: ``torque`` (N m) the smallest torque seen to climb, ``bracket`` [fails, climbs]
-    (N m), ``simulations`` (count), the input, rate (N m/s), step height (m) and tolerance (N m).
-    """
+
+def threshold_scan(climbs: Callable[[float], bool | None], lo: float, hi: float, *, resolution: float | None,
+                   tol: float, grow: float = 1.5, max_grow: int = 8) -> dict:
+    """Climbing thresholds of a verdict that need not be monotone in the torque.
+
+    ``climbs(T)`` is True (climbs), False (fails) or None (the run leaves the model's domain); ``lo``
+    (N m) must fail.  The torques of (lo, hi] are scanned every ``resolution`` N m (None: hi alone, a
+    search that trusts a monotone verdict); while the highest scanned torque fails the range grows to
+    ``grow`` * hi (the new part scanned alike, at most ``max_grow`` times).  The domain ends at the first
+    scanned torque whose run leaves it (``domain_end``); if nothing climbed below it, a climb is
+    searched by bisection between the highest failing torque and it.  Then the edges are bisected to
+    ``tol``:
+
+    * ``lowest``: the lowest torque seen to climb, with its bracket [fails, climbs] (N m);
+    * ``all_above``: the torque above which every scanned torque (up to ``scanned_to``) climbs, with its
+      bracket [fails, climbs]; None if the highest torque inside the domain fails;
+    * ``windows``: the climbing stretches below it, each ``from`` [fails, climbs] and ``to`` [climbs,
+      fails] scanned torques (N m): a window narrower than the resolution can fall between two scanned
+      torques and be missed.
+
+    A monotone verdict gives lowest == all_above and no window."""
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InputError(f"tolerance must be > 0 N m, got {tol!r}")
+    if resolution is not None:
+        if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution > 0):
+            raise InputError(f"scan resolution must be > 0 N m, got {resolution!r}")
+        if (hi - lo) / resolution > MAX_SCAN:
+            raise InputError(f"scan resolution {resolution:g} N m needs more than {MAX_SCAN} simulations over "
+                             f"[{lo:.4g}, {hi:.4g}] N m: give a coarser one")
+    seen: dict[float, bool] = {lo: False}       # valid verdicts
+    domain_end = None
+
+    def verdict(T):
+        nonlocal domain_end
+        if T not in seen:
+            v = climbs(T)
+            if v is None:
+                domain_end = T if domain_end is None else min(domain_end, T)
+                return None
+            seen[T] = bool(v)
+        return seen[T]
+
+    a = lo
+    for _ in range(max_grow + 1):
+        n = 1 if resolution is None else max(1, math.ceil((hi - a) / resolution - 1e-9))
+        for T in [a + (hi - a) * (i + 1) / n for i in range(n)]:
+            if verdict(T) is None:
+                break
+        if domain_end is not None:
+            if not any(seen.values()):          # bisect between the highest failing torque and the domain's end
+                f, e = max(seen), domain_end
+                while e - f > tol:
+                    mid = 0.5 * (f + e)
+                    v = verdict(mid)
+                    if v:
+                        break
+                    f, e = (mid, e) if v is False else (f, mid)
+                else:
+                    raise DomainError(f"at T = {e:.6g} N m the run leaves the model's domain, so no threshold "
+                                      f"is given (no climbing torque inside it above {f:.6g} N m)")
+            break
+        if seen[max(seen)]:
+            break
+        a, hi = hi, grow * hi
+    else:
+        raise SimulationError(f"no climb found up to {hi:.4g} N m" if not any(seen.values()) else
+                              f"the highest torque scanned, {hi:.4g} N m, fails: no torque above which the cart "
+                              "always climbs")
+
+    def stretches():
+        ts = sorted(seen)
+        out, start = [], None
+        for i, t in enumerate(ts):
+            if seen[t] and start is None:
+                start = i
+            if start is not None and (not seen[t] or i == len(ts) - 1):
+                end = i if seen[t] else i - 1
+                out.append([ts[start - 1], ts[start], ts[end], ts[end + 1] if end + 1 < len(ts) else None])
+                start = None
+        return out
+
+    def refine(f, c):
+        while c - f > tol:
+            mid = 0.5 * (f + c)
+            v = verdict(mid)
+            if v is None:
+                raise DomainError(f"at T = {mid:.6g} N m, inside a bracket, the run leaves the model's domain, "
+                                  "so no threshold is given")
+            f, c = (f, mid) if v else (mid, c)
+        return [f, c]
+
+    lowest = refine(*stretches()[0][:2])
+    last = stretches()[-1]
+    above = refine(*last[:2]) if last[3] is None else None
+    windows = [{"from": [f0, c0], "to": [c1, f1]} for f0, c0, c1, f1 in stretches() if f1 is not None]
+    return {"lowest": lowest[1], "lowest_bracket": lowest,
+            "all_above": None if above is None else above[1], "all_above_bracket": above,
+            "windows": windows, "scan_resolution": resolution, "scanned_to": max(seen), "domain_end": domain_end,
+            "tol": tol, "verdicts": len(seen) - 1}
+
+
+def verdict_of(run: Callable) -> Callable[[float], bool | None]:
+    """The verdict function of ``threshold_scan`` for a run(T, **extra) of any model: True climbed,
+    False failed, None invalid (an undecided run is repeated once, ``_outcome``, then an error)."""
+    def climbs(T):
+        verdict, _ = _outcome(run, T)
+        return None if verdict == "invalid" else verdict == "climbed"
+    return climbs
+
+
+def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | None = None,
+               tol: float = DEFAULT_TOL, backend: Backend = CASADI, resolution: float | None = None, **sim_kw) -> dict:
+    """Smallest torque (to ``tol``) with which the cart climbs, for a step or capped-ramp input.
+
+    The lower end is the preload T0 (the cart rests there), checked to fail; the torques up to 1.05
+    times the rigid static peak are scanned every ``resolution`` N m (None: that torque alone, trusting
+    the verdict of the no-slip model to be monotone, and growing by 1.5 until a climb is seen), see
+    ``threshold_scan``.  Every bisection point is simulated to a verdict; an undecided simulation stops
+    the search with an error (SimulationError), an invalid one inside a bracket too (DomainError).
+    Returns a dict: ``torque`` (N m) the lowest torque seen to climb and its ``bracket`` [fails,
+    climbs] (N m), ``all_above`` (N m) the torque above which every scanned torque climbs with its
+    bracket, ``windows``, ``simulations`` (count), the input, rate (N m/s), step height (m), tolerance
+    and scan resolution (N m)."""
     n = 0
 
     def run(T, **extra):
@@ -112,13 +197,23 @@ def min_torque(params: CartParams, h: float, kind: str = "step", rate: float | N
         n += 1
         return backend.simulate(params, h, make_input(params, kind, T, rate), **{**sim_kw, **extra})
 
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise InputError(f"tolerance must be > 0 N m, got {tol!r}")
     lo = params.T0
     if _verdict(run, lo):
         raise SimulationError(f"the cart climbs already under the preload T0 = {lo} N m")
-    lo, hi = upper_end(run, lo, 1.05 * rigid_static(params, h)["torque_peak"], tol)
-    lo, hi = bisect(run, lo, hi, tol)
-    return {"torque": hi, "bracket": [lo, hi], "simulations": n, "input": kind, "rate": rate,
-            "step_height": h, "tol": tol}
+    scan = threshold_scan(verdict_of(run), lo, 1.05 * rigid_static(params, h)["torque_peak"],
+                          resolution=resolution, tol=tol)
+    return {**threshold_result(scan), "simulations": n, "input": kind, "rate": rate, "step_height": h}
+
+
+def threshold_result(scan: dict) -> dict:
+    """The JSON of a threshold search from a ``threshold_scan``: ``torque`` is the lowest torque seen to
+    climb (N m) with its ``bracket``."""
+    return {"torque": scan["lowest"], "bracket": scan["lowest_bracket"], "all_above": scan["all_above"],
+            "all_above_bracket": scan["all_above_bracket"], "windows": scan["windows"],
+            "scan_resolution": scan["scan_resolution"], "scanned_to": scan["scanned_to"],
+            "domain_end": scan["domain_end"], "tol": scan["tol"]}
 
 
 def calibrate_kv(params: CartParams, h: float, target: float, kind: str = "step", rate: float | None = None,

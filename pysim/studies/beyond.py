@@ -28,6 +28,7 @@ MU_GRID = (0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0)
 V_GRID = (0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3)  # m/s
 TABLE_MU = (0.5, 0.8, 1.2)
 TABLE_V = (0.05, 0.1, 0.2)
+RESOLUTION = 0.2                                 # N m: the threshold scan (windows narrower than this can be missed)
 
 
 def threshold(P: CartParams, h: float, opts: FreeOptions, kind: str = "step", rate: float | None = None,
@@ -35,7 +36,7 @@ def threshold(P: CartParams, h: float, opts: FreeOptions, kind: str = "step", ra
     """The free model's threshold as a dict: torque (N m per driven axle) or None with the reason;
     whether the corner let go (bounce) in the climbing run at the threshold."""
     try:
-        res = min_torque_free(P, h, opts, kind, rate, tol=tol)
+        res = min_torque_free(P, h, opts, kind, rate, tol=tol, resolution=RESOLUTION)
     except (DomainError, SimulationError) as exc:
         return {"torque": None, "reason": str(exc), **opts.to_dict(), "step_height": h}
     from ..climb.freesim import approach_input, simulate_free

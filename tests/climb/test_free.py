@@ -81,9 +81,10 @@ def test_no_slip_limit_threshold():
     1e-3 N m; at the assumed J_w the spin inertia alone lowers it by a few mN m, and raising mu
     further changes nothing (the corner never slips)."""
     paper = min_torque(P, H16)["torque"]
-    assert min_torque_free(MASSLESS, H16, FreeOptions(mu=100))["torque"] == pytest.approx(paper, abs=1e-3)
-    a = min_torque_free(P, H16, FreeOptions(mu=100))["torque"]
-    b = min_torque_free(P, H16, FreeOptions(mu=1000))["torque"]
+    # no slip: the verdict is monotone, no scan needed (resolution None)
+    assert min_torque_free(MASSLESS, H16, FreeOptions(mu=100), resolution=None)["torque"] == pytest.approx(paper, abs=1e-3)
+    a = min_torque_free(P, H16, FreeOptions(mu=100), resolution=None)["torque"]
+    b = min_torque_free(P, H16, FreeOptions(mu=1000), resolution=None)["torque"]
     assert a == b
     assert abs(a - paper) < 0.01
 
@@ -92,9 +93,9 @@ def test_no_slip_limit_threshold():
 def test_ramp_threshold_never_below_no_slip(h):
     """For the slow ramp of Table II (0.5 N m/s) slip never lowers the threshold: at every mu that
     can hold the preload, the threshold is the no-slip one or above."""
-    ref = min_torque_free(P, h, FreeOptions(mu=100), "ramp", 0.5)["torque"]
-    for mu in (1.2, 2.0):
-        assert min_torque_free(P, h, FreeOptions(mu=mu), "ramp", 0.5)["torque"] >= ref - 1e-3
+    ref = min_torque_free(P, h, FreeOptions(mu=100), "ramp", 0.5, resolution=None)["torque"]
+    for mu in (1.2, 2.0):     # the lowest torque seen to climb on a 0.2 N m scan (as the report's)
+        assert min_torque_free(P, h, FreeOptions(mu=mu), "ramp", 0.5, resolution=0.2)["torque"] >= ref - 1e-3
 
 
 def test_holding_friction_is_the_corner_force_balance():
