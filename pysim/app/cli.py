@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -26,7 +27,7 @@ __all__ = ["build_parser", "main", "emit", "write_csv_atomic", "COMMANDS"]
 
 EXIT_STATUSES = ("exit status: 0 success; 1 a check found a problem (modelica check, fmu validate); 2 bad input or "
                  "a case outside the model's domain (one line on stderr, no output file); 3 a simulation or solver "
-                 "did not converge (no verdict); 130 interrupted")
+                 "did not converge (no verdict); 130 interrupted; 141 the reader of the output went away (a closed pipe)")
 
 
 SCAN_RESOLUTION = 0.05     # N m: min-torque's default scan where the verdict need not be monotone
@@ -43,10 +44,14 @@ class _Help(argparse.HelpFormatter):
 
 
 class _Parser(argparse.ArgumentParser):
+    # '-1e6' or '-.5e-3' is a negative number, not an option (argparse's own pattern misses exponents)
+    _negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+
     def __init__(self, *args, **kw):
         kw.setdefault("formatter_class", _Help)
         kw.setdefault("epilog", EXIT_STATUSES)
         super().__init__(*args, **kw)
+        self._negative_number_matcher = _Parser._negative_number_matcher
 
     def error(self, message):          # one line, exit 2 (argparse prints usage + message)
         sys.stderr.write(f"{self.prog}: error: {message}\n")
@@ -61,6 +66,24 @@ def _finite_float(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
     return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if not 0 <= value < 2 ** 32:
+        raise argparse.ArgumentTypeError(f"a seed must be from 0 to 2**32 - 1, got {value}")
+    return value
+
+
+def _address(text: str) -> str:
+    from ..studies.parallel import check_address
+    try:
+        return check_address(text)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _common(p: argparse.ArgumentParser, height: bool = True):
@@ -123,7 +146,7 @@ def _free_backend(args):
 
 def _parallel_args(p):
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--scheduler", metavar="ADDRESS",
+    p.add_argument("--scheduler", metavar="ADDRESS", type=_address,
                    help="run on a dask.distributed cluster, e.g. tcp://host:8786 (every host needs the same pysim)")
 
 
@@ -266,7 +289,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="traction and error sources (default saturating)")
     p.add_argument("--size", type=_finite_float, default=1.0, help="path scale (default 1)")
     p.add_argument("--speed", type=_finite_float, default=2.0, metavar="V", help="driving speed in m/s (default 2)")
-    p.add_argument("--seed", type=int, default=0, help="random seed of tyre variation and steering wander")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed of tyre variation and steering wander")
     p.add_argument("--robot", metavar="FILE.toml", help="forklift description (default examples/robots/tricycle_forklift.toml)")
     p.add_argument("--csv", required=True, metavar="OUT.csv", help="sensor log with truth columns")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -310,7 +333,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a parameter tolerance in SI units (repeatable): NAME=SIGMA normal about the cart's value, "
                         "NAME=LO:HI uniform; e.g. --tol m=0.5 --tol c_y=0.24:0.26 --tol K=130:160")
     p.add_argument("--samples", type=int, default=1000, metavar="N", help="Monte Carlo samples (default 1000)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
     p.add_argument("--quantities", default="static,step,ramp", help="any of static, step, ramp (default all)")
     p.add_argument("--rate", type=_finite_float, default=0.5, metavar="R", help="ramp rate in N m/s (default 0.5)")
     p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
@@ -331,7 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "mu_max <= MU (dimensionless)")
     p.add_argument("--maxiter", type=int, default=15, help="generations of differential evolution (default 15)")
     p.add_argument("--popsize", type=int, default=8, help="population per varied parameter (default 8)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
     p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
                    help="bracket width of each threshold in N m (default 1e-3)")
     p.add_argument("--out", default="out/design", metavar="DIR", help="output folder: design.json, design.png")
@@ -815,7 +838,8 @@ def cmd_uncertainty(args):
                          f"{res['most_influential'][q]} (rank correlation "
                          f"{res['rank_correlation'][q][res['most_influential'][q]]:+.2f})")
     fo = res["static_first_order"]
-    lines.append(f"  static torque std: Monte Carlo {fo['mc_std']:.4f} N m, first order {fo['std']:.4f} N m")
+    if fo["mc_std"] is not None:
+        lines.append(f"  static torque std: Monte Carlo {fo['mc_std']:.4f} N m, first order {fo['std']:.4f} N m")
     lines.append(f"wrote {res['json']}, {res['plot']}")
     emit(args, {k: v for k, v in res.items() if k != "rows" or args.json}, lines)
 
@@ -886,4 +910,22 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
         return 130
+    except BrokenPipeError:             # the reader of our output went away (e.g. `| head`): not an error of ours
+        _silence_stdout()
+        return 141
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _silence_stdout()
+        return 141
     return status or 0
+
+
+def _silence_stdout():
+    """Point stdout at /dev/null so that the interpreter's final flush does not report the closed pipe."""
+    import os
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass

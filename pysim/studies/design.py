@@ -95,7 +95,11 @@ def run(cart: CartParams, h: float, vary: list[tuple[str, float, float]], *, obj
     for k, v in (("maxiter", maxiter), ("popsize", popsize)):
         if isinstance(v, bool) or not isinstance(v, int) or v < 1:
             raise InputError(f"--{k} must be an integer >= 1, got {v!r}")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 32):
+        raise InputError(f"--seed must be an integer from 0 to 2**32 - 1, got {seed!r}")
     be = backends.get(backend)
+    if scheduler:                                 # a cluster problem is found before any work
+        connect(scheduler).close()
     history: list[dict] = []
     cache: dict[tuple, dict] = {}
     bounds = [(lo, hi) for _, lo, hi in vary]
@@ -114,9 +118,15 @@ def run(cart: CartParams, h: float, vary: list[tuple[str, float, float]], *, obj
                 bar.update()
         return [cache[tuple(map(float, x))] for x in X]
 
+    class _Stop(Exception):               # not a ValueError: scipy would turn that into its own RuntimeError
+        pass
+
     def vec_map(fn, X):                   # scipy's `workers`: one parallel batch per generation
         X = list(X)
-        points(np.array(X))
+        try:
+            points(np.array(X))
+        except (InputError, SimulationError) as exc:
+            raise _Stop() from exc
         return [fn(x) for x in X]
 
     f = lambda x: points(x)[0]["objective"]
@@ -128,6 +138,8 @@ def run(cart: CartParams, h: float, vary: list[tuple[str, float, float]], *, obj
         opt = differential_evolution(f, bounds, maxiter=maxiter, popsize=popsize, seed=seed, tol=1e-3,
                                      polish=False, updating="deferred", workers=vec_map,
                                      constraints=constraints, init="sobol" if len(names) > 1 else "latinhypercube")
+    except _Stop as stop:
+        raise stop.__cause__ from None
     finally:
         bar.close()
     wall = time.perf_counter() - t0

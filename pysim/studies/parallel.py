@@ -5,13 +5,14 @@ any work is sent to it (used by the sweep, the uncertainty and the design studie
 from __future__ import annotations
 
 import os
+import re
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Callable, Iterable
 
 from ..core.errors import InputError
 
-__all__ = ["connect", "run_tasks", "ordered_map"]
+__all__ = ["SCHEMES", "check_address", "connect", "run_tasks", "ordered_map"]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -36,15 +37,34 @@ def _probe():
     return namespace["probe"]
 
 
+SCHEMES = ("tcp", "tls", "ws", "wss")
+
+
+def check_address(address: str) -> str:
+    """Refuse a scheduler address that is not SCHEME://HOST:PORT (SCHEMES; the port 1 to 65535)
+    before anything is contacted; returns it."""
+    m = re.fullmatch(r"([a-z]+)://(\[[0-9a-fA-F:]+\]|[^\s/:\[\]]+):(\d+)/?", str(address).strip())
+    if m is None or m.group(1) not in SCHEMES or not 1 <= int(m.group(3)) <= 65535:
+        raise InputError(f"scheduler address {address!r} is not SCHEME://HOST:PORT with SCHEME one of "
+                         f"{', '.join(SCHEMES)} and a port from 1 to 65535 (e.g. tcp://host:8786)")
+    return str(address).strip()
+
+
 def connect(address: str, timeout: float = 20.0):
     """A dask.distributed Client for ``address``, after checking that the scheduler and every
     worker import the same pysim version as this process (the scheduler unpickles the tasks, the
     workers run them).  Any problem is one InputError that names the host and what it lacks."""
+    check_address(address)
+    import logging
+    import warnings
     from distributed import Client
     from ..core.version import __version__
+    logging.getLogger("distributed").setLevel(logging.ERROR)     # its version warnings are not our error line
     try:
-        client = Client(address, timeout=f"{timeout}s")
-    except (OSError, TimeoutError) as exc:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            client = Client(address, timeout=f"{timeout}s")
+    except (OSError, TimeoutError, ValueError) as exc:
         raise InputError(f"cannot reach the dask scheduler at {address}: {str(exc).splitlines()[0]}") from None
     try:
         probe = _probe()

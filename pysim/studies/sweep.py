@@ -44,18 +44,28 @@ QUANTITIES = ("static", "quasi_static", "step", "ramp")
 UNITS = {"static": "N m", "quasi_static": "N m", "step": "N m", "ramp": "N m", "h": "m", "h_over_r": "1"}
 
 
+MAX_POINTS = 100_000      # points of one sweep (each is a row of sweep.csv and kept in memory)
+
+
 def parse_values(text: str, what: str) -> list[float]:
-    """'a,b,c' or 'start:stop:count' (count values, both ends included)."""
+    """'a,b,c' or 'start:stop:count' (count values, both ends included, at most MAX_POINTS)."""
+    n = None
     try:
         if ":" in text:
             a, b, n = text.split(":")
-            n = int(n)
+            a, b, n = float(a), float(b), int(n)
             if n < 1:
                 raise ValueError
-            return [float(v) for v in np.round(np.linspace(float(a), float(b), n), 10)]
-        vals = [float(v) for v in text.split(",") if v.strip()]
+        else:
+            vals = [float(v) for v in text.split(",") if v.strip()]
     except ValueError:
         raise InputError(f"{what}: expected numbers a,b,c or start:stop:count, got {text!r}") from None
+    if n is not None:
+        if n > MAX_POINTS:
+            raise InputError(f"{what}: {n} values, more than a sweep takes ({MAX_POINTS} points)")
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise InputError(f"{what}: expected finite numbers, got {text!r}")
+        vals = [float(v) for v in np.round(np.linspace(a, b, n), 10)]
     if not vals or not all(math.isfinite(v) for v in vals):
         raise InputError(f"{what}: expected finite numbers, got {text!r}")
     return vals
@@ -70,6 +80,9 @@ def grid(base: CartParams, params: dict[str, list[float]], heights: list[float] 
     if (heights is None) == (h_over_r is None):
         raise InputError("give the step heights either as --step-height (m) or as --h-over-r")
     keys = list(params)
+    total = math.prod(len(v) for v in params.values()) * len(heights or h_over_r)
+    if total > MAX_POINTS:
+        raise InputError(f"the grid has {total} points, more than a sweep takes ({MAX_POINTS})")
     points = []
     for combo in itertools.product(*(params[k] for k in keys)):
         changes = dict(zip(keys, combo))

@@ -188,6 +188,9 @@ def _spearman(x: np.ndarray, y: np.ndarray) -> float:
     return float(spearmanr(x[ok], y[ok]).statistic)
 
 
+MAX_SAMPLES = 100_000      # samples of one study (each row is kept in memory and in uncertainty.json)
+
+
 def run(cart: CartParams, h: float, tols: list[Tolerance], *, samples: int = 1000, seed: int = 0,
         quantities=("static", "step", "ramp"), rate: float = 0.5, tol: float = DEFAULT_TOL,
         backend: str = backends.THRESHOLD_DEFAULT, workers: int | None = None, scheduler: str | None = None,
@@ -198,8 +201,10 @@ def run(cart: CartParams, h: float, tols: list[Tolerance], *, samples: int = 100
         check_output_dir(out, "--out")                # before any work
     if not tols:
         raise InputError("give at least one tolerance (--tol NAME=SIGMA or NAME=LO:HI)")
-    if isinstance(samples, bool) or not isinstance(samples, int) or samples < 2:
-        raise InputError(f"--samples must be an integer >= 2, got {samples!r}")
+    if isinstance(samples, bool) or not isinstance(samples, int) or not 2 <= samples <= MAX_SAMPLES:
+        raise InputError(f"--samples must be an integer from 2 to {MAX_SAMPLES}, got {samples!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 32:
+        raise InputError(f"--seed must be an integer from 0 to 2**32 - 1, got {seed!r}")
     bad = [q for q in quantities if q not in QUANTITIES]
     if bad or not quantities:
         raise InputError(f"--quantities: unknown {bad[0] if bad else '(none)'!r} ({', '.join(QUANTITIES)})")
@@ -235,8 +240,8 @@ def run(cart: CartParams, h: float, tols: list[Tolerance], *, samples: int = 100
               "backend": be.name, "nominal": nominal, "statistics": stats, "rank_correlation": corr,
               "most_influential": {q: max(corr[q], key=lambda n: abs(corr[q][n]) if math.isfinite(corr[q][n]) else -1)
                                    for q in quantities},
-              "static_first_order": {**lin, "mc_std": stats["static"].get("std"),
-                                     "ratio_mc_to_first_order": (stats["static"].get("std", math.nan) / lin["std"]
+              "static_first_order": {**lin, "mc_std": stats.get("static", {}).get("std"),
+                                     "ratio_mc_to_first_order": (stats.get("static", {}).get("std", math.nan) / lin["std"]
                                                                  if lin["std"] > 0 else math.nan)},
               "simulations_per_threshold": sims, "errors": sum(1 for r in rows if r["error"]),
               "wall_s": wall, "workers": workers, "units": {"static": "N m", "step": "N m", "ramp": "N m"},
