@@ -94,7 +94,9 @@ def check_output_dir(path: str | Path, what: str = "output folder") -> Path:
     probe = path
     while not probe.exists():
         probe = probe.parent
-    if not probe.is_dir() or not _can_create_in(probe):
+    if not probe.is_dir():
+        raise InputError(f"{what} {path}: {probe} is a file, not a folder")
+    if not _can_create_in(probe):
         raise InputError(f"{what} {path}: {probe} is not writable")
     return path
 
@@ -137,3 +139,5 @@ def read_toml(path: str | Path) -> dict:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"malformed TOML in {path}: {exc}") from None
+    except RecursionError:
+        raise InputError(f"malformed TOML in {path}: arrays or tables nested too deeply") from None

@@ -26,6 +26,7 @@ from xml.sax.saxutils import quoteattr
 import casadi as ca
 
 from ..core.errors import InputError, SimulationError
+from ..core.fileio import check_output_dir
 from ..core.resources import fmu_build_dir, fmu_sources
 
 __all__ = ["Var", "Spec", "UNITS", "PLATFORM3", "PLATFORM2", "WIN_PLATFORM", "SRC", "C_SOURCES", "C_HEADERS",
@@ -562,6 +563,7 @@ def build(specs: list[Spec], out_dir: Path | None = None, *, only_if_changed: bo
     (``{key}_fmi{version}``, the cart's as ``fmi{version}``) and which models were rebuilt.  The
     Windows DLLs are included when mingw-w64 is installed."""
     out_dir = Path(out_dir or fmu_build_dir())
+    check_output_dir(out_dir, "FMU build folder (PYSIM_FMU_DIR)")
     out_dir.mkdir(parents=True, exist_ok=True)
     results, interfaces, rebuilt = {}, {}, []
     for spec in specs:
@@ -577,8 +579,8 @@ def build(specs: list[Spec], out_dir: Path | None = None, *, only_if_changed: bo
             write_variables_header(gen, spec, vars_)
             stamp = out_dir / f"{spec.id}.fingerprint"
             fp = _fingerprint(spec, gen, vars_)
-            if (only_if_changed and all(p.exists() for p in paths.values()) and stamp.exists()
-                    and stamp.read_text() == fp):
+            if (only_if_changed and all(zipfile.is_zipfile(p) for p in paths.values()) and stamp.exists()
+                    and stamp.read_text() == fp):        # a damaged FMU (not a zip) is rebuilt
                 continue
             src_gen = out_dir / "src" / spec.key             # kept for the sanitizer test and for debugging
             if src_gen.exists():

@@ -20,6 +20,7 @@ import casadi as ca
 
 from ..climb import model
 from ..core.errors import SimulationError
+from ..core.fileio import check_output_dir
 from ..core.resources import fmu_build_dir, fmu_sources
 from ..fmi import cart
 from ..fmi.build import generate_functions, write_variables_header
@@ -75,6 +76,7 @@ def library_path() -> Path:
 def build(force: bool = False) -> dict:
     """Generate and compile the library if it is missing or its sources changed."""
     out_dir = fmu_build_dir() / "native"
+    check_output_dir(out_dir, "FMU build folder (PYSIM_FMU_DIR)")
     out_dir.mkdir(parents=True, exist_ok=True)
     lib = out_dir / LIB_NAME
     stamp = out_dir / "fingerprint"

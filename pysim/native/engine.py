@@ -58,7 +58,10 @@ def library() -> C.CDLL:
     """The compiled engine (built on first use)."""
     global _lib
     if _lib is None:
-        lib = C.CDLL(str(build.ensure_built()))
+        try:
+            lib = C.CDLL(str(build.ensure_built()))
+        except OSError:                    # a damaged library whose fingerprint still matches: rebuild it
+            lib = C.CDLL(build.build(force=True)["library"])
         # arrays go in as plain addresses (ndarray.ctypes.data): ctypes' data_as costs several µs a call
         lib.native_climb.argtypes = [C.c_void_p, C.POINTER(Options), C.c_void_p, C.c_void_p, C.c_int, C.c_void_p,
                                      C.c_int, C.POINTER(Result), C.c_char_p, C.c_int]

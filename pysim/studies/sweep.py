@@ -176,11 +176,26 @@ def read_rows(path: Path) -> list[dict]:
     """The rows of a sweep.csv (numbers as floats); no file gives no rows."""
     if not path.exists():
         return []
-    with open(path, newline="") as fh:
-        rows = []
-        for r in csv.DictReader(fh):
-            rows.append({k: (v if k in ("key", "config", "error") else float(v)) for k, v in r.items()})
-        return rows
+    damaged = (f"{path} is damaged ({{}}): use --restart to discard the results there, or another --out")
+    rows = []
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            reader = csv.DictReader(fh)
+            for r in reader:
+                if None in r or None in r.values():
+                    raise InputError(damaged.format(f"line {reader.line_num} has {'more' if None in r else 'fewer'} "
+                                                    f"fields than the header"))
+                try:
+                    rows.append({k: (v if k in ("key", "config", "error") else float(v)) for k, v in r.items()})
+                except ValueError:
+                    raise InputError(damaged.format(f"line {reader.line_num} holds a value that is not a number")) from None
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise InputError(damaged.format(f"not a CSV text file: {str(exc).splitlines()[0][:80]}")) from None
+    except OSError as exc:
+        raise InputError(f"cannot read {path}: {exc.strerror or exc}") from None
+    if rows and not {"key", "config", "error"} <= set(rows[0]):
+        raise InputError(damaged.format("its header lacks the key, config and error columns"))
+    return rows
 
 
 def _append(path: Path, columns: list[str], row: dict):
@@ -203,13 +218,18 @@ def _claim(out: Path, config: dict, restart: bool) -> str:
     refused (naming what differs) unless ``restart``, which discards them."""
     check_output_dir(out, "sweep output folder")
     path = out / CONFIG_FILE
+    for name in OUTPUTS:
+        if (out / name).is_dir():
+            raise InputError(f"{out / name} is a folder, not the sweep's {name}: remove it or use another --out")
     if restart:
         for name in OUTPUTS:
             (out / name).unlink(missing_ok=True)
     elif (out / "sweep.csv").exists():
         try:
-            old = json.loads(path.read_text())["config"]
-        except (OSError, ValueError, KeyError):
+            old = json.loads(path.read_text(encoding="utf-8"))["config"]
+            if not isinstance(old, dict) or not isinstance(old.get("base", {}), dict):
+                raise TypeError
+        except (OSError, ValueError, KeyError, TypeError, IndexError):
             raise InputError(f"{out} holds sweep results without a readable {CONFIG_FILE}: use another --out, "
                              "or --restart to discard them") from None
         if old != config:

@@ -64,7 +64,11 @@ def _terms(end, D: float, A: float, ref_xy, ref_th: float) -> tuple[float, float
 def path_error(log: Log, vel: np.ndarray, net_rotation: float | None = None) -> PathError:
     """J of an estimated path (velocities integrated to poses) against the log's reference poses."""
     pose0 = tuple(log.truth[0]) if log.has_truth else (0.0, 0.0, 0.0)
-    poses = E.integrate(log.t, vel, pose0)
+    with np.errstate(all="ignore"):
+        poses = E.integrate(log.t, vel, pose0)
+    if not np.all(np.isfinite(poses)):
+        raise InputError("the estimated path is not finite (the estimator's parameters or the log's rates are "
+                         "too large for floating point)")
     D, A = E.path_length_and_angle(poses)
     end = poses[-1]
     rot = nearest_net_rotation(pose0[2], end[2]) if net_rotation is None else net_rotation
@@ -77,7 +81,9 @@ def estimate(log: Log, model: str, geo: E.Geometry, params: dict | None = None,
              net_rotation: float | None = None) -> PathError:
     """Run one estimator on a log and evaluate its path (J, final pose, distance, angle)."""
     est = E.Estimator(model, geo, dict(params or {}))
-    return path_error(log, est.run(log.phi1, log.phi2, log.beta), net_rotation)
+    with np.errstate(all="ignore"):           # an overflow shows as a non-finite path, refused by path_error
+        vel = est.run(log.phi1, log.phi2, log.beta)
+    return path_error(log, vel, net_rotation)
 
 
 # ----------------------------------------------------------------------------------------------

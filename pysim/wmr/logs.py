@@ -59,6 +59,8 @@ def read(path: str | Path) -> Log:
             return _parse(path, csv.reader(fh))
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: not a text (UTF-8) CSV file (byte {exc.start}: {exc.reason})") from None
+    except csv.Error as exc:                  # a field over csv's size limit, a NUL byte, ...
+        raise InputError(f"{path}: not a readable CSV file ({str(exc).splitlines()[0][:80]})") from None
 
 
 def _parse(path: Path, reader) -> Log:
