@@ -1,6 +1,6 @@
 """Property-based tests (hypothesis): random valid carts and steps, invariants that physics
 guarantees.  Deterministic (derandomized) so that CI runs the same cases every time.  The number
-of cases of each property is its ``max_examples``; ``N_CASES`` adds them up."""
+of cases of each property is its ``max_examples`` (EXAMPLES)."""
 
 from __future__ import annotations
 
@@ -26,7 +26,6 @@ from pysim.climb.thresholds import make_input, min_torque
 
 EXAMPLES = {"static": 420, "equilibrium": 250, "cli": 200, "order": 40, "monotone": 30, "energy": 30,
             "thresholds": 15, "fmu": 25}
-N_CASES = sum(EXAMPLES.values())
 
 
 def _settings(key):
@@ -49,10 +48,6 @@ def carts(draw):
 
 
 heights = st.floats(0.08, 0.35)          # h / r
-
-
-def test_the_case_count():
-    assert N_CASES >= 1000
 
 
 @_settings("static")
@@ -82,26 +77,64 @@ def test_the_preload_equilibrium_balances_and_rests_on_the_ground(cart, x):
     assert contact == 1 and 0 < q[1] < h and math.pi / 2 < q[0] < math.pi
 
 
-@_settings("cli")
-@given(st.sampled_from(["static", "climb"]), st.sampled_from(["m", "c_x", "k_c", "T0", "r", "I", "g", "K"]),
-       st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=6)),
-       st.one_of(st.floats(-1.0, 1.0), st.text(max_size=4)))
-def test_the_command_line_never_crashes_and_never_writes_nan(cmd, name, value, height):
-    """Random (mostly bad) parameters and step heights: exit 0 with finite JSON, or one line and
-    exit 2 or 3, never a traceback."""
-    args = [cmd, "--step-height", str(height), "--param", f"{name}={value}", "--json"]
-    if cmd == "climb":
-        args += ["--torque", "3.92", "--t-max", "3.2"]
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        try:
-            status = main(args)
-        except SystemExit as exc:
-            status = exc.code
-    if status == 0:
-        json.loads(out.getvalue(), parse_constant=lambda c: pytest.fail(f"{c} in JSON"))
-    else:
-        assert status in (2, 3) and err.getvalue().count("\n") == 1 and "Traceback" not in err.getvalue()
+def test_the_command_line_answers_mostly_valid_inputs_with_checked_json():
+    """Random inputs, mostly valid (a cart parameter within a factor 0.7..1.4 of the paper's and a step
+    of 0.1..0.35 r; one in six of each is broken: nan, inf, text, negative): exit 0 with finite JSON
+    whose numbers are checked (the static torque against its closed form, a climb's verdict and
+    times), or one line and exit 2 or 3, never a traceback.  At least half reach an answer, so the
+    JSON checks run (counts printed; ``pytest --hypothesis-show-statistics`` shows the events)."""
+    from collections import Counter
+    from hypothesis import event
+    counts = Counter()
+    nominal = {"m": WILHELM2007.m, "c_x": WILHELM2007.c_x, "k_c": WILHELM2007.k_c, "T0": WILHELM2007.T0,
+               "I": WILHELM2007.I, "g": WILHELM2007.g, "K": WILHELM2007.K}
+    broken = st.one_of(st.sampled_from(["nan", "inf", "-inf", "abc", "", "-1", "1e400", "0"]), st.text(max_size=4))
+
+    @_settings("cli")
+    @given(st.sampled_from(["static", "climb"]), st.sampled_from(sorted(nominal)), st.floats(0.7, 1.4),
+           st.floats(0.1, 0.35), st.integers(0, 5), st.integers(0, 5), broken, broken)
+    def inner(cmd, name, factor, x, bad_value, bad_height, broken_value, broken_height):
+        value = broken_value if bad_value == 0 else nominal[name] * factor          # one in six broken
+        height = broken_height if bad_height == 0 else x * WILHELM2007.r
+        args = [cmd, "--step-height", str(height), "--param", f"{name}={value}", "--json"]
+        if cmd == "climb":
+            torque = 4.0
+            with contextlib.suppress(Exception):       # just above the rigid static torque, where it is defined
+                torque = 1.1 * rigid_static(with_overrides(WILHELM2007, {name: float(value)}, "t"),
+                                            float(height))["torque_peak"]
+            args += ["--torque", f"{torque:.6g}", "--backend", "native"]
+        out, err = io.StringIO(), io.StringIO()
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                status = main(args)
+            except SystemExit as exc:
+                status = exc.code
+        if status != 0:
+            assert status in (2, 3) and err.getvalue().count("\n") == 1 and "Traceback" not in err.getvalue(), err.getvalue()
+            counts["refused"] += 1
+            event("refused")
+            return
+        counts[cmd] += 1
+        event(f"answered: {cmd}")
+        data = json.loads(out.getvalue(), parse_constant=lambda c: pytest.fail(f"{c} in JSON"))
+        cart = with_overrides(WILHELM2007, {name: float(value)}, "test")
+        h = float(height)
+        if cmd == "static":               # closed form at the base of the step (docs/model.md 1.6)
+            cth = -math.sqrt(h * (2 * cart.r - h)) / cart.r
+            closed = -cart.m * cart.g * cart.r * cth * (cart.b - cart.c_x) / (cart.b - cart.r * cth)
+            assert data["torque"] == pytest.approx(closed, rel=1e-9)
+        else:
+            assert data["verdict"] in ("climbed", "failed", "invalid", "undecided")
+            assert (data["climbed"] is True) == (data["verdict"] == "climbed")
+            if data["climbed"]:
+                assert cart.t_step < data["t_top"] <= data["t_end"] + 1e-9
+            assert 0 <= data["c_max"] < h or data["verdict"] == "invalid"
+
+    inner()
+    answered = counts["static"] + counts["climb"]
+    print(f"CLI property: {answered} answered ({counts['static']} static, {counts['climb']} climb), "
+          f"{counts['refused']} refused")
+    assert answered >= 0.5 * sum(counts.values()) and counts["climb"] >= 10, counts
 
 
 def _near_threshold(cart, h, f):
@@ -179,7 +212,7 @@ def test_step_threshold_below_quasi_static_below_rigid_static(cart, x):
 @given(carts(), heights, st.floats(0.6, 1.05))
 def test_the_fmu_gives_the_idas_verdict(cart, x, f):
     """The co-simulation FMU (its own Dormand-Prince solver, events inside each step) and IDAS."""
-    pytest.importorskip("fmpy")
+    import fmpy  # noqa: F401  (pinned)
     h = x * cart.r
     tin = _near_threshold(cart, h, f)
     try:

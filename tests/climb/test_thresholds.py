@@ -13,12 +13,17 @@ def thr16(cart):
 
 
 def test_calibrated_kv_reproduces_3_91(cart, thr16):
+    """Circular by construction (k_v was calibrated on this very number): a regression check that the
+    stored KV_CALIBRATED still gives 3.91 N m with today's solver, not a validation of the model."""
     assert abs(thr16["torque"] - 3.91) <= 1e-3
     lo, hi = thr16["bracket"]
     assert hi - lo <= 1e-3 and lo < hi
 
 
 def test_calibration_finds_the_stored_kv(cart):
+    """Circular by construction (KV_CALIBRATED is this calibration's output): it checks that the
+    calibration is reproducible, not that k_v is right; the predictions that k_v was not fitted on
+    (8.42 mm, ramps, Fig. 7) are the tests of the model."""
     res = calibrate_kv(cart, 0.016, 3.91)
     assert res["k_v"] == pytest.approx(params.KV_CALIBRATED, rel=2e-3)
     assert abs(res["threshold"] - 3.91) < 1e-4

@@ -88,7 +88,7 @@ def test_a_threshold_through_invalid_runs_is_found_below_them_or_refused(cart):
     threshold is undefined, said with the reason."""
     P = with_overrides(cart, {"K": 2000.0}, "test")
     res = min_torque(P, 0.5 * P.r, "step")
-    assert 5.7 < res["torque"] < 5.75                          # an independent solver gives 5.7298
+    assert 5.7 < res["torque"] < 5.75                          # 5.7298: tests/climb/test_independent_threshold.py
     with pytest.raises(DomainError, match="leaves the model's domain"):
         min_torque(P, 0.2 * P.r, "step")
 

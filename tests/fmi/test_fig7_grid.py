@@ -11,7 +11,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 
-pytest.importorskip("fmpy")
+import fmpy  # noqa: E402,F401  (pinned)
 
 from pysim import backends                                        # noqa: E402
 from pysim.climb.domain import DomainError                         # noqa: E402

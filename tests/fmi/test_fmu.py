@@ -14,7 +14,7 @@ import pytest
 
 from conftest import ROOT
 
-fmpy = pytest.importorskip("fmpy")
+import fmpy  # noqa: E402  (pinned: a missing one is a failure, not a skip)
 
 from pysim import backends                                           # noqa: E402
 from pysim.app import cosim                                          # noqa: E402
@@ -182,9 +182,13 @@ def test_cosimulation_with_an_online_controller_matches_idas(cart, fmus):
     assert np.max(T) == pytest.approx(a["torque_held"]) and np.max(T) < 10.0
 
 
-def test_cli_fmu_build_and_cs_backend():
+def test_cli_fmu_build_and_cs_backend(tmp_path):
+    """`pysim fmu build` into a folder of its own (PYSIM_FMU_DIR), not the shared fmu/build that the
+    other tests read while this one would rewrite it; the CS backend then runs those FMUs."""
+    import os
+    env = {**os.environ, "PYSIM_FMU_DIR": str(tmp_path / "fmu")}
     p = subprocess.run([sys.executable, "-m", "pysim", "fmu", "build", "--json"], cwd=ROOT, capture_output=True,
-                       text=True, timeout=600)
+                       text=True, timeout=600, env=env)
     assert p.returncode == 0, p.stderr
     paths = json.loads(p.stdout)["fmus"]
     assert set(paths) == {"fmi3", "fmi2", "forklift_fmi3", "forklift_fmi2", "freecart_fmi3", "freecart_fmi2",
@@ -192,7 +196,8 @@ def test_cli_fmu_build_and_cs_backend():
     runs = {}
     for backend in ("fmu-cs", "casadi"):
         q = subprocess.run([sys.executable, "-m", "pysim", "climb", "--backend", backend, "--step-height", "0.016",
-                            "--torque", "3.92", "--json"], cwd=ROOT, capture_output=True, text=True, timeout=600)
+                            "--torque", "3.92", "--json"], cwd=ROOT, capture_output=True, text=True, timeout=600,
+                           env=env)
         assert q.returncode == 0, q.stderr
         runs[backend] = json.loads(q.stdout)
     a, b = runs["fmu-cs"], runs["casadi"]

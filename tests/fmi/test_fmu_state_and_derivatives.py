@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-fmpy = pytest.importorskip("fmpy")
+import fmpy  # noqa: E402  (pinned)
 
 from pysim.fmi import build as fmubuild, models as fmumodels   # noqa: E402
 

@@ -15,7 +15,7 @@ import shutil
 import numpy as np
 import pytest
 
-fmpy = pytest.importorskip("fmpy")
+import fmpy  # noqa: E402  (pinned)
 
 from pysim.climb import free, inputs                                 # noqa: E402
 from pysim.climb.freesim import (FreeOptions, approach_input, equilibrium_free, free_vector,  # noqa: E402

@@ -16,7 +16,7 @@ import pytest
 
 from conftest import ROOT
 
-fmpy = pytest.importorskip("fmpy")
+import fmpy  # noqa: E402  (pinned)
 
 from pysim.app import cosim                                         # noqa: E402
 from pysim.climb import inputs, simulate as S                       # noqa: E402

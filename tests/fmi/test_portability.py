@@ -17,7 +17,7 @@ import pytest
 
 from conftest import ROOT
 
-fmpy = pytest.importorskip("fmpy")
+import fmpy  # noqa: E402  (pinned)
 
 from pysim.fmi import build as fmubuild, models as fmumodels   # noqa: E402
 

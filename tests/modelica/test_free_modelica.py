@@ -15,7 +15,7 @@ import math
 import numpy as np
 import pytest
 
-rumoca = pytest.importorskip("rumoca", reason="rumoca is not installed (it is in requirements.txt)")
+import rumoca  # noqa: E402  (pinned: a missing one is a failure, not a skip)
 
 from pysim.climb import inputs, simulate as S                 # noqa: E402
 from pysim.climb.domain import DomainError                    # noqa: E402
@@ -295,10 +295,7 @@ def test_slips_off_example_leaves_the_corner():
 
 # --- (c) Modelica against the CasADi free-wheel model ---------------------------------------------
 def _casadi():
-    try:
-        from pysim.climb import freesim
-    except ImportError:
-        pytest.skip("the CasADi free-wheel model (pysim.climb.freesim) is not in this checkout")
+    from pysim.climb import freesim
     return freesim
 
 

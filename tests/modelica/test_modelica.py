@@ -21,7 +21,7 @@ from scipy.special import ellipk
 
 from conftest import ROOT
 
-rumoca = pytest.importorskip("rumoca", reason="rumoca is not installed (it is in requirements.txt)")
+import rumoca  # noqa: E402  (pinned: a missing one is a failure, not a skip)
 
 from pysim import backends                                    # noqa: E402
 from pysim.climb import inputs, simulate as S                 # noqa: E402
@@ -309,7 +309,7 @@ def test_cli_modelica_list_and_bad_input():
 @pytest.mark.skipif(shutil.which("omc") is None,
                     reason="OpenModelica (omc) is not on PATH; it cannot be installed from the registries here")
 def test_openmodelica_fmu_matches_casadi(tmp_path, cart):
-    fmpy = pytest.importorskip("fmpy")
+    import fmpy
     lib = (M.LIBRARY_ROOT / M.PACKAGE / "package.mo").as_posix()
     script = tmp_path / "export.mos"
     script.write_text(f'loadFile("{lib}"); getErrorString();\n'

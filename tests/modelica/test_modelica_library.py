@@ -117,7 +117,7 @@ def test_the_renderer_draws_every_component_and_every_connection(tmp_path):
 
 # --- two independent parsers from PyPI ------------------------------------------------------
 def test_modparc_parses_every_file():
-    modparc = pytest.importorskip("modparc", reason="modparc is not installed (pinned in requirements.txt)")
+    import modparc
     with pytest.raises(Exception):
         modparc.parse("within A;\nmodel X\n  Real x\nequation\n  x = ;\nend X;\n")
     failed = {}
@@ -130,9 +130,8 @@ def test_modparc_parses_every_file():
 
 
 def _modelica_builder_errors(text: str) -> list[str]:
-    antlr4 = pytest.importorskip("antlr4", reason="antlr4 (a dependency of modelica-builder) is not installed")
-    mp = pytest.importorskip("modelica_builder.modelica_parser",
-                             reason="modelica-builder is not installed (pinned in requirements.txt)")
+    import antlr4
+    import modelica_builder.modelica_parser as mp
     from antlr4.error.ErrorListener import ErrorListener
 
     class Errors(ErrorListener):
@@ -175,7 +174,7 @@ def _tidy_reason() -> str | None:
 
 
 def test_buildingspy_html_validator_finds_no_errors():
-    pytest.importorskip("buildingspy", reason="buildingspy is not installed (pinned in requirements.txt)")
+    import buildingspy  # noqa: F401
     reason = _tidy_reason()
     if reason:
         print(reason)
@@ -187,7 +186,7 @@ def test_buildingspy_html_validator_finds_no_errors():
 
 def test_the_html_validator_would_report_an_error(tmp_path):
     """The validator is not vacuous: unbalanced HTML in a copy of one class is reported."""
-    pytest.importorskip("buildingspy", reason="buildingspy is not installed (pinned in requirements.txt)")
+    import buildingspy  # noqa: F401
     reason = _tidy_reason()
     if reason:
         print(reason)
@@ -277,7 +276,7 @@ def test_no_zero_masses_or_inertias():
                     assert comp.modifiers.get(key) not in (0, 0.0), (name, comp.name, key)
 
 
-rumoca = pytest.importorskip("rumoca", reason="rumoca is not installed (it is in requirements.txt)")
+import rumoca  # noqa: E402  (pinned: a missing one is a failure, not a skip)
 from pysim.modelica import backend as M        # noqa: E402
 
 

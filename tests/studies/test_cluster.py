@@ -14,7 +14,7 @@ import pytest
 
 from conftest import clean_env
 
-pytest.importorskip("distributed")
+import distributed  # noqa: E402,F401  (pinned)
 
 
 @contextmanager

@@ -52,9 +52,9 @@ def test_local_sweep_csv_and_json_agree(tmp_path):
         assert b["step"] > a["step"]
 
 
-def test_dask_cluster_gives_exactly_the_local_results(tmp_path):
-    distributed = pytest.importorskip("distributed")
-    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])
+def test_dask_cluster_gives_exactly_the_local_results(tmp_path, monkeypatch):
+    import distributed
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     local = sweep.run(_points(), tmp_path / "local", quantities=QUANT, workers=1, progress=False)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                                   dashboard_address=None) as cluster:

@@ -102,10 +102,10 @@ def test_cli_bad_input_is_one_line_and_exit_2(args, msg, tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-def test_uncertainty_on_a_dask_cluster_gives_exactly_the_local_results():
+def test_uncertainty_on_a_dask_cluster_gives_exactly_the_local_results(monkeypatch):
     import os
-    distributed = pytest.importorskip("distributed")
-    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])
+    import distributed
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     tols = [U.parse_tolerance("m=0.5"), U.parse_tolerance("c_x=0.21:0.22")]
     kw = dict(samples=60, quantities=("static", "step"), progress=False)
     local = U.run(P, 0.016, tols, workers=1, **kw)
