@@ -127,12 +127,15 @@ def write_json(path: str | Path, data, indent: int | None = 1) -> Path:
 
 
 def read_toml(path: str | Path) -> dict:
-    """A robot file's TOML as a dict; unreadable, non-UTF-8 or malformed files are an InputError."""
-    path = Path(path)
+    """A robot file's TOML as a dict (a path, or the name of a robot shipped with the package,
+    ``resources.resolve_robot``); unreadable, non-UTF-8 or malformed files are an InputError."""
+    from .resources import resolve_robot, robot_names
+    path = resolve_robot(path)
     try:
         text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
-        raise InputError(f"cannot read robot file {path}: {exc.strerror or exc}") from None
+        raise InputError(f"cannot read robot file {path}: {exc.strerror or exc} (or name a shipped robot: "
+                         f"{', '.join(robot_names())})") from None
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: not a text (UTF-8) TOML file (byte {exc.start}: {exc.reason})") from None
     try:

@@ -13,7 +13,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["PACKAGE_DIR", "installed", "modelica_root", "robots_dir", "robot_file", "fmu_sources", "fmu_build_dir"]
+__all__ = ["PACKAGE_DIR", "installed", "modelica_root", "robots_dir", "robot_file", "robot_names", "resolve_robot", "fmu_sources",
+           "fmu_build_dir"]
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]          # the pysim package folder
 _DATA = PACKAGE_DIR / "_data"
@@ -50,6 +51,23 @@ def robots_dir() -> Path:
 def robot_file(name: str) -> Path:
     """An example robot description by file name, e.g. ``tricycle_forklift.toml``."""
     return robots_dir() / name
+
+
+def robot_names() -> list[str]:
+    """The names of the robot descriptions shipped with the package (file names without .toml)."""
+    return sorted(p.stem for p in robots_dir().glob("*.toml"))
+
+
+def resolve_robot(path: str | Path) -> Path:
+    """A robot file argument: an existing path as given, else the shipped robot of that name (with
+    or without .toml, e.g. ``tricycle_forklift``), so the examples work outside a checkout."""
+    path = Path(path)
+    if path.exists() or len(path.parts) != 1:
+        return path
+    for name in (path.name, f"{path.name}.toml"):
+        if (robots_dir() / name).is_file():
+            return robots_dir() / name
+    return path
 
 
 def fmu_sources() -> Path:

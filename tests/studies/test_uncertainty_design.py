@@ -114,3 +114,11 @@ def test_uncertainty_on_a_dask_cluster_gives_exactly_the_local_results(monkeypat
         remote = U.run(P, 0.016, tols, scheduler=cluster.scheduler_address, **kw)
     assert [r["step"] for r in remote["rows"]] == [r["step"] for r in local["rows"]]
     assert remote["statistics"] == local["statistics"]
+
+
+def test_uncertainty_of_the_step_threshold_alone():
+    """--quantities step (without the static torque) used to end in KeyError 'static' after every
+    sample had been computed: the static Monte Carlo std is then absent (None)."""
+    res = U.run(P, 0.016, [U.parse_tolerance("m=0.5")], samples=2, quantities=("step",), workers=1, progress=False)
+    assert res["quantities"] == ["step"] and res["static_first_order"]["mc_std"] is None
+    assert res["statistics"]["step"]["n"] + res["statistics"]["step"]["failed"] == 2
