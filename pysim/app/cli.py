@@ -9,14 +9,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from .. import backends
+from ..climb import keys
 from ..core.errors import InputError, SimulationError
-from ..core.fileio import check_output_dir, check_output_file
+from ..core.fileio import check_distinct, check_output_dir, check_output_file
 from ..core.jsonutil import jsonable
 from ..core.version import __version__
 
@@ -25,7 +27,10 @@ __all__ = ["build_parser", "main", "emit", "write_csv_atomic", "COMMANDS"]
 
 EXIT_STATUSES = ("exit status: 0 success; 1 a check found a problem (modelica check, fmu validate); 2 bad input or "
                  "a case outside the model's domain (one line on stderr, no output file); 3 a simulation or solver "
-                 "did not converge (no verdict); 130 interrupted")
+                 "did not converge (no verdict); 130 interrupted; 141 the reader of the output went away (a closed pipe)")
+
+
+SCAN_RESOLUTION = 0.05     # N m: min-torque's default scan where the verdict need not be monotone
 
 
 class _Help(argparse.HelpFormatter):
@@ -39,10 +44,14 @@ class _Help(argparse.HelpFormatter):
 
 
 class _Parser(argparse.ArgumentParser):
+    # '-1e6' or '-.5e-3' is a negative number, not an option (argparse's own pattern misses exponents)
+    _negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+
     def __init__(self, *args, **kw):
         kw.setdefault("formatter_class", _Help)
         kw.setdefault("epilog", EXIT_STATUSES)
         super().__init__(*args, **kw)
+        self._negative_number_matcher = _Parser._negative_number_matcher
 
     def error(self, message):          # one line, exit 2 (argparse prints usage + message)
         sys.stderr.write(f"{self.prog}: error: {message}\n")
@@ -57,6 +66,24 @@ def _finite_float(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
     return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if not 0 <= value < 2 ** 32:
+        raise argparse.ArgumentTypeError(f"a seed must be from 0 to 2**32 - 1, got {value}")
+    return value
+
+
+def _address(text: str) -> str:
+    from ..studies.parallel import check_address
+    try:
+        return check_address(text)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _common(p: argparse.ArgumentParser, height: bool = True):
@@ -92,7 +119,9 @@ def _beyond_args(p, dynamic: bool = True):
                    help="the driven axle(s), the same torque on each: a non-driven climbing wheel is pushed by the other axle")
     if dynamic:
         g.add_argument("--corner-friction", type=_finite_float, default=None, metavar="MU",
-                       help="Coulomb friction coefficient at the corner: the wheel may slip (default: no slip)")
+                       help="Coulomb friction coefficient at the corner: the wheel may slip (default: no slip). "
+                            "JSON of climb: " + keys.MU_NEEDED_DOC + "; " + keys.ENERGY_BALANCE_DOC
+                            + "; the other keys' units under 'units'")
         g.add_argument("--approach-speed", type=_finite_float, default=0.0, metavar="V",
                        help="roll towards the step at V m/s; the tyre meets the corner at t = 0 and the torque "
                             "input starts there (default 0: standing start against the corner)")
@@ -118,7 +147,7 @@ def _free_backend(args):
 
 def _parallel_args(p):
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--scheduler", metavar="ADDRESS",
+    p.add_argument("--scheduler", metavar="ADDRESS", type=_address,
                    help="run on a dask.distributed cluster, e.g. tcp://host:8786 (every host needs the same pysim)")
 
 
@@ -133,6 +162,8 @@ def _pairs(items: list[str], what: str) -> dict[str, str]:
         if "=" not in item:
             raise InputError(f"{what} expects NAME=VALUE, got {item!r}")
         key, _, val = item.partition("=")
+        if key.strip() in out:
+            raise InputError(f"{what} {key.strip()} given twice: give each one once")
         out[key.strip()] = val.strip()
     return out
 
@@ -186,6 +217,13 @@ def build_parser() -> argparse.ArgumentParser:
     _common(p)
     _input_args(p, backends.THRESHOLD_DEFAULT)
     p.add_argument("--tol", type=_finite_float, default=1e-3, metavar="DT", help="bracket width in N m (default 1e-3)")
+    p.add_argument("--resolution", type=_finite_float, default=None, metavar="DT",
+                   help="scan the torques from the preload to 1.05 x the rigid static peak every DT N m before "
+                        "bisecting (with slip or an approach speed the verdict need not be monotone): JSON torque is "
+                        "the lowest torque seen to climb, all_above the torque above which every scanned torque "
+                        "climbs (each with its bracket [fails, climbs]), windows the climbing stretches below "
+                        f"all_above; a window narrower than DT can be missed (default {SCAN_RESOLUTION:g} N m with "
+                        "--corner-friction or --approach-speed, else no scan: the no-slip verdict is monotone)")
     _beyond_args(p)
 
     p = sub.add_parser("modelica", help="check the Modelica library with rumoca, or rewrite its reference trajectories")
@@ -264,7 +302,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="traction and error sources (default saturating)")
     p.add_argument("--size", type=_finite_float, default=1.0, help="path scale (default 1)")
     p.add_argument("--speed", type=_finite_float, default=2.0, metavar="V", help="driving speed in m/s (default 2)")
-    p.add_argument("--seed", type=int, default=0, help="random seed of tyre variation and steering wander")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed of tyre variation and steering wander")
     p.add_argument("--robot", metavar="FILE.toml", help="forklift description (default examples/robots/tricycle_forklift.toml)")
     p.add_argument("--csv", metavar="OUT.csv", help="sensor log with truth columns")
     p.add_argument("--out-bag", metavar="OUT",
@@ -321,7 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a parameter tolerance in SI units (repeatable): NAME=SIGMA normal about the cart's value, "
                         "NAME=LO:HI uniform; e.g. --tol m=0.5 --tol c_y=0.24:0.26 --tol K=130:160")
     p.add_argument("--samples", type=int, default=1000, metavar="N", help="Monte Carlo samples (default 1000)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
     p.add_argument("--quantities", default="static,step,ramp", help="any of static, step, ramp (default all)")
     p.add_argument("--rate", type=_finite_float, default=0.5, metavar="R", help="ramp rate in N m/s (default 0.5)")
     p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
@@ -342,7 +380,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "mu_max <= MU (dimensionless)")
     p.add_argument("--maxiter", type=int, default=15, help="generations of differential evolution (default 15)")
     p.add_argument("--popsize", type=int, default=8, help="population per varied parameter (default 8)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
     p.add_argument("--threshold-tol", type=_finite_float, default=1e-3, metavar="DT",
                    help="bracket width of each threshold in N m (default 1e-3)")
     p.add_argument("--out", default="out/design", metavar="DIR", help="output folder: design.json, design.png")
@@ -450,10 +488,12 @@ def cmd_climb(args):
     if args.csv is not None:
         check_output_file(args.csv, "--csv")
     if args.animate is not None:
-        from .animate import check_gif_path
+        from .animate import SPEED_RANGE, check_gif_path
         check_gif_path(args.animate, "--animate")
-        if not args.animate_speed > 0:
-            raise InputError(f"--animate-speed must be > 0, got {args.animate_speed:g}")
+        lo, hi = SPEED_RANGE
+        if not lo <= args.animate_speed <= hi:
+            raise InputError(f"--animate-speed must be between {lo:g} and {hi:g}, got {args.animate_speed:g}")
+    check_distinct({"--csv": args.csv, "--animate": args.animate})
     if args.whole and args.wheel != "front":
         raise InputError("--whole climbs both wheels, one after the other: leave out --wheel")
     if args.whole and (args.csv is not None or args.animate is not None):
@@ -519,11 +559,14 @@ def cmd_min_torque(args):
         if args.whole and args.wheel != "front":
             raise InputError("--whole climbs both wheels, one after the other: leave out --wheel")
         wheels = ("front", "rear") if args.whole else (opts.wheel,)
+        resolution = args.resolution
+        if resolution is None and (args.corner_friction is not None or opts.approach_speed > 0):
+            resolution = SCAN_RESOLUTION
         res = {w: min_torque_free(P, args.step_height, dataclasses.replace(opts, wheel=w), args.input, args.rate,
-                                  tol=args.tol, simulate=sim) for w in wheels}
+                                  tol=args.tol, simulate=sim, resolution=resolution) for w in wheels}
         lines = [f"minimum {args.input} torque ({w} wheel climbs, {opts.drive} drive, corner friction {opts.mu:g}, "
                  f"approach {opts.approach_speed:g} m/s) for {args.step_height * 1e3:.2f} mm: {r['torque']:.4f} N m "
-                 f"per driven axle ({r['simulations']} simulations)" for w, r in res.items()]
+                 f"per driven axle ({r['simulations']} simulations)" + _window_text(r) for w, r in res.items()]
         if args.whole:
             worst = max(res, key=lambda w: res[w]["torque"])
             out = {"torque": res[worst]["torque"], "deciding_wheel": worst, "front": res["front"], "rear": res["rear"],
@@ -534,11 +577,22 @@ def cmd_min_torque(args):
         emit(args, out, lines)
         return
     res = min_torque(P, args.step_height, args.input, args.rate, tol=args.tol,
-                     backend=backends.get(args.backend))
+                     backend=backends.get(args.backend), resolution=args.resolution)
     res["backend"] = args.backend
     emit(args, res, [f"minimum {args.input} torque to climb {args.step_height * 1e3:.2f} mm: "
                      f"{res['torque']:.4f} N m (bracket {res['bracket'][0]:.4f} .. {res['bracket'][1]:.4f} N m, "
-                     f"{res['simulations']} simulations)"])
+                     f"{res['simulations']} simulations)" + _window_text(res)])
+
+
+def _window_text(res: dict) -> str:
+    """The non-monotone part of a threshold search's result, for the text output."""
+    if "windows" not in res or (not res["windows"] and res["all_above"] == res["torque"]):
+        return ""
+    above = ("no torque above which it always climbs" if res["all_above"] is None
+             else f"climbs at every scanned torque above {res['all_above']:.4f} N m")
+    wins = ", ".join(f"{w['from'][1]:.4f}..{w['to'][0]:.4f}" for w in res["windows"])
+    return (f"; not monotone at the scan resolution {res['scan_resolution']:g} N m: {above}; "
+            f"climbing windows below it {wins} N m")
 
 
 def cmd_calibrate(args):
@@ -789,6 +843,11 @@ def cmd_slip_benchmark(args):
         return _slip_benchmark_bags(args)
     if not (1 <= args.train <= 500 and 1 <= args.test <= 500):
         raise InputError(f"--train and --test must be between 1 and 500, got {args.train} and {args.test}")
+    if not args.no_study:
+        from ..wmr import studycli
+        studycli.check(args)
+        if args.cache:
+            check_output_dir(args.cache, "--cache")
     scen = tuple(args.scenario or ("linear", "saturating"))
     total = len(scen) * (args.train + args.test)
     from tqdm import tqdm
@@ -837,14 +896,17 @@ def _slip_benchmark_bags(args):
 
 def cmd_sweep(args):
     from ..studies import sweep
-    from ..climb.params import load_toml, preset
+    from ..climb.params import check_exclusive, load_toml, preset
     base = load_toml(args.robot) if args.robot else preset("wilhelm2007")
     params = {}
     for item in args.param:
         if "=" not in item:
             raise InputError(f"--param expects NAME=LIST, got {item!r}")
         k, _, v = item.partition("=")
+        if k.strip() in params:
+            raise InputError(f"--param {k.strip()} given twice: give each parameter once")
         params[k.strip()] = sweep.parse_values(v, f"--param {k.strip()}")
+    check_exclusive(params, "--param")
     qs = [q.strip() for q in args.quantities.split(",") if q.strip()]
     bad = [q for q in qs if q not in sweep.QUANTITIES]
     if bad or not qs:
@@ -897,7 +959,8 @@ def cmd_uncertainty(args):
                          f"{res['most_influential'][q]} (rank correlation "
                          f"{res['rank_correlation'][q][res['most_influential'][q]]:+.2f})")
     fo = res["static_first_order"]
-    lines.append(f"  static torque std: Monte Carlo {fo['mc_std']:.4f} N m, first order {fo['std']:.4f} N m")
+    if fo["mc_std"] is not None:
+        lines.append(f"  static torque std: Monte Carlo {fo['mc_std']:.4f} N m, first order {fo['std']:.4f} N m")
     lines.append(f"wrote {res['json']}, {res['plot']}")
     emit(args, {k: v for k, v in res.items() if k != "rows" or args.json}, lines)
 
@@ -967,4 +1030,22 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
         return 130
+    except BrokenPipeError:             # the reader of our output went away (e.g. `| head`): not an error of ours
+        _silence_stdout()
+        return 141
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _silence_stdout()
+        return 141
     return status or 0
+
+
+def _silence_stdout():
+    """Point stdout at /dev/null so that the interpreter's final flush does not report the closed pipe."""
+    import os
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass

@@ -14,7 +14,8 @@ from pathlib import Path
 from .errors import InputError
 from .jsonutil import jsonable
 
-__all__ = ["atomic_target", "write_csv", "write_json", "read_toml", "check_output_file", "check_output_dir"]
+__all__ = ["atomic_target", "write_csv", "write_json", "read_toml", "check_output_file", "check_output_dir",
+           "check_distinct"]
 
 
 @contextlib.contextmanager
@@ -52,6 +53,8 @@ def check_output_file(path: str | Path, what: str = "output file", not_same_as: 
     name, a directory, a missing or read-only folder, or (``not_same_as``) an input file."""
     if str(path).strip() == "":
         raise InputError(f"{what}: empty file name")
+    if str(path).endswith(("/", os.sep)):
+        raise InputError(f"{what} {path} ends in a path separator: give a file name, not a folder")
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{what} {path} is a directory")
@@ -66,6 +69,19 @@ def check_output_file(path: str | Path, what: str = "output file", not_same_as: 
     return path
 
 
+def check_distinct(targets: dict) -> None:
+    """Refuse two outputs of one command that name the same file (one would overwrite the other):
+    ``targets`` maps each option (e.g. ``--csv``) to its path or None."""
+    seen = {}
+    for what, path in targets.items():
+        if path is None:
+            continue
+        key = os.path.normcase(os.path.abspath(str(path)))
+        if key in seen:
+            raise InputError(f"{what} {path} is the same file as {seen[key]}: one output would overwrite the other")
+        seen[key] = what
+
+
 def check_output_dir(path: str | Path, what: str = "output folder") -> Path:
     """Refuse, before any work is done, a folder target that cannot hold the outputs: an empty
     name, an existing file, or a folder (or its nearest existing parent) that is not writable.
@@ -78,7 +94,9 @@ def check_output_dir(path: str | Path, what: str = "output folder") -> Path:
     probe = path
     while not probe.exists():
         probe = probe.parent
-    if not probe.is_dir() or not _can_create_in(probe):
+    if not probe.is_dir():
+        raise InputError(f"{what} {path}: {probe} is a file, not a folder")
+    if not _can_create_in(probe):
         raise InputError(f"{what} {path}: {probe} is not writable")
     return path
 
@@ -109,15 +127,20 @@ def write_json(path: str | Path, data, indent: int | None = 1) -> Path:
 
 
 def read_toml(path: str | Path) -> dict:
-    """A robot file's TOML as a dict; unreadable, non-UTF-8 or malformed files are an InputError."""
-    path = Path(path)
+    """A robot file's TOML as a dict (a path, or the name of a robot shipped with the package,
+    ``resources.resolve_robot``); unreadable, non-UTF-8 or malformed files are an InputError."""
+    from .resources import resolve_robot, robot_names
+    path = resolve_robot(path)
     try:
         text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
-        raise InputError(f"cannot read robot file {path}: {exc.strerror or exc}") from None
+        raise InputError(f"cannot read robot file {path}: {exc.strerror or exc} (or name a shipped robot: "
+                         f"{', '.join(robot_names())})") from None
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: not a text (UTF-8) TOML file (byte {exc.start}: {exc.reason})") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"malformed TOML in {path}: {exc}") from None
+    except RecursionError:
+        raise InputError(f"malformed TOML in {path}: arrays or tables nested too deeply") from None

@@ -26,6 +26,7 @@ import casadi as ca
 
 from ..climb import model
 from ..core.errors import SimulationError
+from ..core.fileio import check_output_dir
 from ..core.resources import fmu_build_dir, fmu_sources
 from ..fmi import cart
 from ..fmi.build import generate_functions, write_variables_header
@@ -119,6 +120,7 @@ def build(force: bool = False, which: str = "paper") -> dict:
     """Generate and compile a library if it is missing or its sources changed."""
     name, c_files, generated, generate, generators = _LIBRARIES[which]
     out_dir = fmu_build_dir() / "native"
+    check_output_dir(out_dir, "FMU build folder (PYSIM_FMU_DIR)")
     out_dir.mkdir(parents=True, exist_ok=True)
     lib = out_dir / name
     stamp = out_dir / ("fingerprint" if which == "paper" else f"fingerprint.{which}")

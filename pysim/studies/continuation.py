@@ -15,7 +15,7 @@ import json
 import math
 
 from ..climb.params import CartParams
-from ..climb.thresholds import DEFAULT_TOL, _outcome, bisect, make_input, min_torque
+from ..climb.thresholds import DEFAULT_TOL, outcome, bisect, make_input, min_torque
 from ..core.errors import SimulationError
 
 __all__ = ["chains", "Line", "near_threshold"]
@@ -55,7 +55,7 @@ def near_threshold(params: CartParams, h: float, kind: str, rate: float | None, 
     hi = guess + width
     lo = None
     for _ in range(MAX_WIDENINGS):                 # an upper end that climbs
-        verdict, res = _outcome(run, hi)
+        verdict, res = outcome(run, hi)
         if verdict == "invalid":
             return cold(res.invalid_reason)
         if verdict == "climbed":
@@ -68,7 +68,7 @@ def near_threshold(params: CartParams, h: float, kind: str, rate: float | None, 
         for _ in range(MAX_WIDENINGS):             # a lower end that fails
             if lo <= params.T0:
                 return cold("the bracket reached the preload")
-            verdict, res = _outcome(run, lo)
+            verdict, res = outcome(run, lo)
             if verdict == "invalid":
                 return cold(res.invalid_reason)
             if verdict == "failed":

@@ -3,7 +3,7 @@ functions) is read from the source, and the layering rule of the README's "Archi
 is checked, with no import cycle between modules.
 
 The rule (a layer may import only the layers listed for it; nothing imports ``app`` but
-``__main__``):
+``__main__``; no module uses another module's private names, those with a leading underscore):
 
     core      -> (nothing of pysim)
     wmr       -> core
@@ -132,13 +132,52 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     return out
 
 
+def _private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
+def private_uses(mods: dict[str, Path], top: str) -> list[str]:
+    """Uses of another module's private names (a leading underscore): ``from X import _name`` and
+    ``X._name`` where X is a module of the package imported under a name (``from . import X``,
+    ``import pysim.X as Y``).  A module's private names are its own business."""
+    bad = []
+    for name, path in mods.items():
+        is_pkg = path.name == "__init__.py"
+        package = name.split(".") if is_pkg else name.split(".")[:-1]
+        aliases = {}                                   # local name -> module of the package
+        tree = ast.parse(path.read_text(), str(path))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    mod = ".".join(package[:len(package) - node.level + 1] + ([node.module] if node.module else []))
+                else:
+                    mod = node.module or ""
+                if not (mod == top or mod.startswith(top + ".")):
+                    continue
+                for a in node.names:
+                    full = f"{mod}.{a.name}"
+                    if full in mods:
+                        aliases[a.asname or a.name] = full
+                    elif _private(a.name) and mod != name:
+                        bad.append(f"{name} imports the private name {a.name} of {mod}")
+            elif isinstance(node, ast.Import):
+                for a in node.names:
+                    if a.name in mods and a.asname:
+                        aliases[a.asname] = a.name
+        for node in ast.walk(tree):
+            if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and _private(node.attr)
+                    and aliases.get(node.value.id, name) != name):
+                bad.append(f"{name} uses the private name {node.attr} of {aliases[node.value.id]}")
+    return bad
+
+
 def check(pkg_dir: Path) -> list[str]:
     top = pkg_dir.name
     mods = modules(pkg_dir)
     graph = imports(mods, top)
     unknown = sorted({layer(m, top) for m in mods} - set(RULE))
     return ([f"layer {u} has no rule" for u in unknown] + violations(graph, top)
-            + [f"import cycle: {' -> '.join(c)}" for c in cycles(graph)])
+            + [f"import cycle: {' -> '.join(c)}" for c in cycles(graph)] + private_uses(mods, top))
 
 
 def test_the_package_follows_the_layering_rule_without_cycles():
@@ -172,6 +211,10 @@ def _fake_package(tmp_path: Path, files: dict[str, str]) -> Path:
     ({"core/errors.py": "from ..climb import model\n", "climb/model.py": ""}, "core.errors imports"),
     # nothing imports app
     ({"climb/sweep.py": "from pysim.app.cli import main\n", "app/cli.py": "def main(): pass\n"}, "climb.sweep imports"),
+    # another module's private names (as freesim once imported simulate._advance)
+    ({"climb/a.py": "from .b import _advance\n", "climb/b.py": "_advance = 1\n"}, "imports the private name _advance"),
+    ({"fmi/a.py": "from ..climb import b\nx = b._check_case\n", "climb/b.py": "_check_case = 1\n"},
+     "uses the private name _check_case"),
 ])
 def test_the_check_fails_on_a_cycle_or_a_broken_rule(tmp_path, files, expected):
     problems = check(_fake_package(tmp_path, files))

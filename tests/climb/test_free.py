@@ -81,9 +81,10 @@ def test_no_slip_limit_threshold():
     1e-3 N m; at the assumed J_w the spin inertia alone lowers it by a few mN m, and raising mu
     further changes nothing (the corner never slips)."""
     paper = min_torque(P, H16)["torque"]
-    assert min_torque_free(MASSLESS, H16, FreeOptions(mu=100))["torque"] == pytest.approx(paper, abs=1e-3)
-    a = min_torque_free(P, H16, FreeOptions(mu=100))["torque"]
-    b = min_torque_free(P, H16, FreeOptions(mu=1000))["torque"]
+    # no slip: the verdict is monotone, no scan needed (resolution None)
+    assert min_torque_free(MASSLESS, H16, FreeOptions(mu=100), resolution=None)["torque"] == pytest.approx(paper, abs=1e-3)
+    a = min_torque_free(P, H16, FreeOptions(mu=100), resolution=None)["torque"]
+    b = min_torque_free(P, H16, FreeOptions(mu=1000), resolution=None)["torque"]
     assert a == b
     assert abs(a - paper) < 0.01
 
@@ -92,9 +93,9 @@ def test_no_slip_limit_threshold():
 def test_ramp_threshold_never_below_no_slip(h):
     """For the slow ramp of Table II (0.5 N m/s) slip never lowers the threshold: at every mu that
     can hold the preload, the threshold is the no-slip one or above."""
-    ref = min_torque_free(P, h, FreeOptions(mu=100), "ramp", 0.5)["torque"]
-    for mu in (1.2, 2.0):
-        assert min_torque_free(P, h, FreeOptions(mu=mu), "ramp", 0.5)["torque"] >= ref - 1e-3
+    ref = min_torque_free(P, h, FreeOptions(mu=100), "ramp", 0.5, resolution=None)["torque"]
+    for mu in (1.2, 2.0):     # the lowest torque seen to climb on a 0.2 N m scan (as the report's)
+        assert min_torque_free(P, h, FreeOptions(mu=mu), "ramp", 0.5, resolution=0.2)["torque"] >= ref - 1e-3
 
 
 def test_holding_friction_is_the_corner_force_balance():
@@ -223,3 +224,22 @@ def test_slip_below_the_no_slip_threshold_is_energy_pumped_into_the_spin():
         peak[J] = np.max(0.5 * J * run.x[5] ** 2)
         assert peak[J] > s["U_gravity"][-1] - s["U_gravity"][0]          # more than the climb's potential energy
     assert peak[1e-4] > 10 * peak[2e-3]
+
+
+@pytest.mark.parametrize("opts, tin", [
+    (FreeOptions(mu=1.2), STEP16),                                          # slips at the torque step
+    (FreeOptions(approach_speed=1e-300), approach_input(P, "step", 3.92)),  # meets the corner with F_N ~ 0
+])
+def test_the_reported_friction_need_never_exceeds_mu(opts, tin):
+    """mu_needed_max counts the sticking samples only where sticking is consistent: it is <= mu,
+    and every sticking sample that would need more than mu lies at a mode switch (an event, or the
+    torque step), where the sample is still in the mode being left."""
+    fr = simulate_free(P, H16, tin, opts)
+    s = fr.summary()
+    assert s["mu_needed_max"] is None or s["mu_needed_max"] <= opts.mu
+    ser = fr.series()
+    stick = (ser["stick"] > 0) & (ser["kappa"] > 0) & (ser["F_N"] > 0)
+    over = stick & (np.abs(ser["F_fric"]) > opts.mu * ser["F_N"])
+    switches = np.array([ev["t"] for ev in fr.events] + [tin.t_on])
+    for t in fr.t[over]:
+        assert np.min(np.abs(switches - t)) < 1e-9, t

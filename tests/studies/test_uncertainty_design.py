@@ -102,10 +102,10 @@ def test_cli_bad_input_is_one_line_and_exit_2(args, msg, tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-def test_uncertainty_on_a_dask_cluster_gives_exactly_the_local_results():
+def test_uncertainty_on_a_dask_cluster_gives_exactly_the_local_results(monkeypatch):
     import os
-    distributed = pytest.importorskip("distributed")
-    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])
+    import distributed
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     tols = [U.parse_tolerance("m=0.5"), U.parse_tolerance("c_x=0.21:0.22")]
     kw = dict(samples=60, quantities=("static", "step"), progress=False)
     local = U.run(P, 0.016, tols, workers=1, **kw)
@@ -114,3 +114,11 @@ def test_uncertainty_on_a_dask_cluster_gives_exactly_the_local_results():
         remote = U.run(P, 0.016, tols, scheduler=cluster.scheduler_address, **kw)
     assert [r["step"] for r in remote["rows"]] == [r["step"] for r in local["rows"]]
     assert remote["statistics"] == local["statistics"]
+
+
+def test_uncertainty_of_the_step_threshold_alone():
+    """--quantities step (without the static torque) used to end in KeyError 'static' after every
+    sample had been computed: the static Monte Carlo std is then absent (None)."""
+    res = U.run(P, 0.016, [U.parse_tolerance("m=0.5")], samples=2, quantities=("step",), workers=1, progress=False)
+    assert res["quantities"] == ["step"] and res["static_first_order"]["mc_std"] is None
+    assert res["statistics"]["step"]["n"] + res["statistics"]["step"]["failed"] == 2
