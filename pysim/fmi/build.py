@@ -33,7 +33,8 @@ from ..core.resources import fmu_build_dir, fmu_sources
 __all__ = ["Var", "Spec", "UNITS", "PLATFORM3", "PLATFORM2", "WIN_PLATFORM", "SRC", "C_SOURCES", "C_HEADERS",
            "FMI_SOURCES", "JAC_NAME", "fmi_function_names", "UNIT", "PARTS", "unit_source", "stage_sources", "generate_functions", "generate_jacobian", "structure", "write_variables_header",
            "model_description3", "model_description2", "build_description", "fmi_sources", "fmi_headers", "sources",
-           "compile_library", "compile_windows", "mingw", "build", "fmu_path", "ensure_built"]
+           "compile_library", "compile_windows", "mingw", "build", "fmu_path", "ensure_built", "ROOT_SHIFT",
+           "xml_attrs", "log_categories_xml", "model_version"]
 
 SRC = fmu_sources()
 PLATFORM3 = "x86_64-linux"
@@ -303,12 +304,14 @@ LOG_CATEGORIES = (("logEvents", "mode switches (contact) and initialisation, whe
                   ("logStatusFatal", "out of memory"))
 
 
-def _log_categories() -> str:
-    return "\n".join(["  <LogCategories>"] + [f"    <Category {_attrs(name=n, description=d)}/>" for n, d in LOG_CATEGORIES]
+def log_categories_xml() -> str:
+    """The LogCategories element of a model description (LOG_CATEGORIES)."""
+    return "\n".join(["  <LogCategories>"] + [f"    <Category {xml_attrs(name=n, description=d)}/>" for n, d in LOG_CATEGORIES]
                      + ["  </LogCategories>"])
 
 
-def _attrs(**kw) -> str:
+def xml_attrs(**kw) -> str:
+    """XML attributes from keywords (quoted; None left out)."""
     return " ".join(f"{k}={quoteattr(str(v))}" for k, v in kw.items() if v is not None)
 
 
@@ -354,11 +357,11 @@ def model_description3(spec: Spec, vars_: list[Var]) -> str:
     caps = ('canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" '
             'providesAdjointDerivatives="true"')
     head = (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiModelDescription fmiVersion="3.0" '
-            f'{_attrs(modelName=spec.id, instantiationToken="{" + _guid(vars_, "3") + "}", description=spec.description, author=AUTHOR, version=_version(), copyright=COPYRIGHT, license=LICENSE, generationTool="pysim", generationDateAndTime=now, variableNamingConvention="structured")}>\n'
+            f'{xml_attrs(modelName=spec.id, instantiationToken="{" + _guid(vars_, "3") + "}", description=spec.description, author=AUTHOR, version=model_version(), copyright=COPYRIGHT, license=LICENSE, generationTool="pysim", generationDateAndTime=now, variableNamingConvention="structured")}>\n'
             f'  <ModelExchange modelIdentifier="{spec.id}" {caps}/>\n'
             f'  <CoSimulation modelIdentifier="{spec.id}" canHandleVariableCommunicationStepSize="true" '
             f'{caps} hasEventMode="false"/>\n')
-    body = [_unit_defs(vars_), _log_categories(),
+    body = [_unit_defs(vars_), log_categories_xml(),
             "  <DefaultExperiment startTime=\"0\" stopTime=\"5\" tolerance=\"1e-08\" stepSize=\"0.001\"/>",
             "  <ModelVariables>"]
     for i, v in enumerate(vars_):
@@ -373,7 +376,7 @@ def model_description3(spec: Spec, vars_: list[Var]) -> str:
                 a["derivative"] = vr[v.derivative_of]
         if v.start is not None:
             a["start"] = _fmt(bool(v.start) if tag == "Boolean" else v.start)
-        body.append(f"    <{tag} {_attrs(**a)}/>")
+        body.append(f"    <{tag} {xml_attrs(**a)}/>")
     body.append("  </ModelVariables>")
     body.append("  <ModelStructure>")
 
@@ -403,11 +406,11 @@ def model_description2(spec: Spec, vars_: list[Var]) -> str:
     files = "".join(f'<File name="{f}"/>' for f in fmi_sources(spec, "2"))
     src = f"\n    <SourceFiles>{files}</SourceFiles>\n  "
     head = (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiModelDescription fmiVersion="2.0" '
-            f'{_attrs(modelName=spec.id, guid="{" + _guid(vars_, "2") + "}", description=spec.description, author=AUTHOR, version=_version(), copyright=COPYRIGHT, license=LICENSE, generationTool="pysim", generationDateAndTime=now, variableNamingConvention="structured", numberOfEventIndicators=spec.nz)}>\n'
+            f'{xml_attrs(modelName=spec.id, guid="{" + _guid(vars_, "2") + "}", description=spec.description, author=AUTHOR, version=model_version(), copyright=COPYRIGHT, license=LICENSE, generationTool="pysim", generationDateAndTime=now, variableNamingConvention="structured", numberOfEventIndicators=spec.nz)}>\n'
             f'  <ModelExchange modelIdentifier="{spec.id}" {caps}>{src}</ModelExchange>\n'
             f'  <CoSimulation modelIdentifier="{spec.id}" canHandleVariableCommunicationStepSize="true" '
             f'{caps}>{src}</CoSimulation>\n')
-    body = [_unit_defs(vars2), _log_categories(),
+    body = [_unit_defs(vars2), log_categories_xml(),
             "  <DefaultExperiment startTime=\"0\" stopTime=\"5\" tolerance=\"1e-08\" stepSize=\"0.001\"/>",
             "  <ModelVariables>"]
     all_vr = {v.name: i for i, v in enumerate(vars_)}     # same value references as the FMI 3 FMU
@@ -424,8 +427,8 @@ def model_description2(spec: Spec, vars_: list[Var]) -> str:
                 ra["derivative"] = idx[v.derivative_of]
             if v.start is not None:
                 ra["start"] = _fmt(v.start)
-            inner = f"<Real {_attrs(**ra)}/>"
-        body.append(f"    <ScalarVariable {_attrs(**a)}>{inner}</ScalarVariable>")
+            inner = f"<Real {xml_attrs(**ra)}/>"
+        body.append(f"    <ScalarVariable {xml_attrs(**a)}>{inner}</ScalarVariable>")
     body.append("  </ModelVariables>")
 
     def unknown(v):
@@ -453,7 +456,8 @@ COPYRIGHT = "Copyright (c) the pysim maintainers"
 LICENSE = "MIT (the model code, the generated code and the FMI layer alike)"
 
 
-def _version() -> str:
+def model_version() -> str:
+    """The FMUs' version attribute: the installed pysim's version."""
     from importlib.metadata import PackageNotFoundError, version
     try:
         return version("pysim")
@@ -610,7 +614,7 @@ def _documentation(spec: Spec, vars_, version: str) -> str:
             "respect to the states and inputs (exact: CasADi-generated Jacobian code).</p>"
             "<h2>Variables</h2><table border=\"1\"><tr><th>name</th><th>type</th><th>causality</th><th>variability</th>"
             f"<th>unit</th><th>start</th><th>meaning</th></tr>{rows}</table>"
-            f"<h2>Licence</h2><p>{html.escape(LICENSE)}. {html.escape(COPYRIGHT)}. Made by pysim {html.escape(_version())}"
+            f"<h2>Licence</h2><p>{html.escape(LICENSE)}. {html.escape(COPYRIGHT)}. Made by pysim {html.escape(model_version())}"
             " (sources in <code>sources/</code>, rebuildable with any C99 compiler and the FMI headers).</p>"
             "</body></html>\n")
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from ..core.errors import SimulationError
 from ..core.resources import fmu_build_dir
-from .build import (AUTHOR, COPYRIGHT, LICENSE, MINGW, PLATFORM2, SRC, WIN_PLATFORM, _attrs, _log_categories, _version,
+from .build import (AUTHOR, COPYRIGHT, LICENSE, MINGW, PLATFORM2, SRC, WIN_PLATFORM, xml_attrs, log_categories_xml, model_version,
                     fmi_headers, mingw)
 
 __all__ = ["MODEL_ID", "SOURCE", "VARIABLES", "INITIAL_T_DEPENDENCIES", "guid", "model_description", "build", "fmu_path"]
@@ -65,17 +65,17 @@ def model_description() -> str:
         inner = {"unit": unit if typ == "Real" else None}
         if start is not None:
             inner["start"] = ("true" if start else "false") if typ == "Boolean" else repr(float(start))
-        rows.append(f"    <ScalarVariable {_attrs(name=name, valueReference=vr, description=doc, causality=caus, variability=var, initial=init)}>"
-                    f"<{typ} {_attrs(**inner)}/></ScalarVariable>")
+        rows.append(f"    <ScalarVariable {xml_attrs(name=name, valueReference=vr, description=doc, causality=caus, variability=var, initial=init)}>"
+                    f"<{typ} {xml_attrs(**inner)}/></ScalarVariable>")
     # the first command depends on the parameters of the law only, not on the measured contact
     # (the controller takes no measurement before its first step), and `holding` starts false:
     # no algebraic loop through the cart, whose contact depends on T
     init_T = " ".join(str(index[n]) for n in INITIAL_T_DEPENDENCIES)
     head = (f'<?xml version="1.0" encoding="UTF-8"?>\n<fmiModelDescription fmiVersion="2.0" '
-            f'{_attrs(modelName=MODEL_ID, guid=guid(), description="the lift-off torque controller of pysim.app.cosim (sampled, one step of delay in a fixed-step master)", author=AUTHOR, version=_version(), copyright=COPYRIGHT, license=LICENSE, generationTool="pysim", generationDateAndTime=now, variableNamingConvention="flat", numberOfEventIndicators=0)}>\n'
+            f'{xml_attrs(modelName=MODEL_ID, guid=guid(), description="the lift-off torque controller of pysim.app.cosim (sampled, one step of delay in a fixed-step master)", author=AUTHOR, version=model_version(), copyright=COPYRIGHT, license=LICENSE, generationTool="pysim", generationDateAndTime=now, variableNamingConvention="flat", numberOfEventIndicators=0)}>\n'
             f'  <CoSimulation modelIdentifier="{MODEL_ID}" canHandleVariableCommunicationStepSize="true">\n'
             f'    <SourceFiles><File name="{Path(SOURCE).name}"/></SourceFiles>\n  </CoSimulation>\n')
-    body = units + [_log_categories(), '  <DefaultExperiment startTime="0" stopTime="8" stepSize="0.001"/>',
+    body = units + [log_categories_xml(), '  <DefaultExperiment startTime="0" stopTime="8" stepSize="0.001"/>',
                     "  <ModelVariables>"] + rows + ["  </ModelVariables>", "  <ModelStructure>", "    <Outputs>",
                                                     f'      <Unknown index="{index["T"]}" dependencies=""/>',
                                                     f'      <Unknown index="{index["holding"]}" dependencies=""/>',
