@@ -172,7 +172,7 @@ def climb_free(cart: CartParams, h: float, torque: float, input: str = "step", *
 
 def min_torque_free(cart: CartParams, h: float, input: str = "step", *, rate: float | None = None,
                     corner_friction: float = _freesim.MU_NO_SLIP, approach_speed: float = 0.0, wheel: str = "front",
-                    drive: str = "front", tol: float = _thresholds.DEFAULT_TOL, resolution: float | None = 0.05,
+                    drive: str = "front", tol: float = _thresholds.DEFAULT_TOL, resolution: float | None = 0.01,
                     backend: str = _backends.FREE_THRESHOLD_DEFAULT) -> Threshold:
     """The lowest torque (N m per driven axle, to ``tol``) seen to climb with the free-wheel model
     (options as ``climb_free``; searched on ``backend``, native by default), after a scan every

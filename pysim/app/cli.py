@@ -30,7 +30,7 @@ EXIT_STATUSES = ("exit status: 0 success; 1 a check found a problem (modelica ch
                  "did not converge (no verdict); 130 interrupted; 141 the reader of the output went away (a closed pipe)")
 
 
-SCAN_RESOLUTION = 0.05     # N m: min-torque's default scan where the verdict need not be monotone
+SCAN_RESOLUTION = 0.01     # N m: min-torque's default scan where the verdict need not be monotone
 
 
 class _Help(argparse.HelpFormatter):

@@ -585,7 +585,7 @@ def rigid_static_free(params: CartParams, h: float, options: FreeOptions = FreeO
 
 
 def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOptions(), kind: str = "step",
-                    rate: float | None = None, tol: float = 1e-3, simulate=None, resolution: float | None = 0.05,
+                    rate: float | None = None, tol: float = 1e-3, simulate=None, resolution: float | None = 0.01,
                     **sim_kw) -> dict:
     """Climbing thresholds (N m per driven axle) of the free-wheel cart, by ``thresholds.threshold_scan``.
 
@@ -593,7 +593,9 @@ def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOpt
     preload T0 for a standing start, 0 for an approach) and 1.05 times the rigid static peak are scanned
     every ``resolution`` N m before the edges are bisected to ``tol``: ``torque`` is the lowest torque
     seen to climb, ``all_above`` the torque above which every scanned torque climbs, ``windows`` the
-    climbing stretches below it.  A run that stays undecided stops the search with an error.
+    climbing stretches below it.  A run that stays undecided (with slip the wheel can keep stick-slipping
+    against the corner, neither climbing nor coming to rest) counts as not climbing and its torque is
+    listed in ``undecided``: every bracket's lower end then reads "does not climb".
     ``simulate`` (default ``simulate_free``) runs one climb: another toolchain's, e.g. the FMU's."""
     from .thresholds import threshold_result, threshold_scan, verdict_of, make_input
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
@@ -610,7 +612,8 @@ def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOpt
         n += 1
         return (simulate or simulate_free)(params, h, make(T), options, **{**sim_kw, **extra})
 
-    climbs = verdict_of(run)
+    undecided: list[float] = []
+    climbs = verdict_of(run, undecided)
     lo = 0.0 if options.approach_speed > 0 else params.T0
     v0 = climbs(lo)
     if v0 is None:
@@ -623,7 +626,7 @@ def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOpt
     scan = threshold_scan(climbs, lo, 1.05 * rigid_static_free(params, h, options, n=101)["torque_peak"],
                           resolution=resolution, tol=tol)
     return {**threshold_result(scan), "simulations": n, "input": kind, "rate": rate, "step_height": h,
-            **options.to_dict()}
+            "undecided": sorted(set(undecided)), **options.to_dict()}
 
 
 FREE_SERIES_UNITS = {

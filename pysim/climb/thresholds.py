@@ -30,15 +30,15 @@ def make_input(params: CartParams, kind: str, torque: float, rate: float | None 
     raise InputError(f"unknown input type {kind!r} (step, ramp)")
 
 
-def outcome(run: Callable, T: float):
-    """The verdict with T ("climbed", "failed" or "invalid") and the run; a run that is undecided
-    is repeated once with a 4x longer horizon (near the quasi-static threshold the cart can hang
-    close to a very low barrier)."""
+def outcome(run: Callable, T: float, allow_undecided: bool = False):
+    """The verdict with T ("climbed", "failed" or "invalid"; "undecided" too with ``allow_undecided``)
+    and the run; a run that is undecided is repeated once with a 4x longer horizon (near the
+    quasi-static threshold the cart can hang close to a very low barrier)."""
     res = run(T)
     if res.verdict == "undecided":
         horizon = res.t_end - res.torque_input.t_start
         res = run(T, t_max=res.torque_input.t_start + 4 * horizon)
-    if res.verdict == "undecided":
+    if res.verdict == "undecided" and not allow_undecided:
         raise SimulationError(f"the simulation at T = {T:.6g} N m neither climbed nor proved a failure "
                               f"by t = {res.t_end:.3g} s")
     return res.verdict, res
@@ -168,11 +168,16 @@ def threshold_scan(climbs: Callable[[float], bool | None], lo: float, hi: float,
             "tol": tol, "verdicts": len(seen) - 1}
 
 
-def verdict_of(run: Callable) -> Callable[[float], bool | None]:
+def verdict_of(run: Callable, undecided: list | None = None) -> Callable[[float], bool | None]:
     """The verdict function of ``threshold_scan`` for a run(T, **extra) of any model: True climbed,
-    False failed, None invalid (an undecided run is repeated once, ``outcome``, then an error)."""
+    False failed, None invalid.  An undecided run is repeated once (``outcome``); if it stays
+    undecided it is an error, or, where a list ``undecided`` is given, its torque is appended there
+    and it counts as not climbing (the scan's "fails" then reads "does not climb")."""
     def climbs(T):
-        verdict, _ = outcome(run, T)
+        verdict, _ = outcome(run, T, allow_undecided=undecided is not None)
+        if verdict == "undecided":
+            undecided.append(float(T))
+            return False
         return None if verdict == "invalid" else verdict == "climbed"
     return climbs
 

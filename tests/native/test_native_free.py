@@ -296,3 +296,25 @@ def test_engine_is_clean_under_address_and_undefined_behaviour_sanitizers(tmp_pa
     assert "AddressSanitizer" not in p.stderr and "runtime error" not in p.stderr, p.stderr[-2000:]
     assert p.returncode == 0 and "0 failed checks" in p.stdout, p.stdout
     assert p.stdout.count("ok  ") == 13
+
+
+def test_the_slip_threshold_finds_the_narrow_climbing_window_that_a_coarse_scan_missed():
+    """8.42 mm step, corner friction 1.2: with slip the cart climbs in a window near 1.88-1.92 N m,
+    fails above it up to about 2.45 N m.  min-torque's default scan (0.01 N m, native) must report the
+    window (the IDAS reference agrees inside it).  Below the window the verdict is erratic near 1.72 N m
+    (stick-slip runs that stay undecided, and a climb at 1.7175 N m narrower than any practical scan):
+    an independent dense loop every 2.5 mN m checks that every climb below the reported torque lies
+    within one scan step of a torque the search reported as undecided, so the answer flags where it
+    can be contradicted instead of hiding it."""
+    from pysim.climb.freesim import min_torque_free
+    o = FreeOptions(mu=1.2)
+    res = min_torque_free(P, 0.00842, o, simulate=simulate_free_native)
+    assert 1.87 < res["torque"] < 1.9 and res["windows"], res
+    assert res["all_above"] == pytest.approx(2.449, abs=0.005)
+    lo, hi = res["bracket"]
+    assert simulate_free(P, 0.00842, make_input(P, "step", hi), o).verdict == "climbed"      # IDAS agrees
+    assert simulate_free(P, 0.00842, make_input(P, "step", 1.9), o).verdict == "climbed"
+    step = res["scan_resolution"]
+    for T in np.arange(P.T0 + 0.0025, lo, 0.0025):
+        if simulate_free_native(P, 0.00842, make_input(P, "step", float(T)), o).verdict == "climbed":
+            assert any(abs(T - u) <= step for u in res["undecided"]), (T, res["undecided"])
