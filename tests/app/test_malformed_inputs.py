@@ -289,7 +289,7 @@ def test_bad_input_is_one_line_exit_2_and_no_file(name, tmp_path, monkeypatch):
         import pysim.native.engine as ne
         var, value = ENVIRONMENT[name]
         monkeypatch.setenv(var, value)
-        monkeypatch.setattr(nb, "_built", None)          # the library is looked up again
+        monkeypatch.setattr(nb, "_built", {})          # the library is looked up again
         monkeypatch.setattr(ne, "_lib", None)
     argv, fragment = CASES[name]
     before = _files(tmp_path)
