@@ -285,13 +285,16 @@ def backend_times(name: str, repeat: int) -> dict:
 
 FREE_BENCH_BACKENDS = ("native", "casadi")
 FREE_MU = 1.2
+FREE_SCAN = 0.5          # N m: the bench's free-wheel threshold scan (8 points over the 16 mm range, then bisection)
 # repetitions of the free-wheel climb and threshold per backend, relative to ``repeat``
 _FREE_REPS = {"native": (40, 4), "casadi": (1, 0.2)}
 
 
 def free_backend_times(name: str, repeat: int) -> dict:
     """Median wall time of the free-wheel model's 16 mm climb (step to T_CLIMB, corner friction
-    FREE_MU: it slips, then climbs) and of its 16 mm step-threshold search (1e-3 N m) on one backend."""
+    FREE_MU: it slips, then climbs) and of its 16 mm step-threshold search (1e-3 N m) on one backend: the
+    search as the issue that set the targets measured it, a bracket scan of FREE_SCAN N m (coarse) and
+    bisection; min-torque's default scan (0.01 N m, some 300 runs) costs correspondingly more."""
     from .. import backends as B
     from ..climb.freesim import FreeOptions, min_torque_free
     P = WILHELM2007
@@ -305,7 +308,7 @@ def free_backend_times(name: str, repeat: int) -> dict:
     thr = {}
 
     def search():
-        thr.update(min_torque_free(P, H, opts, "step", simulate=sim))
+        thr.update(min_torque_free(P, H, opts, "step", simulate=sim, resolution=FREE_SCAN))
     threshold = _median_time(search, rt)
     return {"free_climb_s": climb, "free_threshold_s": threshold, "free_simulations_per_threshold": thr["simulations"],
             "free_threshold": thr["torque"], "free_verdict": first.verdict, "free_t_top": first.t_top,
