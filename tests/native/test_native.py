@@ -191,27 +191,5 @@ def test_calibrate_kv_on_native_reproduces_the_preset():
 
 def test_engine_is_clean_under_address_and_undefined_behaviour_sanitizers(tmp_path):
     """fmu/tests/native_check.c drives native_climb through its verdicts and error returns."""
-    import shutil
-    import subprocess
-    from conftest import ROOT
-    from pysim.core.resources import fmu_sources
-    from pysim.native import build
-    if shutil.which("gcc") is None:
-        pytest.skip("gcc is not installed")
-    gen = tmp_path / "gen"
-    gen.mkdir()
-    build._generate(gen)
-    src = fmu_sources()
-    exe = tmp_path / "native_check"
-    cmd = ["gcc", "-g", "-std=c99", "-O1", "-fsanitize=address,undefined", "-fno-omit-frame-pointer",
-           f"-I{src}", f"-I{gen}", str(ROOT / "fmu" / "tests" / "native_check.c"),
-           *(str(src / f) for f in build.C_FILES), str(gen / "cart_casadi.c"), str(gen / "native_casadi.c"),
-           "-lm", "-o", str(exe)]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        pytest.skip(f"gcc cannot build with the sanitizers here: {proc.stderr[-200:]}")
-    p = subprocess.run([str(exe)], capture_output=True, text=True, timeout=300,
-                       env={"ASAN_OPTIONS": "detect_leaks=1:halt_on_error=1", "UBSAN_OPTIONS": "halt_on_error=1"})
-    assert "AddressSanitizer" not in p.stderr and "runtime error" not in p.stderr, p.stderr[-2000:]
-    assert p.returncode == 0 and "0 failed checks" in p.stdout, p.stdout
-    assert p.stdout.count("ok  ") == 15
+    from sanitized import run_check
+    assert run_check(tmp_path, "paper", "native_check").count("ok  ") == 15
