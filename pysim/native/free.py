@@ -19,7 +19,6 @@ names and verdicts.
 from __future__ import annotations
 
 import ctypes as C
-import math
 import time
 import numpy as np
 
