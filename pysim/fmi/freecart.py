@@ -36,7 +36,7 @@ from . import docs as _docs
 from .build import ROOT_SHIFT, Spec, Var, build as _build, generate_functions
 from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
 
-__all__ = ["MODEL_ID", "SPEC", "OUTPUTS", "STATES", "MODE_BITS", "variables", "symbolic", "generate_casadi",
+__all__ = ["mode_classes", "class_of", "class_functions", "MODEL_ID", "SPEC", "OUTPUTS", "STATES", "MODE_BITS", "variables", "symbolic", "generate_casadi",
            "build", "parameter_values", "FreeCartCS", "simulate_free_fmu", "events_between", "mode_parts"]
 
 MODEL_ID = "FreeWheelCart"
@@ -196,21 +196,32 @@ def _extra() -> list[str]:
     return lines
 
 
-def _decode(mode, lib=ca):
-    """(gamma, kappa, stick, s) from the integer mode (see freecart.c); ``lib`` casadi (symbols) or
-    numpy (numbers)."""
-    bit = lambda k: lib.fmod(lib.floor(mode / 2 ** k), 2)
-    parts = (bit(0), bit(1), bit(2), bit(3) - bit(4), bit(5), bit(6) - bit(7), bit(8), bit(9) - bit(10))
-    return ca.vertcat(*parts) if lib is ca else np.vstack(parts)
+_PART_BITS = ((0,), (1,), (2,), (3, 4), (5,), (6, 7), (8,), (9, 10))   # a part's bit, or its (+1, -1) bits
 
 
-def _expressions() -> dict:
+_PART_MATRIX = np.zeros((len(_PART_BITS), 11))                          # parts = this @ bits
+for _i, _b in enumerate(_PART_BITS):
+    _PART_MATRIX[_i, _b[0]] = 1.0
+    if len(_b) == 2:
+        _PART_MATRIX[_i, _b[1]] = -1.0
+
+
+def _decode(mode):
+    """The mode vector (gamma, kappa, stick, s, stick_g, s_g, stick_o, s_o) of the integer mode (see
+    freecart.c) as CasADi expressions of the mode symbol."""
+    bit = lambda k: ca.fmod(ca.floor(mode / 2 ** k), 2)
+    return ca.vertcat(*[bit(b[0]) if len(b) == 1 else bit(b[0]) - bit(b[1]) for b in _PART_BITS])
+
+
+def _expressions(cls: tuple | None = None) -> dict:
+    """The FMU's equations on the integer mode; with a mode class (``mode_classes``) the mode's
+    contact and stick parts are those constants (only the slip directions decoded from the mode)."""
     f = free.functions()
     x = ca.SX.sym("x", len(STATES))
     q, qd = x[:3], x[3:6]
     p = ca.SX.sym("p", len(free.PARAM_NAMES))
     mode, T = ca.SX.sym("mode"), ca.SX.sym("T")
-    mv = _decode(mode)
+    mv = _decode(mode) if cls is None else _class_vector(mode, cls)
     z = f["accel"](q, qd, p, mv, T)
     o = f["outputs"](q=q, qd=qd, p=p, mode=mv, T=T)
     mon = f["monitor"](q=q, qd=qd, p=p, mode=mv, T=T)
@@ -235,13 +246,13 @@ def _expressions() -> dict:
                for i, kind in enumerate(free.CONDITIONS)}}
     y = ca.vertcat(*[vals[row[0]] for row in OUTPUTS + INDICATORS])
     extra = ca.vertcat(*[mon[k] for k in _MONITOR])
-    return {"x": x, "u": T, "p": p, "mode": mode, "dx": dx, "y": y, "extra": extra, "f": f}
+    return {"x": x, "u": T, "p": p, "mode": mode, "mv": mv, "dx": dx, "y": y, "extra": extra, "f": f}
 
 
 def symbolic() -> dict:
     """The FMU's equations as CasADi expressions (source of the Jacobian code and the dependencies)."""
     e = _expressions()
-    return {k: e[k] for k in ("x", "u", "p", "mode", "dx", "y")}
+    return {k: e[k] for k in ("x", "u", "p", "mode", "mv", "dx", "y")}
 
 
 CSE = {"cse": True}
@@ -265,8 +276,9 @@ def generate_casadi(dest: Path) -> Path:
 
 
 def mode_parts(mode) -> np.ndarray:
-    """(gamma, kappa, stick, s) as rows (4, n) of the integer modes ``mode`` (n,): ``_decode`` in numbers."""
-    return _decode(np.asarray(mode, dtype=float).ravel(), np)
+    """The mode vectors of ``_decode`` as rows (8, n) of the integer modes ``mode`` (n,), in numbers."""
+    m = np.asarray(mode, dtype=float).ravel().astype(np.int64)
+    return _PART_MATRIX @ ((m[None, :] >> np.arange(11)[:, None]) & 1)
 
 
 def _encode(mv):
@@ -283,12 +295,64 @@ def rules_function(e: dict | None = None) -> ca.Function:
     here: none is written in C."""
     e = e or _expressions()
     x, p, mode, T = e["x"], e["p"], e["mode"], e["u"]
-    R = free.rules()(q=x[:3], qd=x[3:6], c_tyre=x[10], p=p, mode=_decode(mode), T=T)
+    R = free.rules()(q=x[:3], qd=x[3:6], c_tyre=x[10], p=p, mode=e["mv"], T=T)
     nxt = ca.vertcat(*[_encode(R["next"][:, i]) for i in range(len(free.SWITCHES))])
     return ca.Function("freecart_rules", [x, p, mode, T],
                        [ca.densify(R["g"]), ca.densify(nxt), ca.densify(R["c_tyre_next"]),
                         ca.densify(ca.vertcat(R["speed"], R["rest_stable"], R["thrown"]))],
                        ["x", "p", "mode", "T"], ["g", "next", "c_tyre_next", "monitors"], CSE)
+
+
+# Mode classes (the native engine's specialised code, pysim/native/build.py): which contacts hold and
+# which of them stick, the slip directions left to the mode.  The all-mode functions evaluate every
+# mode's terms and select; a class's own right-hand side and switching functions keep only its terms
+# (about half the operations).  Generated from the same expressions, they give the same numbers up to
+# rounding; a mode outside every class (no such mode is reached) takes the all-mode functions.
+CLASS_CORNER = ((0, 0), (1, 1), (1, 0))                          # (kappa, stick): off, sticking, slipping
+CLASS_FLOOR = ((0, 0, 0), (1, 0, 0), (1, 1, 0), (1, 0, 1))       # (gamma, floor stick, slipping on the floor)
+CLASS_ROLL = ((0, 0), (1, 0), (0, 1))                            # (other axle held, rolling against resistance)
+N_MODES = 2 ** 11                                                # the integer mode's 11 bits (see freecart.c)
+
+
+def mode_classes() -> list[tuple]:
+    """The mode classes: (corner, floor, roll) of CLASS_CORNER x CLASS_FLOOR x CLASS_ROLL."""
+    return [(c, f, r) for c in CLASS_CORNER for f in CLASS_FLOOR for r in CLASS_ROLL]
+
+
+def _class_vector(mode, cls):
+    (kappa, stick), (gamma, st_g, slip_g), (st_o, roll) = cls
+    v = _decode(mode)
+    return ca.vertcat(gamma, kappa, stick, v[3] if kappa and not stick else 0, st_g, v[5] if slip_g else 0,
+                      st_o, v[7] if roll else 0)
+
+
+def class_of(mode: int) -> int:
+    """The position in ``mode_classes()`` of the integer mode's class, -1 if it is in none (both bits
+    of a direction set, a slip direction without slip, ...)."""
+    if not 0 <= mode < N_MODES:
+        return -1
+    gamma, kappa, stick, s, st_g, s_g, st_o, s_o = (int(v) for v in mode_parts([mode])[:, 0])
+    if _encode((gamma, kappa, stick, s, st_g, s_g, st_o, s_o)) != mode:
+        return -1
+    cls = ((kappa, stick), (gamma, st_g, int(s_g != 0)), (st_o, int(s_o != 0)))
+    classes = mode_classes()
+    if cls not in classes or (s != 0) != (kappa == 1 and stick == 0):
+        return -1
+    return classes.index(cls)
+
+
+def class_functions() -> list[tuple[ca.Function, ca.Function]]:
+    """Per mode class (``mode_classes()``): its right-hand side ``free_ode_<k>`` and the switching
+    functions of free.SWITCHES ``free_g_<k>`` (the first rows of freecart_rules' g), both on
+    (x, p, mode, T) as freecart_ode and freecart_rules."""
+    out = []
+    for k, cls in enumerate(mode_classes()):
+        e = _expressions(cls)
+        args, names = [e["x"], e["p"], e["mode"], e["u"]], ["x", "p", "mode", "T"]
+        g = rules_function(e)(*args)[0][:len(free.SWITCHES)]
+        out.append((ca.Function(f"free_ode_{k}", args, [ca.densify(e["dx"])], names, ["dx"], CSE),
+                    ca.Function(f"free_g_{k}", args, [ca.densify(g)], names, ["g"], CSE)))
+    return out
 
 
 # freesim's quadratures start at 0 in every start; the rest of the start state (stick statics or

@@ -25,7 +25,7 @@ def run_check(tmp_path: Path, which: str, driver: str) -> str:
     c_files = build.FREE_C_FILES if which == "free" else build.C_FILES
     src = fmu_sources()
     exe = tmp_path / driver
-    cmd = ["gcc", "-g", "-std=c99", "-O1", "-fsanitize=address,undefined", "-fno-omit-frame-pointer",
+    cmd = ["gcc", *build.library_flags(which), "-g", "-std=c99", "-O1", "-fsanitize=address,undefined", "-fno-omit-frame-pointer",
            f"-I{src}", f"-I{gen}", str(ROOT / "fmu" / "tests" / f"{driver}.c"),
            *(str(src / f) for f in c_files), *(str(gen / f) for f in generated), "-lm", "-o", str(exe)]
     proc = subprocess.run(cmd, capture_output=True, text=True)

@@ -22,6 +22,11 @@
 
 #include "model.h"
 #include "freecart_casadi.h"
+#ifdef NATIVE_MODE_CLASSES
+/* the native engine's build: per mode class, generated right-hand side and switching functions
+ * (pysim.fmi.freecart.class_functions, the same expressions as freecart_ode and freecart_rules) */
+#include "native_free_modes.h"
+#endif
 
 #define PI 3.14159265358979323846
 
@@ -76,6 +81,13 @@ int model_derivatives(const Model *m, const double *x, double *dx) {
     double md = m->mode;
     const double *arg[4] = {x, m->p, &md, &m->u[0]};
     double *res[1] = {dx};
+#ifdef NATIVE_MODE_CLASSES
+    native_free_fn f = native_free_mode_ode(m->mode);
+    if (f) {
+        if (f(arg, res, NULL, NULL, 0) != 0) return -1;
+        return all_finite(dx, MODEL_NX) ? 0 : -1;
+    }
+#endif
     if (freecart_ode(arg, res, NULL, NULL, 0) != 0) return -1;
     return all_finite(dx, MODEL_NX) ? 0 : -1;
 }
@@ -114,6 +126,20 @@ void model_indicators(const Model *m, const double *x, double *z) {
 int model_mode(const Model *m, const double *x) {
     double g[FREE_NCOND], next[FREE_NSWITCH], c_next[FREE_NSWITCH];
     int i;
+#ifdef NATIVE_MODE_CLASSES
+    /* no switching function > 0: the mode stays (the modes switched to are needed only where one is) */
+    native_free_fn fg = native_free_mode_g(m->mode);
+    if (fg) {
+        double md = m->mode;
+        const double *arg[4] = {x, m->p, &md, &m->u[0]};
+        double *res[1] = {g};
+        if (fg(arg, res, NULL, NULL, 0) == 0) {
+            for (i = 0; i < FREE_NSWITCH; i++)
+                if (g[i] > 0) break;
+            if (i == FREE_NSWITCH) return m->mode;
+        }
+    }
+#endif
     if (rules(m, x, m->mode, g, next, c_next) != 0) return m->mode;
     for (i = 0; i < FREE_NSWITCH; i++)
         if (g[i] > 0 && (int)next[i] != m->mode) return (int)next[i];
