@@ -14,7 +14,11 @@ from conftest import ROOT
 
 def run_check(tmp_path: Path, which: str, driver: str) -> str:
     """Compile fmu/tests/<driver>.c with the sources of the native library ``which`` (paper | free)
-    under the sanitizers, run it and return its stdout once it ran clean (skip where gcc lacks them)."""
+    under the sanitizers, run it and return its stdout once it ran clean (skip where gcc lacks them).
+    The hand-written C (the engine, the solver, the model layer, the driver) is instrumented; the
+    CasADi-generated equations (straight-line arithmetic on the arrays the engine passes) are compiled
+    apart without instrumentation at -O0: instrumenting the free-wheel model's 50 000 generated lines
+    cost 20 s of compiling and checks nothing the engine's instrumented calls do not."""
     from pysim.core.resources import fmu_sources
     from pysim.native import build
     if shutil.which("gcc") is None:
@@ -25,9 +29,15 @@ def run_check(tmp_path: Path, which: str, driver: str) -> str:
     c_files = build.FREE_C_FILES if which == "free" else build.C_FILES
     src = fmu_sources()
     exe = tmp_path / driver
-    cmd = ["gcc", *build.library_flags(which), "-g", "-std=c99", "-O1", "-fsanitize=address,undefined", "-fno-omit-frame-pointer",
-           f"-I{src}", f"-I{gen}", str(ROOT / "fmu" / "tests" / f"{driver}.c"),
-           *(str(src / f) for f in c_files), *(str(gen / f) for f in generated), "-lm", "-o", str(exe)]
+    flags = [*build.library_flags(which), "-g", "-std=c99", f"-I{src}", f"-I{gen}"]
+    objects = []
+    for f in generated:
+        obj = gen / f"{Path(f).stem}.o"
+        proc = subprocess.run(["gcc", *flags, "-O0", "-c", str(gen / f), "-o", str(obj)], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        objects.append(str(obj))
+    cmd = ["gcc", *flags, "-O1", "-fsanitize=address,undefined", "-fno-omit-frame-pointer",
+           str(ROOT / "fmu" / "tests" / f"{driver}.c"), *(str(src / f) for f in c_files), *objects, "-lm", "-o", str(exe)]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         pytest.skip(f"gcc cannot build with the sanitizers here: {proc.stderr[-200:]}")
