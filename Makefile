@@ -42,11 +42,11 @@ modelica: $(STAMP)
 
 ## make fmu: FMI 3.0 (ME + CS) and FMI 2.0 (CS + ME) FMUs (cart, free-wheel cart, forklift) into fmu/build/ (only
 ## those whose sources changed or whose file is damaged: pysim fmu build --force rebuilds all), then fmpy's validator;
-## and the native climb library (the same C solver and model code) into fmu/build/native/
+## and the three native climb libraries (paper, drive, free-wheel: the same C solver and model code) into fmu/build/native/
 fmu: $(STAMP) system-packages
 	$(PYSIM) fmu build
 	$(PYSIM) fmu validate
-	$(PY) -c "from pysim.native import build; print(build.build())"
+	$(PY) -c "from pysim.native import build; [print(build.build(which=w)) for w in ('paper', 'drive', 'free')]"
 
 ## make system-packages: mingw-w64, wine, TBB, libtidy for the Windows DLLs, the importer and validator tests
 ## (apt-get as root when missing; else those tests skip with the reason)
