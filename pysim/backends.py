@@ -83,18 +83,19 @@ def names() -> list[str]:
     return list(BACKENDS)
 
 
-DRIVE_BACKENDS = ("casadi", "native")     # the backends that run the paper's model with a real drive
+DRIVE_BACKENDS = ("casadi", "native", "modelica")     # the backends that run the paper's model with a real drive
 
 
 def with_drive(drive, backend: str | Backend = "casadi") -> Backend:
     """The backend that simulates the paper's model with a real drive (``pysim.climb.drive.Drive``):
-    CasADi/IDAS, or ``native`` (the same drive equations generated into C, ``pysim.fmi.drivecart``);
-    Modelica and the FMU backends have the ideal torque source and are refused.  Its name says the
+    CasADi/IDAS, ``native`` (the same drive equations generated into C, ``pysim.fmi.drivecart``) or
+    ``modelica`` (the library's driven carts, the motor's values as modifiers, step commands); the FMU
+    backends have the ideal torque source and are refused.  Its name says the
     motor combination; it pickles, so studies send it to their worker processes."""
     base = get(get(backend).name.partition("+")[0])      # a driven backend: its toolchain, with this drive
     if base.name not in DRIVE_BACKENDS:
-        raise InputError(f"a motor (--motor) runs on the {' and '.join(DRIVE_BACKENDS)} backends, not {base.name}: "
-                         "Modelica and the FMU backends have the ideal torque source")
+        raise InputError(f"a motor (--motor) runs on the {', '.join(DRIVE_BACKENDS)} backends, not {base.name}: "
+                         "the other backends have the ideal torque source")
     import hashlib
     m = drive.motor
     values = hashlib.sha256(repr(m.vector()).encode()).hexdigest()[:8]     # every value (a sweep's resume key)

@@ -34,7 +34,7 @@ def horizons(tin: TorqueInput, t_max: float, stop_at_failure: bool = True, after
 
 def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str, t: np.ndarray, cols: dict,
                    *, stop_at_failure: bool = True, series: dict | None = None,
-                   stats: dict | None = None) -> ClimbResult:
+                   stats: dict | None = None, drive=None) -> ClimbResult:
     """A ClimbResult from a sampled trajectory: the verdict, events and series as the CasADi backend
     gives them.  ``cols`` holds th, c, th_dot, c_dot, d, contact, al and H (K + U - T (al - th) with
     the torque of that sample); ``series`` (all SERIES_UNITS keys), if given, replaces the series
@@ -44,7 +44,12 @@ def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str,
     sample after the torque became constant whose energy, taken with the final torque, lies below
     the energy barrier; invalid: the first sample outside the model's domain
     (``domain.first_violation``, with the corner force of the model's own definition); whichever
-    comes first; else undecided."""
+    comes first; else undecided.
+
+    ``drive`` (a ``pysim.climb.drive.Drive`` whose motor gave the torque): the start is the
+    equilibrium under its standstill torque, the failure proof takes its barrier torque T*
+    (``Drive.barrier_torque``; None: no proof) in place of T1, and ``H`` must then hold the rotor's
+    kinetic energy too (as the CasADi backend's drive monitor)."""
     th = cols["th"]
     n = t.size
     top = np.nonzero(rule_values(params, h, th, cols["c"])["top"] > 0)[0]
@@ -55,10 +60,11 @@ def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str,
     bad = first_violation(params, h, t, th, np.asarray(cols["c"]), F_N)
     k_bad = bad[0] if bad else None
     k_fail = None
-    if math.isfinite(tin.t_const):
-        q0, _ = equilibrium(params, h, tin.T0)
-        barrier = energy_barrier(params, h, tin.T1, float(q0[0]))
-        H1 = cols["H"] + (cols["torque"] - tin.T1) * (cols["al"] - th)
+    T_bar = tin.T1 if drive is None else drive.barrier_torque(tin.T1)     # None: no failure proof
+    if math.isfinite(tin.t_const) and T_bar is not None:
+        q0, _ = equilibrium(params, h, tin.T0 if drive is None else drive.rest_torque(tin.T0))
+        barrier = energy_barrier(params, h, T_bar, float(q0[0]))
+        H1 = cols["H"] + (cols["torque"] - T_bar) * (cols["al"] - th)
         proven = np.nonzero((t >= tin.t_const - 1e-12) & barrier.proves_failure(th, H1))[0]
         k_fail = int(proven[0]) if proven.size else None
     if k_bad is not None and all(k is None or k_bad <= k for k in (k_top, k_fail)):

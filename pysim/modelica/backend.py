@@ -16,6 +16,7 @@ The climb is detected by the model itself (a ``when`` clause terminates the run 
 
 from __future__ import annotations
 
+import hashlib
 import math
 import re
 import time
@@ -39,7 +40,8 @@ __all__ = ["LIBRARY_ROOT", "PACKAGE", "RUMOCA_PIN", "rumoca_module", "CART_MODEL
            "load", "diagnostics", "run", "cart_parameters", "simulate", "MODELICA_COLUMNS",
            "REFERENCE_ROOT", "reference_dir", "REFERENCE_STEP", "REFERENCE_RTOL",
            "reference_variables", "simulate_example", "write_reference", "read_reference",
-           "compare_reference", "check_library"]
+           "compare_reference", "check_library", "modification", "DRIVE_MODELS", "DRIVE_KEYS", "DRIVE_COLUMNS",
+           "drive_modifiers"]
 
 LIBRARY_ROOT = modelica_root()
 PACKAGE = "WheelGround"
@@ -154,15 +156,33 @@ def load(name: str, modifiers: tuple = ()):
         model = _session().load(str(LIBRARY_ROOT / PACKAGE / "package.mo"), model=name)
         mods = [(k, v) for k, v in RUMOCA_MODIFIERS + tuple(modifiers) if k in model.parameters]
         if mods:
-            wrapper = "RumocaPath_" + name.replace(".", "_")
-            source = (f"model {wrapper}\n  extends {name}({', '.join(f'{k} = {v}' for k, v in mods)});\n"
-                      f"end {wrapper};\n")
+            # one class name per set of modifiers (a motor's values, a ground law)
+            wrapper = f"RumocaPath_{name.replace('.', '_')}_{hashlib.sha256(repr(mods).encode()).hexdigest()[:8]}"
+            source = f"model {wrapper}\n  extends {name}({modification(mods)});\nend {wrapper};\n"
             model = _session().loads(source, model=wrapper, filename=f"{wrapper}.mo")
         return model
     except rm.RumocaError as exc:
         diags = [d.message.strip().splitlines()[0] for d in getattr(exc, "diagnostics", [])[:3]]
         raise SimulationError(f"rumoca could not compile {name}: {str(exc).splitlines()[0]}"
                               + (f" ({'; '.join(diags)})" if diags else "")) from None
+
+
+def modification(mods) -> str:
+    """The Modelica class modification of (name, value) pairs whose names may be dotted:
+    ``[("drive.R", 0.3), ("drive.N", 12), ("h", 0.016)]`` -> ``drive(R = 0.3, N = 12), h = 0.016``
+    (rumoca takes the nested form only)."""
+    groups: dict[str, list] = {}
+    for key, value in mods:
+        head, _, rest = key.partition(".")
+        groups.setdefault(head, []).append((rest, value))
+    parts = []
+    for head, items in groups.items():
+        nested = [(k, v) for k, v in items if k]
+        own = [v for k, v in items if not k]
+        if nested and own:
+            raise SimulationError(f"modifier {head!r} is given a value and modifications")
+        parts.append(f"{head}({modification(nested)})" if nested else f"{head} = {own[-1]}")
+    return ", ".join(parts)
 
 
 def diagnostics(cls: ModelicaClass) -> list:
@@ -185,9 +205,10 @@ def run(name: str, t_end: float, *, params: dict | None = None, dt: float = DEFA
 # ----------------------------------------------------------------------------------------------
 # The step-climbing cart
 # ----------------------------------------------------------------------------------------------
-def cart_parameters(params: CartParams, h: float, tin: TorqueInput) -> dict[str, float]:
-    """Values of the Modelica cart's top-level parameters for a pysim parameter set and input."""
-    q0, _ = equilibrium(params, h, tin.T0)
+def cart_parameters(params: CartParams, h: float, tin: TorqueInput, T_rest: float | None = None) -> dict[str, float]:
+    """Values of the Modelica cart's top-level parameters for a pysim parameter set and input
+    (``T_rest``: the torque that holds the start equilibrium, N m; default the input's T0)."""
+    q0, _ = equilibrium(params, h, tin.T0 if T_rest is None else T_rest)
     out = {"m": params.m, "I": params.I, "b": params.b, "r": params.r, "c_x": params.c_x,
            "c_y": params.c_y, "g": params.g, "K": params.K, "k_v": params.k_v, "k_d": params.k_d,
            "k_dv": params.k_dv, "h": h, "T0": tin.T0, "t_on": tin.t_on,
@@ -200,39 +221,160 @@ def cart_parameters(params: CartParams, h: float, tin: TorqueInput) -> dict[str,
     return out
 
 
+# ----------------------------------------------------------------------------------------------
+# The cart with a real drive: a motor file's values as modifiers of the library's driven carts
+# ----------------------------------------------------------------------------------------------
+# the driven cart of each driver input (pysim.climb.drive.INPUTS); the command is a step in both
+DRIVE_MODELS = {"torque": f"{PACKAGE}.Vehicles.StepClimbingCartDrive",
+                "voltage": f"{PACKAGE}.Vehicles.StepClimbingCartVoltage"}
+# the motor file's keys each cart takes (pysim.climb.drive.MOTOR_SPECS): StepClimbingCartDrive's
+# Drives.DriveTrain takes them all; StepClimbingCartVoltage neglects L and its voltage driver has no
+# current limit (as the Python drive with a voltage input)
+DRIVE_KEYS = {"torque": ("R", "L", "k", "J_m", "I0", "N", "eta", "J_g", "V_s", "I_max"),
+              "voltage": ("R", "k", "I0", "J_m", "N", "eta", "J_g", "V_s")}
+# Modelica variable of each drive series (pysim.climb.drive.DRIVE_SERIES_UNITS) in each cart; the
+# voltage cart integrates no energies (their series are NaN, their summary values null)
+DRIVE_COLUMNS = {
+    "torque": {"drive_command": "command.y", "current": "drive.i", "voltage": "drive.driver.v",
+               "motor_speed": "drive.w_m", "motor_torque": "drive.T_m", "wheel_torque": "drive.gear.tau_b",
+               "saturated": "drive.saturated", "E_electric": "drive.E_electric", "E_copper": "drive.E_copper",
+               "E_gear": "drive.E_gear", "E_friction": "drive.E_friction", "t_saturated": "drive.t_saturated",
+               "E_rotor": "drive.inertia.E_kin", "E_floor": "E_floor"},
+    "voltage": {"drive_command": "command.y", "current": "motor.i", "voltage": "driver.v", "motor_speed": "motor.w",
+                "motor_torque": "motor.T_m", "wheel_torque": "gear.tau_b", "saturated": "driver.saturated",
+                "E_rotor": "inertia.E_kin"},
+}
+ENERGY_SERIES = ("E_electric", "E_copper", "E_gear", "E_friction", "t_saturated")   # integrals, from the torque step
+
+
+def drive_modifiers(drive) -> tuple:
+    """The (name, value) modifiers that put a motor file's values (``drive.motor``, SI units) into the
+    driven cart of ``DRIVE_MODELS[drive.input]``; an unlimited supply or current (inf) is 1e300.  The
+    voltage cart neglects the inductance: an inductive drive with a voltage input is refused."""
+    from ..climb.drive import C_UNLIMITED
+    m = drive.motor
+
+    def num(x: float) -> str:
+        return repr(float(x) if math.isfinite(x) else C_UNLIMITED)
+    if drive.input == "torque":
+        return (tuple((f"drive.{k}", num(getattr(m, k))) for k in DRIVE_KEYS["torque"])
+                + (("drive.useInductance", "true" if drive.inductive else "false"),))
+    if drive.inductive:
+        raise InputError(f"the Modelica voltage-driven cart neglects the inductance (L = {m.L:g} H of {m.name}): "
+                         "add --neglect-inductance")
+    return tuple((k, num(getattr(m, k))) for k in DRIVE_KEYS["voltage"])
+
+
+def _drive_model(drive) -> tuple[str, tuple]:
+    """The driven cart's class and its drive modifiers, every one checked to exist in the class."""
+    name = DRIVE_MODELS[drive.input]
+    mods = drive_modifiers(drive)
+    known = load(name).parameters
+    missing = [k for k, _ in mods if k not in known]
+    if missing:
+        raise SimulationError(f"{name} has no parameter {', '.join(missing)}")
+    return name, mods
+
+
+def _drive_result(res: ClimbResult, drive, cols: dict) -> ClimbResult:
+    """The run's result with the drive's series and summary (the keys of ``Drive.finish``), from the
+    Modelica model's own variables.  As on the other backends the energies count from the torque step
+    t_on (the Modelica integrals start at t = 0 and hold the preload's copper loss before it)."""
+    import dataclasses
+    from ..climb.drive import DRIVE_SUMMARY_UNITS, peak
+    tin, t = res.torque_input, res.t
+    n = t.size
+    c = {k: np.asarray(v)[:n] for k, v in cols.items()}
+    after = t >= tin.t_on
+
+    def since(x):
+        return np.where(after, x - np.interp(tin.t_on, t, x), 0.0)
+    energies = {k: since(c[k]) if k in c else np.full(n, math.nan) for k in ENERGY_SERIES}
+    series = {k: c[k] for k in ("drive_command", "current", "voltage", "motor_speed", "motor_torque",
+                                "wheel_torque", "saturated")}
+    series.update(energies, E_tyre=since(c["E_dissipated"]))
+    kinks = [e["t"] for e in res.events] + [tin.t_on, tin.t_const]
+    has_energy = "E_electric" in c
+
+    def final(k):
+        return float(energies[k][-1]) if has_energy else None
+    balance = None
+    if has_energy:
+        cart = c["body.E_kin"] + c["body.E_pot"] + c["tyre.E_spring"] + c["ground.E_spring"]
+        magnetic = 0.5 * drive.motor.L * c["current"] ** 2 if drive.inductive else np.zeros(n)
+        stored = since(cart) + since(c["E_rotor"]) + since(magnetic)
+        losses = sum(energies[k] for k in ("E_copper", "E_gear", "E_friction")) + series["E_tyre"] + since(c["E_floor"])
+        balance = float(np.max(np.abs(energies["E_electric"] - stored - losses)))
+    saturated = bool(np.any(c["saturated"][after] > 0))
+    summary = {"motor": drive.motor.name, "input": drive.input, "inductance": drive.inductive,
+               "peak_current": peak(t, np.abs(c["current"]), kinks),
+               "peak_motor_speed": peak(t, np.abs(c["motor_speed"]), kinks),
+               "electrical_energy": final("E_electric"), "copper_loss": final("E_copper"),
+               "gear_loss": final("E_gear"), "friction_loss": final("E_friction"), "saturated": saturated,
+               "time_saturated": final("t_saturated") if has_energy else None,
+               "rotor_kinetic_energy_end": float(c["E_rotor"][-1]), "energy_balance_error": balance,
+               "units": DRIVE_SUMMARY_UNITS}
+    if not has_energy:
+        summary["null_doc"] = (f"{DRIVE_MODELS[drive.input]} integrates no energies and no time saturated: "
+                               "electrical_energy, the losses, time_saturated and energy_balance_error are null")
+    return dataclasses.replace(res, series_overrides={**res.series_overrides, **series},
+                               stats={**res.stats, "drive": summary})
+
+
 def _column(result, name: str) -> np.ndarray:
     return np.asarray(result[name], dtype=float)
 
 
 def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
              rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT_OUT, stop_at_failure: bool = True,
-             ground_law: str = "penetration") -> ClimbResult:
+             ground_law: str = "penetration", drive=None) -> ClimbResult:
     """Simulate the climb with the Modelica model; returns a ``ClimbResult``.
 
     Runs to t_const + 1 s, + 3 s and t_max until there is a verdict (a run is cheap and rumoca has
     no continuation).  A proven failure ends the result there unless ``stop_at_failure=False``
     (then the run goes on to ``t_max``, as ``simulate.simulate`` does with that flag).
-    ``ground_law``: the cart's ``groundLaw``, penetration (the paper's, default) or clipped."""
+    ``ground_law``: the cart's ``groundLaw``, penetration (the paper's, default) or clipped.
+
+    ``drive`` (a ``pysim.climb.drive.Drive``): the library's driven cart (``DRIVE_MODELS``: the
+    torque command through ``Drives.DriveTrain``, or the voltage) with the motor file's values as
+    modifiers (``drive_modifiers``, one compiled class per motor); the torque input is the driver's
+    command (N m, or V), a step.  The result's torque is the one acting between wheel and cart, its
+    ``stats["drive"]`` the summary of ``pysim.climb.drive.Drive.finish`` from the model's variables."""
     tin = torque_input
-    h = check_case(params, h, tin)
-    check_start(params, h, equilibrium(params, h, tin.T0)[0])
+    h = check_case(params, h, tin if drive is None else drive.stall_view(tin))
+    T_rest = None if drive is None else drive.rest_torque(tin.T0)
+    check_start(params, h, equilibrium(params, h, tin.T0 if T_rest is None else T_rest)[0])
     if tin.kind not in CART_MODELS:
         raise InputError("the Modelica backend takes step and ramp inputs only (no Python callables)")
+    if drive is not None and tin.kind != "step":
+        raise InputError(f"the Modelica driven carts ({', '.join(DRIVE_MODELS.values())}) take a step command, "
+                         f"not a {tin.kind}: run ramps with a motor on the casadi or native backend")
     if tin.kind == "ramp" and tin.T1 < tin.T0:
         raise InputError(f"the Modelica ramp needs a cap T = {tin.T1} N m not below the preload T0 = {tin.T0} N m")
-    wall0 = time.perf_counter()
-    name = CART_MODELS[tin.kind]
-    t_max = tin.horizon(t_max)
     if ground_law not in GROUND_LAWS:
         raise InputError(f"unknown ground law {ground_law!r} (one of {', '.join(GROUND_LAWS)})")
+    wall0 = time.perf_counter()
+    t_max = tin.horizon(t_max)
     modifiers = (("groundLaw", f"{PACKAGE}.Types.GroundLaw.{ground_law}"),)
-    values = cart_parameters(params, h, tin)
+    values = cart_parameters(params, h, tin, T_rest)
+    if drive is None:
+        name, names = CART_MODELS[tin.kind], MODELICA_COLUMNS
+    else:
+        name, motor = _drive_model(drive)
+        modifiers += motor
+        names = MODELICA_COLUMNS + tuple(DRIVE_COLUMNS[drive.input].values())
+        if drive.input == "voltage":       # the voltage cart: the preload T0 stays a torque, V0 its stall voltage
+            del values["T1"]
+            values.update(T0=params.T0, V0=tin.T0, V1=tin.T1)
     for runs, horizon in enumerate(horizons(tin, t_max, stop_at_failure), start=1):
         result = run(name, horizon, params=values, dt=dt, rtol=rtol, modifiers=modifiers)
         t = np.asarray(result.time, dtype=float)
-        c = {col: _column(result, col) for col in MODELICA_COLUMNS}
+        c = {col: _column(result, col) for col in names}
+        d = {} if drive is None else {k: c[v] for k, v in DRIVE_COLUMNS[drive.input].items()}
+        # the energy function of the failure proof: with a drive the rotor's kinetic energy too
+        H = c["H"] + (d["E_rotor"] if drive is not None else 0.0)
         cols = {"th": c["th"], "c": c["c"], "th_dot": c["th_dot"], "c_dot": c["c_dot"], "d": c["d"],
-                "contact": c["ground.contact"], "al": c["al"], "H": c["H"], "torque": c["T"],
+                "contact": c["ground.contact"], "al": c["al"], "H": H, "torque": c["T"],
                 "W_torque": c["W_torque"], "E_dissipated": c["E_dissipated"]}
         F_T = c["T"] / c["tyre.slide.s"]          # tangential corner force T / R
         series = {
@@ -249,9 +391,11 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
                  "wall_s": time.perf_counter() - wall0, "rtol": rtol, "model": name,
                  "rumoca": rumoca_module().version(), "termination": result.termination}
         res = sampled_result(params, h, tin, "modelica", t, cols, stop_at_failure=stop_at_failure,
-                             series=series, stats=stats)
+                             series=series, stats=stats, drive=drive)
         if res.verdict != "undecided":
             break
+    if drive is not None:
+        res = _drive_result(res, drive, {**c, **d})
     return res
 
 
