@@ -181,14 +181,15 @@ def _drive_args(p, voltage: bool = False):
     """A real drive instead of the ideal torque source (pysim.climb.drive; the paper's model on the casadi and
     native backends)."""
     g = p.add_argument_group("drive (a DC motor, gearbox and current-controlled driver instead of the ideal torque "
-                             "source; the paper's model, on the casadi and native backends; without --motor nothing "
-                             "changes)")
+                             "source; the paper's model, on the casadi and native backends, and on modelica with a "
+                             "step command; without --motor nothing changes)")
     g.add_argument("--motor", metavar="FILE.toml",
                    help="motor + gearbox + driver file (schema in pysim.climb.drive, examples/motors/*.toml; a "
                         "shipped example by name, e.g. maxon_353297); the torque input becomes the driver's wheel "
                         "torque command, delivered only inside the motor's torque-speed envelope. JSON 'drive': "
                         "peak_current (A), peak_motor_speed (rad/s), electrical_energy, copper_loss, gear_loss, "
-                        "friction_loss (J), saturated (bool: a current or voltage limit was active), time_saturated (s). "
+                        "friction_loss (J), saturated (bool: a current or voltage limit was active), time_saturated (s) "
+                        "(null on modelica with --input voltage: its cart integrates no energies). "
                         "With the free-wheel options (any backend of the free model) one such drive on each driven "
                         "axle, its current algebraic (the inductance neglected) and the torque input only")
     g.add_argument("--gear-ratio", type=_finite_float, default=None, metavar="N",

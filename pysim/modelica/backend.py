@@ -278,7 +278,8 @@ def _drive_model(drive) -> tuple[str, tuple]:
 
 def _drive_result(res: ClimbResult, drive, cols: dict) -> ClimbResult:
     """The run's result with the drive's series and summary (the keys of ``Drive.finish``), from the
-    Modelica model's own variables.  As on the other backends the energies count from the torque step
+    Modelica model's own variables; where the cart integrates no energies (the voltage cart) the
+    energies, time_saturated and energy_balance_error are None and their series NaN.  As on the other backends the energies count from the torque step
     t_on (the Modelica integrals start at t = 0 and hold the preload's copper loss before it)."""
     import dataclasses
     from ..climb.drive import DRIVE_SUMMARY_UNITS, peak
@@ -314,9 +315,6 @@ def _drive_result(res: ClimbResult, drive, cols: dict) -> ClimbResult:
                "time_saturated": final("t_saturated") if has_energy else None,
                "rotor_kinetic_energy_end": float(c["E_rotor"][-1]), "energy_balance_error": balance,
                "units": DRIVE_SUMMARY_UNITS}
-    if not has_energy:
-        summary["null_doc"] = (f"{DRIVE_MODELS[drive.input]} integrates no energies and no time saturated: "
-                               "electrical_energy, the losses, time_saturated and energy_balance_error are null")
     return dataclasses.replace(res, series_overrides={**res.series_overrides, **series},
                                stats={**res.stats, "drive": summary})
 
