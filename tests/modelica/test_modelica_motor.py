@@ -8,14 +8,16 @@ The threshold test (issue 22, "thresholds with each example motor agree across t
 for each example motor, native's 16 mm step-command threshold bracket [lo, hi] comes from
 ``pysim min-torque --step-height 0.016 --motor X --json`` (tolerance 1e-3 N m).  Modelica is then run
 at the two ends of the widened bracket [lo - MARGIN, hi + MARGIN]: it must prove the failure at the
-lower end (the energy barrier of the drive's standstill torque, not a time-out) and climb at the
-upper one.  What that proves: Modelica's threshold (the lowest climbing command, where the verdict
+lower end, or not reach the top 4 x 10 s after the step (the rule of min-torque with a drive, which
+counts such a creeping or hanging cart as not climbing), the same verdict as native's there, and
+climb at the upper one.  What that proves: Modelica's threshold (the lowest climbing command, where the verdict
 changes once in between as in every bisection here) lies in [lo - MARGIN, hi + MARGIN], a bracket of
 width (hi - lo) + 2 MARGIN <= 2e-3 N m that contains native's, so the two brackets overlap and the
 thresholds differ by less than 2e-3 N m.  It does not prove that they are equal to 1e-3 (the full
 Modelica bisection, ``pysim min-torque --backend modelica --motor maxon_353297``, 15 simulations,
 72 s, gives native's bracket [4.10956, 4.11007] N m to the last digit; see README).
-Measured (rumoca 0.10.2, rtol 1e-8, 2-core machine under load): 6 Modelica runs, about 40 s.
+Measured (rumoca 0.10.2, rtol 1e-8, 2-core machine under load): 6 verdicts, each of 1 to 6 rumoca runs
+(short horizons first, then the longer ones), about 2 minutes: marked slow.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from conftest import ROOT
 from pysim import backends
 from pysim.climb import drive as D
 from pysim.climb.params import WILHELM2007 as P
-from pysim.climb.thresholds import make_input
+from pysim.climb.thresholds import make_input, outcome
 from pysim.modelica import backend as M
 
 H = 0.016
@@ -130,17 +132,34 @@ def test_what_the_modelica_drive_cannot_run_is_refused_in_one_line(argv, word):
 @pytest.mark.slow
 @pytest.mark.parametrize("motor", MOTORS)
 def test_16mm_threshold_brackets_overlap_native(motor):
-    """See the module docstring for what this proves.  Native brackets (measured): maxon
-    [4.10956, 4.11007], Pittman [4.07758, 4.07809], FAULHABER [4.08976, 4.09027] N m."""
+    """See the module docstring for what this proves.  Measured: native's brackets maxon [4.10956,
+    4.11007], Pittman [4.07758, 4.07809], FAULHABER [4.08976, 4.09027] N m; at lo - MARGIN Modelica and
+    native prove the failure (maxon at 4.115 / 4.1147 s, Pittman 4.243 / 4.2426 s) or, FAULHABER, the
+    cart hangs below the top for the 40 s on both; at hi + MARGIN the top at 7.3299848 s on both
+    (maxon), 10.797264 / 10.797262 s (Pittman), 39.1002 / 39.1038 s (FAULHABER, a 36 s creep).
+    About 2 minutes in all (the FAULHABER runs to 43 s, twice)."""
     r = _cli("min-torque", "--step-height", "0.016", "--motor", motor, "--json")
     assert r.returncode == 0, r.stderr
     nat = json.loads(r.stdout)
     assert nat["backend"].startswith(f"native+{motor}(")
     lo, hi = nat["bracket"]
     assert 0 < hi - lo <= 1e-3
-    be = _driven(motor, "modelica", inductance=False)        # as min-torque: the current algebraic
-    below = be.simulate(P, H, make_input(P, "step", lo - MARGIN, None))
-    above = be.simulate(P, H, make_input(P, "step", hi + MARGIN, None))
-    assert below.verdict == "failed" and any(e["kind"] == "failure proven" for e in below.events)
-    assert above.verdict == "climbed"
+    got = {}
+    for backend in ("modelica", "native"):
+        be = _driven(motor, backend, inductance=False)        # as min-torque: the current algebraic
+
+        def run(T, **kw):
+            return be.simulate(P, H, make_input(P, "step", T, None), **kw)
+        got[backend] = {"below": outcome(run, lo - MARGIN, allow_undecided=True),
+                        "above": outcome(run, hi + MARGIN, allow_undecided=True)}
+    (v_below, below), (v_above, above) = got["modelica"]["below"], got["modelica"]["above"]
     assert above.backend == "modelica" and above.stats["model"] == M.DRIVE_MODELS["torque"]
+    assert v_above == "climbed"
+    # does not climb, as min-torque counts it: a proven failure, or no top 4 x 10 s after the step
+    assert v_below == "failed" and any(e["kind"] == "failure proven" for e in below.events) or \
+        v_below == "undecided" and below.t_end >= P.t_step + 40.0 - 1e-9
+    assert v_below == got["native"]["below"][0] and v_above == got["native"]["above"][0]
+    # the creeping climb at the upper end reaches the top at the same time
+    assert above.t_top == pytest.approx(got["native"]["above"][1].t_top, abs=1e-2)
+    assert above.stats["drive"]["peak_current"] == pytest.approx(got["native"]["above"][1].stats["drive"]["peak_current"],
+                                                                 rel=1e-4)
