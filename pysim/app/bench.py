@@ -320,10 +320,10 @@ def free_backend_times(name: str, repeat: int) -> dict:
             "free_slip_distance": float(first.slip_distance[-1]), "free_repeats": [rc, rt]}
 
 
-DRIVE_BENCH_BACKENDS = ("native", "casadi")
+DRIVE_BENCH_BACKENDS = ("native", "casadi", "modelica")
 DRIVE_MOTOR = "maxon_353297"     # the driven case: this example drive, current algebraic (as every threshold search)
 T_DRIVE = 4.3                    # N m: the driven climb's step command (its threshold is 4.110 N m)
-_DRIVE_REPS = {"native": (20, 2), "casadi": (1, 0.2)}
+_DRIVE_REPS = {"native": (20, 2), "casadi": (1, 0.2), "modelica": (0.2, 0.2)}     # modelica: one of each
 
 
 def drive_backend_times(name: str, repeat: int) -> dict:
@@ -463,7 +463,9 @@ def markdown_table(res: dict) -> str:
                      f"{_ms(nat['driven_climb_s'])} native, {_ms(ida['driven_climb_s'])} IDAS "
                      f"(x{nat['driven_climb_speedup_vs_casadi']:.0f}); the step threshold {_ms(nat['driven_threshold_s'])} "
                      f"native, {_ms(ida['driven_threshold_s'])} IDAS ({nat['driven_simulations_per_threshold']} "
-                     f"simulations).")
+                     f"simulations)" + (f"; Modelica (rumoca) {_ms(be['modelica']['driven_climb_s'])} and "
+                                        f"{_ms(be['modelica']['driven_threshold_s'])}"
+                                        if "driven_climb_s" in be.get("modelica", {}) else "") + ".")
     if f7:
         lines.append(f"Fig. 7 sweep (120 step thresholds, native, {f7['workers']} processes): {f7['wall_s']:.2f} s with "
                      f"bracket continuation ({f7['simulations_per_threshold']:.1f} simulations per threshold), "

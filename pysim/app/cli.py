@@ -179,7 +179,7 @@ def _free_backend(args):
 
 def _drive_args(p, voltage: bool = False):
     """A real drive instead of the ideal torque source (pysim.climb.drive; the paper's model on the casadi and
-    native backends)."""
+    native backends, and on modelica with a step command)."""
     g = p.add_argument_group("drive (a DC motor, gearbox and current-controlled driver instead of the ideal torque "
                              "source; the paper's model, on the casadi and native backends, and on modelica with a "
                              "step command; without --motor nothing changes)")
