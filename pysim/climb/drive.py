@@ -351,21 +351,30 @@ class Drive:
         rotor = 0.5 * self.motor.J_reflected * o["psi_d"] ** 2
         magnetic = 0.5 * self.motor.L * o["i"] ** 2 if self.inductive else np.zeros(n)
         stored = cart - cart[0] + rotor - rotor[0] + magnetic - magnetic[0]
+        return dataclasses.replace(cut, stats={**res.stats, "drive": self.summary(res, series, stored, float(rotor[-1]))})
+
+    def summary(self, res, series: dict, stored: np.ndarray | None, rotor_end: float) -> dict:
+        """The JSON 'drive' block (DRIVE_SUMMARY_UNITS) of a run ``res`` from its drive series
+        (DRIVE_SERIES_UNITS keys; the energies counted from the start of the run or the torque step),
+        the change of the stored energy (cart, rotor, inductance; J) on the same samples, and the
+        rotor's kinetic energy at the end (J).  ``stored`` None: the backend integrates no energies,
+        so the energies, time_saturated and the balance are None."""
         kinks = [e["t"] for e in res.events] + [res.torque_input.t_on, res.torque_input.t_const]
-        balance = energies["E_electric"] - (stored + energies["E_tyre"] + energies["E_copper"] + energies["E_gear"]
-                                            + energies["E_friction"])
-        summary = {"motor": self.motor.name, "input": self.input, "inductance": self.inductive,
-                   "peak_current": peak(res.t, np.abs(o["i"]), kinks),
-                   "peak_motor_speed": peak(res.t, np.abs(o["w_m"]), kinks),
-                   "electrical_energy": float(energies["E_electric"][-1]),
-                   "copper_loss": float(energies["E_copper"][-1]), "gear_loss": float(energies["E_gear"][-1]),
-                   "friction_loss": float(energies["E_friction"][-1]),
-                   "saturated": bool(energies["t_saturated"][-1] > 0 or np.any(o["sat"] > 0)),
-                   "time_saturated": float(energies["t_saturated"][-1]),
-                   "rotor_kinetic_energy_end": float(rotor[-1]),
-                   "energy_balance_error": float(np.max(np.abs(balance))),
-                   "units": DRIVE_SUMMARY_UNITS}
-        return dataclasses.replace(cut, stats={**res.stats, "drive": summary})
+        E = {k: np.asarray(series[k]) for k in ENERGY_STATES}
+
+        def final(k):
+            return None if stored is None else float(E[k][-1])
+        balance = None if stored is None else float(np.max(np.abs(
+            E["E_electric"] - (stored + E["E_tyre"] + E["E_copper"] + E["E_gear"] + E["E_friction"]))))
+        return {"motor": self.motor.name, "input": self.input, "inductance": self.inductive,
+                "peak_current": peak(res.t, np.abs(series["current"]), kinks),
+                "peak_motor_speed": peak(res.t, np.abs(series["motor_speed"]), kinks),
+                "electrical_energy": final("E_electric"), "copper_loss": final("E_copper"),
+                "gear_loss": final("E_gear"), "friction_loss": final("E_friction"),
+                "saturated": bool((stored is not None and E["t_saturated"][-1] > 0)
+                                  or np.any(np.asarray(series["saturated"]) > 0)),
+                "time_saturated": final("t_saturated"), "rotor_kinetic_energy_end": rotor_end,
+                "energy_balance_error": balance, "units": DRIVE_SUMMARY_UNITS}
 
 
 def _drive_core(S, mp, u, i_state, input: str, inductive: bool) -> dict:

@@ -239,7 +239,7 @@ DRIVE_COLUMNS = {
                "motor_speed": "drive.w_m", "motor_torque": "drive.T_m", "wheel_torque": "drive.gear.tau_b",
                "saturated": "drive.saturated", "E_electric": "drive.E_electric", "E_copper": "drive.E_copper",
                "E_gear": "drive.E_gear", "E_friction": "drive.E_friction", "t_saturated": "drive.t_saturated",
-               "E_rotor": "drive.inertia.E_kin", "E_floor": "E_floor"},
+               "E_rotor": "drive.inertia.E_kin"},
     "voltage": {"drive_command": "command.y", "current": "motor.i", "voltage": "driver.v", "motor_speed": "motor.w",
                 "motor_torque": "motor.T_m", "wheel_torque": "gear.tau_b", "saturated": "driver.saturated",
                 "E_rotor": "inertia.E_kin"},
@@ -277,46 +277,29 @@ def _drive_model(drive) -> tuple[str, tuple]:
 
 
 def _drive_result(res: ClimbResult, drive, cols: dict) -> ClimbResult:
-    """The run's result with the drive's series and summary (the keys of ``Drive.finish``), from the
-    Modelica model's own variables; where the cart integrates no energies (the voltage cart) the
-    energies, time_saturated and energy_balance_error are None and their series NaN.  As on the other backends the energies count from the torque step
-    t_on (the Modelica integrals start at t = 0 and hold the preload's copper loss before it)."""
+    """The run's result with the drive's series and summary (``Drive.summary``: the keys of the other
+    backends), from the Modelica model's own variables; where the cart integrates no energies (the
+    voltage cart) the energies, time_saturated and energy_balance_error are None and their series NaN.
+    As on the other backends the energies count from the torque step t_on (the Modelica integrals
+    start at t = 0 and hold the preload's copper loss before it)."""
     import dataclasses
-    from ..climb.drive import DRIVE_SUMMARY_UNITS, peak
     tin, t = res.torque_input, res.t
     n = t.size
     c = {k: np.asarray(v)[:n] for k, v in cols.items()}
-    after = t >= tin.t_on
 
     def since(x):
-        return np.where(after, x - np.interp(tin.t_on, t, x), 0.0)
-    energies = {k: since(c[k]) if k in c else np.full(n, math.nan) for k in ENERGY_SERIES}
+        return np.where(t >= tin.t_on, x - np.interp(tin.t_on, t, x), 0.0)
     series = {k: c[k] for k in ("drive_command", "current", "voltage", "motor_speed", "motor_torque",
                                 "wheel_torque", "saturated")}
-    series.update(energies, E_tyre=since(c["E_dissipated"]))
-    kinks = [e["t"] for e in res.events] + [tin.t_on, tin.t_const]
-    has_energy = "E_electric" in c
-
-    def final(k):
-        return float(energies[k][-1]) if has_energy else None
-    balance = None
-    if has_energy:
+    series.update({k: since(c[k]) if k in c else np.full(n, math.nan) for k in ENERGY_SERIES},
+                  E_tyre=since(c["E_dissipated"]))
+    stored = None
+    if "E_electric" in c:           # K + U of the cart, the rotor, the inductance's magnetic energy
         cart = c["body.E_kin"] + c["body.E_pot"] + c["tyre.E_spring"] + c["ground.E_spring"]
         magnetic = 0.5 * drive.motor.L * c["current"] ** 2 if drive.inductive else np.zeros(n)
         stored = since(cart) + since(c["E_rotor"]) + since(magnetic)
-        losses = sum(energies[k] for k in ("E_copper", "E_gear", "E_friction")) + series["E_tyre"] + since(c["E_floor"])
-        balance = float(np.max(np.abs(energies["E_electric"] - stored - losses)))
-    saturated = bool(np.any(c["saturated"][after] > 0))
-    summary = {"motor": drive.motor.name, "input": drive.input, "inductance": drive.inductive,
-               "peak_current": peak(t, np.abs(c["current"]), kinks),
-               "peak_motor_speed": peak(t, np.abs(c["motor_speed"]), kinks),
-               "electrical_energy": final("E_electric"), "copper_loss": final("E_copper"),
-               "gear_loss": final("E_gear"), "friction_loss": final("E_friction"), "saturated": saturated,
-               "time_saturated": final("t_saturated") if has_energy else None,
-               "rotor_kinetic_energy_end": float(c["E_rotor"][-1]), "energy_balance_error": balance,
-               "units": DRIVE_SUMMARY_UNITS}
     return dataclasses.replace(res, series_overrides={**res.series_overrides, **series},
-                               stats={**res.stats, "drive": summary})
+                               stats={**res.stats, "drive": drive.summary(res, series, stored, float(c["E_rotor"][-1]))})
 
 
 def _column(result, name: str) -> np.ndarray:
