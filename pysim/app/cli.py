@@ -228,12 +228,17 @@ def _drive(args, threshold: bool = False):
                  inductance=not (args.neglect_inductance or threshold or free_model))
 
 
-def _drive_backend(args, drive):
+def _drive_backend(args, drive, ramps: bool = False):
     """The backend of a run with a drive: the chosen one (--backend) driven, refused where it has only the
-    ideal torque source (backends.DRIVE_BACKENDS)."""
+    ideal torque source (backends.DRIVE_BACKENDS); ``ramps``: the runs include ramp inputs, which the
+    Modelica driven carts do not take (refused before any work)."""
     if drive is None:
         return backends.get(args.backend)
-    return backends.with_drive(drive, args.backend)
+    be = backends.with_drive(drive, args.backend)
+    if ramps and be.name.startswith("modelica+"):
+        raise InputError("the modelica backend's driven cart takes a step command, not a ramp: leave the ramp out "
+                         "(--quantities without ramp) or run it on native or casadi")
+    return be
 
 
 def _drive_lines(summary: dict) -> list[str]:
@@ -1132,7 +1137,7 @@ def cmd_sweep(args):
     ratios = sweep.parse_values(args.h_over_r, "--h-over-r") if args.h_over_r else None
     points = sweep.grid(base, params, heights, ratios)
     res = sweep.run(points, args.out, quantities=qs, rate=args.rate, tol=args.tol,
-                    backend=_drive_backend(args, _drive(args, threshold=True)),
+                    backend=_drive_backend(args, _drive(args, threshold=True), ramps="ramp" in qs),
                     workers=args.workers, scheduler=args.scheduler, progress=not args.json, restart=args.restart,
                     continuation=not args.no_continuation, free=_free_options(args), scan=args.scan)
     failed = [r for r in res["rows"] if r["error"]]
@@ -1161,8 +1166,8 @@ def cmd_uncertainty(args):
     tols = [U.parse_tolerance(t) for t in args.tol]
     qs = [q.strip() for q in args.quantities.split(",") if q.strip()]
     res = U.run(P, h, tols, samples=args.samples, seed=args.seed, quantities=qs, rate=args.rate,
-                tol=_positive_tol(args.threshold_tol), backend=_drive_backend(args, _drive(args, threshold=True)),
-                workers=_workers(args),
+                tol=_positive_tol(args.threshold_tol),
+                backend=_drive_backend(args, _drive(args, threshold=True), ramps="ramp" in qs), workers=_workers(args),
                 scheduler=args.scheduler, progress=not args.json, out=args.out, free=_free_options(args),
                 scan=args.scan)
     lines = [f"{res['samples']} samples at h = {h} m ({res['errors']} without an answer), {res['wall_s']:.1f} s"]

@@ -179,6 +179,8 @@ CASES = {
     "unknown drive": (["static", *H, "--drive", "four"], "invalid choice: 'four'"),
     "free-wheel model without spin inertia": (["climb", *H, "--torque", "4", "--wheel", "rear", "--param", "J_w=0"], "needs the wheel's spin inertia J_w > 0"),
     "motor ramp on the modelica backend": (["climb", *H, "--torque", "5", "--input", "ramp", "--rate", "2", "--motor", "maxon_353297", "--backend", "modelica", "--csv", "out.csv"], "take a step command, not a ramp"),
+    "motor ramps in a modelica sweep": (["sweep", "--h-over-r", "0.2", "--motor", "maxon_353297", "--backend", "modelica", "--out", "sw"], "driven cart takes a step command, not a ramp"),
+    "motor ramps in a modelica uncertainty study": (["uncertainty", *H, "--tol", "m=0.5", "--samples", "4", "--motor", "maxon_353297", "--backend", "modelica", "--quantities", "step,ramp", "--out", "unc"], "driven cart takes a step command, not a ramp"),
     "inductive voltage drive on the modelica backend": (["climb", *H, "--input", "voltage", "--voltage", "2", "--motor", "maxon_353297", "--backend", "modelica"], "neglects the inductance (L = 0.000161 H of maxon_353297): add --neglect-inductance"),
     "free-wheel model on a backend without it": (["climb", *H, "--torque", "4", "--corner-friction", "1", "--backend", "modelica"], "not 'modelica'"),
     "whole cart with one wheel chosen": (["climb", *H, "--torque", "4", "--whole", "--wheel", "rear"], 'leave out --wheel'),
