@@ -163,3 +163,28 @@ def test_16mm_threshold_brackets_overlap_native(motor):
     assert above.t_top == pytest.approx(got["native"]["above"][1].t_top, abs=1e-2)
     assert above.stats["drive"]["peak_current"] == pytest.approx(got["native"]["above"][1].stats["drive"]["peak_current"],
                                                                  rel=1e-4)
+
+
+def test_cli_overrides_and_the_current_limit_agree_with_native():
+    """`pysim climb --motor maxon_353297 --gear-ratio 15 --supply-voltage 24 --current-limit 3
+    --torque 5`, the inductance kept (the current loop as a state): the driver saturates at 3 A from
+    the step to the top.  Measured: top 6.9028680 s native, 6.9028674 s modelica; peak current 3 A
+    on both; time saturated 3.90287 s on both; electrical energy 16.88398 / 16.88397 J."""
+    out = {}
+    for backend in ("native", "modelica"):
+        r = _cli("climb", "--step-height", "0.016", "--torque", "5", "--motor", "maxon_353297", "--gear-ratio", "15",
+                 "--supply-voltage", "24", "--current-limit", "3", "--backend", backend, "--json")
+        assert r.returncode == 0, r.stderr
+        out[backend] = json.loads(r.stdout)
+    a, b = out["modelica"], out["native"]
+    assert a["backend"] == "modelica" and a["motor"]["N"] == 15 and a["motor"]["I_max"] == 3
+    assert a["motor"] == b["motor"]
+    assert a["verdict"] == b["verdict"] == "climbed"
+    assert a["t_top"] == pytest.approx(b["t_top"], abs=1e-5)
+    da, db = a["drive"], b["drive"]
+    assert da["inductance"] is db["inductance"] is True
+    assert da["saturated"] is db["saturated"] is True
+    assert da["peak_current"] == pytest.approx(3.0, rel=1e-7) and db["peak_current"] == pytest.approx(3.0, rel=1e-7)
+    assert da["time_saturated"] == pytest.approx(db["time_saturated"], abs=1e-5)
+    assert da["electrical_energy"] == pytest.approx(db["electrical_energy"], rel=1e-5)
+    assert da["energy_balance_error"] < 1e-6
