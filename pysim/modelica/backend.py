@@ -320,7 +320,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
     torque command through ``Drives.DriveTrain``, or the voltage) with the motor file's values as
     modifiers (``drive_modifiers``, one compiled class per motor); the torque input is the driver's
     command (N m, or V), a step.  The result's torque is the one acting between wheel and cart, its
-    ``stats["drive"]`` the summary of ``pysim.climb.drive.Drive.finish`` from the model's variables."""
+    ``stats["drive"]`` the summary of the other backends (``Drive.summary``) from the model's variables."""
     tin = torque_input
     h = check_case(params, h, tin if drive is None else drive.stall_view(tin))
     T_rest = None if drive is None else drive.rest_torque(tin.T0)
