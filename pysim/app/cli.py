@@ -179,16 +179,17 @@ def _free_backend(args):
 
 def _drive_args(p, voltage: bool = False):
     """A real drive instead of the ideal torque source (pysim.climb.drive; the paper's model on the casadi and
-    native backends)."""
+    native backends, and on modelica with a step command)."""
     g = p.add_argument_group("drive (a DC motor, gearbox and current-controlled driver instead of the ideal torque "
-                             "source; the paper's model, on the casadi and native backends; without --motor nothing "
-                             "changes)")
+                             "source; the paper's model, on the casadi and native backends, and on modelica with a "
+                             "step command; without --motor nothing changes)")
     g.add_argument("--motor", metavar="FILE.toml",
                    help="motor + gearbox + driver file (schema in pysim.climb.drive, examples/motors/*.toml; a "
                         "shipped example by name, e.g. maxon_353297); the torque input becomes the driver's wheel "
                         "torque command, delivered only inside the motor's torque-speed envelope. JSON 'drive': "
                         "peak_current (A), peak_motor_speed (rad/s), electrical_energy, copper_loss, gear_loss, "
-                        "friction_loss (J), saturated (bool: a current or voltage limit was active), time_saturated (s). "
+                        "friction_loss (J), saturated (bool: a current or voltage limit was active), time_saturated (s) "
+                        "(null on modelica with --input voltage: its cart integrates no energies). "
                         "With the free-wheel options (any backend of the free model) one such drive on each driven "
                         "axle, its current algebraic (the inductance neglected) and the torque input only")
     g.add_argument("--gear-ratio", type=_finite_float, default=None, metavar="N",
@@ -227,12 +228,17 @@ def _drive(args, threshold: bool = False):
                  inductance=not (args.neglect_inductance or threshold or free_model))
 
 
-def _drive_backend(args, drive):
+def _drive_backend(args, drive, ramps: bool = False):
     """The backend of a run with a drive: the chosen one (--backend) driven, refused where it has only the
-    ideal torque source (backends.DRIVE_BACKENDS)."""
+    ideal torque source (backends.DRIVE_BACKENDS); ``ramps``: the runs include ramp inputs, which the
+    Modelica driven carts do not take (refused before any work)."""
     if drive is None:
         return backends.get(args.backend)
-    return backends.with_drive(drive, args.backend)
+    be = backends.with_drive(drive, args.backend)
+    if ramps and be.name.startswith("modelica+"):
+        raise InputError("the modelica backend's driven cart takes a step command, not a ramp: leave the ramp out "
+                         "(--quantities without ramp) or run it on native or casadi")
+    return be
 
 
 def _drive_lines(summary: dict) -> list[str]:
@@ -1131,7 +1137,7 @@ def cmd_sweep(args):
     ratios = sweep.parse_values(args.h_over_r, "--h-over-r") if args.h_over_r else None
     points = sweep.grid(base, params, heights, ratios)
     res = sweep.run(points, args.out, quantities=qs, rate=args.rate, tol=args.tol,
-                    backend=_drive_backend(args, _drive(args, threshold=True)),
+                    backend=_drive_backend(args, _drive(args, threshold=True), ramps="ramp" in qs),
                     workers=args.workers, scheduler=args.scheduler, progress=not args.json, restart=args.restart,
                     continuation=not args.no_continuation, free=_free_options(args), scan=args.scan)
     failed = [r for r in res["rows"] if r["error"]]
@@ -1160,8 +1166,8 @@ def cmd_uncertainty(args):
     tols = [U.parse_tolerance(t) for t in args.tol]
     qs = [q.strip() for q in args.quantities.split(",") if q.strip()]
     res = U.run(P, h, tols, samples=args.samples, seed=args.seed, quantities=qs, rate=args.rate,
-                tol=_positive_tol(args.threshold_tol), backend=_drive_backend(args, _drive(args, threshold=True)),
-                workers=_workers(args),
+                tol=_positive_tol(args.threshold_tol),
+                backend=_drive_backend(args, _drive(args, threshold=True), ramps="ramp" in qs), workers=_workers(args),
                 scheduler=args.scheduler, progress=not args.json, out=args.out, free=_free_options(args),
                 scan=args.scan)
     lines = [f"{res['samples']} samples at h = {h} m ({res['errors']} without an answer), {res['wall_s']:.1f} s"]
