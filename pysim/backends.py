@@ -83,18 +83,20 @@ def names() -> list[str]:
     return list(BACKENDS)
 
 
-DRIVE_BACKENDS = ("casadi", "native")     # the backends that run the paper's model with a real drive
+# the backends that run the paper's model with a real drive (the FMU backends on StepClimbingCartDriven)
+DRIVE_BACKENDS = ("casadi", "native", "fmu-cs", "fmu-me")
 
 
 def with_drive(drive, backend: str | Backend = "casadi") -> Backend:
     """The backend that simulates the paper's model with a real drive (``pysim.climb.drive.Drive``):
-    CasADi/IDAS, or ``native`` (the same drive equations generated into C, ``pysim.fmi.drivecart``);
-    Modelica and the FMU backends have the ideal torque source and are refused.  Its name says the
-    motor combination; it pickles, so studies send it to their worker processes."""
+    CasADi/IDAS, ``native`` (the same drive equations generated into C, ``pysim.fmi.drivecart``) or the
+    FMU backends ``fmu-cs`` / ``fmu-me`` (the driven cart FMU built from that C code); a backend without
+    the drive is refused.  Its name says the motor combination; it pickles, so studies send it to their
+    worker processes."""
     base = get(get(backend).name.partition("+")[0])      # a driven backend: its toolchain, with this drive
     if base.name not in DRIVE_BACKENDS:
-        raise InputError(f"a motor (--motor) runs on the {' and '.join(DRIVE_BACKENDS)} backends, not {base.name}: "
-                         "Modelica and the FMU backends have the ideal torque source")
+        raise InputError(f"a motor (--motor) runs on the {', '.join(DRIVE_BACKENDS)} backends, not {base.name}: "
+                         f"{base.name} has the ideal torque source only")
     import hashlib
     m = drive.motor
     values = hashlib.sha256(repr(m.vector()).encode()).hexdigest()[:8]     # every value (a sweep's resume key)

@@ -14,7 +14,7 @@ from .domain import HALF_PI, first_violation, rule_values
 from .result import ClimbResult, param_vector
 from .simulate import energy_barrier, equilibrium
 
-__all__ = ["crossings", "horizons", "sampled_result"]
+__all__ = ["crossings", "horizons", "sampled_result", "FailureProof", "failure_proof"]
 
 
 def crossings(t: np.ndarray, g: np.ndarray, rising: bool) -> list[float]:
@@ -32,13 +32,49 @@ def horizons(tin: TorqueInput, t_max: float, stop_at_failure: bool = True, after
     return sorted({min(tin.t_const + dt, t_max) for dt in after} | {t_max})
 
 
+class FailureProof:
+    """The energy proof of a failure for a sampled run (``simulate.energy_barrier``) with the torque T_bar
+    held: the ideal source's final torque, or a drive's standstill torque under the final input
+    (``Drive.barrier_torque``).  ``energy`` turns a backend's output H, which carries the torque at
+    standstill under the sample's input u (K + U - T_rest(u) (al - th), with a drive the rotor's energy
+    too), into the barrier's K + U - T_bar (al - th)."""
+
+    def __init__(self, params: CartParams, h: float, tin: TorqueInput, T_bar: float, drive=None):
+        self.drive, self.T_bar = drive, T_bar
+        q0, _ = equilibrium(params, h, tin.T0 if drive is None else drive.rest_torque(tin.T0))
+        self.barrier = energy_barrier(params, h, T_bar, float(q0[0]))
+
+    def energy(self, H, u, al, th) -> np.ndarray:
+        u = np.atleast_1d(np.asarray(u, dtype=float))
+        if self.drive is None:
+            rest = u
+        else:                             # the standstill torque of each distinct input value
+            values, back = np.unique(u, return_inverse=True)
+            rest = np.array([self.drive.rest_torque(float(v)) for v in values])[back]
+        return np.asarray(H, dtype=float) + (rest - self.T_bar) * (np.asarray(al) - np.asarray(th))
+
+    def proves_failure(self, H, u, al, th) -> np.ndarray:
+        return self.barrier.proves_failure(np.atleast_1d(np.asarray(th, dtype=float)), self.energy(H, u, al, th))
+
+
+def failure_proof(params: CartParams, h: float, tin: TorqueInput, drive=None) -> FailureProof | None:
+    """The run's failure proof, or None where there is none (a callable input whose torque never
+    becomes constant, or a drive with an inductive current: ``Drive.barrier_torque``)."""
+    if not math.isfinite(tin.t_const):
+        return None
+    T_bar = tin.T1 if drive is None else drive.barrier_torque(tin.T1)
+    return None if T_bar is None else FailureProof(params, h, tin, T_bar, drive)
+
+
 def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str, t: np.ndarray, cols: dict,
                    *, stop_at_failure: bool = True, series: dict | None = None,
-                   stats: dict | None = None) -> ClimbResult:
+                   stats: dict | None = None, drive=None) -> ClimbResult:
     """A ClimbResult from a sampled trajectory: the verdict, events and series as the CasADi backend
     gives them.  ``cols`` holds th, c, th_dot, c_dot, d, contact, al and H (K + U - T (al - th) with
     the torque of that sample); ``series`` (all SERIES_UNITS keys), if given, replaces the series
-    derived from the states with the CasADi output functions.
+    derived from the states with the CasADi output functions.  With a ``drive`` (pysim.climb.drive.Drive)
+    ``torque`` is the driver's input u and H the driven cart's (with the rotor's energy and the
+    standstill torque under u); the failure proof is then the drive's (``failure_proof``).
 
     climbed: the first sample with th <= 90 deg (the top time interpolated); failed: the first
     sample after the torque became constant whose energy, taken with the final torque, lies below
@@ -55,11 +91,10 @@ def sampled_result(params: CartParams, h: float, tin: TorqueInput, backend: str,
     bad = first_violation(params, h, t, th, np.asarray(cols["c"]), F_N)
     k_bad = bad[0] if bad else None
     k_fail = None
-    if math.isfinite(tin.t_const):
-        q0, _ = equilibrium(params, h, tin.T0)
-        barrier = energy_barrier(params, h, tin.T1, float(q0[0]))
-        H1 = cols["H"] + (cols["torque"] - tin.T1) * (cols["al"] - th)
-        proven = np.nonzero((t >= tin.t_const - 1e-12) & barrier.proves_failure(th, H1))[0]
+    proof = failure_proof(params, h, tin, drive)
+    if proof is not None:
+        late = np.nonzero(t >= tin.t_const - 1e-12)[0]
+        proven = late[proof.proves_failure(*(np.asarray(cols[k])[late] for k in ("H", "torque", "al")), np.asarray(th)[late])]
         k_fail = int(proven[0]) if proven.size else None
     if k_bad is not None and all(k is None or k_bad <= k for k in (k_top, k_fail)):
         verdict, n = "invalid", k_bad + 1

@@ -28,10 +28,9 @@ from ..climb import drive, model
 from . import cart
 from . import docs as _docs
 from .build import ROOT_SHIFT, Spec, Var, generate_functions
-from .run import DEFAULT_RTOL, CoSimFMU
 
 __all__ = ["SPEC", "variables", "OUTPUTS", "MOTOR_UNITS", "generate_casadi", "symbolic", "initial_state_deps",
-           "start_values", "CoSimDrivenCart", "climb_cs", "STATE_NAMES", "OUTPUT_NAMES"]
+           "start_values", "STATE_NAMES", "OUTPUT_NAMES"]
 
 MODEL_ID = "StepClimbingCartDriven"
 MOTOR_UNITS = {"ohm": "Ohm", "H": "H", "N m/A": "N.m/A", "kg m^2": "kg.m2", "A": "A", "1": "1", "V": "V"}
@@ -183,7 +182,7 @@ SPEC = Spec(key="drivecart", id=MODEL_ID,
 
 
 # ----------------------------------------------------------------------------------------------
-# Driving the FMU (fmpy): a climb through the co-simulation interface, events located
+# What the FMU drivers (pysim.fmi.cart.simulate_cs / simulate_me with drive=) read and set
 # ----------------------------------------------------------------------------------------------
 STATE_NAMES = tuple(v.name for v in variables() if v.kind == "state")
 OUTPUT_NAMES = STATE_NAMES + tuple(name for name, _, _ in OUTPUTS)
@@ -195,64 +194,3 @@ def start_values(params, h: float, drv: "drive.Drive", u0: float) -> tuple[dict,
     motor = dict(zip(drive.MOTOR_NAMES, drive.c_parameters(drv)))
     flags = {"voltage_input": drv.input == "voltage", "inductive": drv.inductive}
     return {**cart.parameter_values(params, h), **motor, "u": float(u0)}, flags
-
-
-class CoSimDrivenCart(CoSimFMU):
-    """The driven cart FMU, initialised at rest in the equilibrium under the drive's standstill torque."""
-
-    def __init__(self, params, h: float, drv: "drive.Drive", u0: float, *, version: str = "3",
-                 rtol: float = DEFAULT_RTOL):
-        values, flags = start_values(params, h, drv, u0)
-        super().__init__(SPEC, values, version=version, rtol=rtol, flags=flags)
-
-    def outputs(self) -> dict[str, float]:
-        out = dict(zip(OUTPUT_NAMES, self.get(OUTPUT_NAMES)))
-        out["contact"] = float(bool(self.fmu.getBoolean([self.vr["contact"]])[0]))
-        return out
-
-
-def climb_cs(params, h: float, drv: "drive.Drive", tin, *, t_max: float | None = None, dt: float = 1e-3,
-             version: str = "3") -> dict:
-    """A climb through the co-simulation FMU stepped at dt (s) with the input held over each step at its
-    midpoint value; a step where the contact changes or the top (th = 90 deg) is passed is bisected to
-    1e-10 s (``CoSimFMU.step_locating``).  Returns the events ({t, kind}), the outputs when the input
-    leaves its start value (``on``: the energies integrated while the cart stood under the preload, which
-    the IDAS and native engines do not integrate) and at the end (``end``: states, outputs, contact),
-    and the verdict: "climbed", "failed" (the energy proof of ``Drive.barrier_torque`` on the FMU's
-    output H, which has the rotor's energy and the standstill torque T*, checked after every step once
-    the input is constant) or "undecided" at t_max."""
-    import math
-
-    import numpy as np
-
-    from ..climb.simulate import energy_barrier
-    t_max = tin.horizon(t_max)
-    events = []
-    T_bar = drv.barrier_torque(tin.T1)
-    with CoSimDrivenCart(params, h, drv, tin.T0, version=version) as fmu:
-        out = fmu.outputs()
-        barrier = energy_barrier(params, h, T_bar, out["th"]) if T_bar is not None else None
-        if tin.t_on > 0:
-            fmu.do_step(tin.t_on)
-            out = fmu.outputs()
-        on = out
-        while fmu.t < t_max - 1e-12:
-            span = min(dt, t_max - fmu.t)
-            fmu.set({"u": float(tin.value(fmu.t + 0.5 * span))})
-            before = out
-
-            def changed(o):
-                return o["contact"] != before["contact"] or o["th"] <= math.pi / 2
-
-            out, located, _ = fmu.step_locating(span, changed)
-            if (barrier is not None and fmu.t >= tin.t_const - 1e-12 and
-                    barrier.proves_failure(np.array([out["th"]]), np.array([out["H"]]))[0]):
-                events.append({"t": fmu.t, "kind": "failure proven"})
-                return {"verdict": "failed", "events": events, "on": on, "end": out}
-            if not located:
-                continue
-            if out["th"] <= math.pi / 2:
-                events.append({"t": fmu.t, "kind": "top"})
-                return {"verdict": "climbed", "events": events, "on": on, "end": out}
-            events.append({"t": fmu.t, "kind": "touch-down" if out["contact"] else "lift-off"})
-    return {"verdict": "undecided", "events": events, "on": on, "end": out}

@@ -110,9 +110,3 @@ def test_min_torque_with_a_motor_runs_on_native_by_default():
     r = _cli("min-torque", "--step-height", "0.016", "--motor", "maxon_353297", "--tol", "0.01", "--json")
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["backend"].startswith("native+maxon_353297(")
-
-
-def test_a_backend_without_the_drive_is_refused_not_replaced():
-    r = _cli("climb", "--step-height", "0.016", "--torque", "4.3", "--motor", "maxon_353297", "--backend", "fmu-cs")
-    assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
-    assert "runs on the casadi and native backends, not fmu-cs" in r.stderr
