@@ -251,7 +251,7 @@ int native_free_climb(const double *p, const NativeFreeOptions *o, double *ev_t,
             done = 1;
         }
     }
-    if (!done) emit_event(&C, &m, t, m.x, m.mode);
+    emit_event(&C, &m, t, m.x, m.mode);     /* the end of the run (a failure at a window end, or t_max) */
 #undef EVENT
     res->t_end = t;
     res->n_out = C.n_out;

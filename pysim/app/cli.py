@@ -178,11 +178,11 @@ def _free_backend(args):
 
 
 def _drive_args(p, voltage: bool = False):
-    """A real drive instead of the ideal torque source (pysim.climb.drive; the paper's model on the casadi and
-    native backends)."""
+    """A real drive instead of the ideal torque source (pysim.climb.drive; the paper's model on the backends of
+    backends.DRIVE_BACKENDS)."""
     g = p.add_argument_group("drive (a DC motor, gearbox and current-controlled driver instead of the ideal torque "
-                             "source; the paper's model, on the casadi and native backends; without --motor nothing "
-                             "changes)")
+                             f"source; the paper's model, on the {', '.join(backends.DRIVE_BACKENDS)} backends; "
+                             "without --motor nothing changes)")
     g.add_argument("--motor", metavar="FILE.toml",
                    help="motor + gearbox + driver file (schema in pysim.climb.drive, examples/motors/*.toml; a "
                         "shipped example by name, e.g. maxon_353297); the torque input becomes the driver's wheel "

@@ -193,6 +193,11 @@ the slip velocity <code>v_s</code> (direction <code>s</code>).</li>
 (<code>ground_contact</code> while <code>d</code> &gt; 0).</li>
 <li>Start: at rest in the stick equilibrium under the torque at initialisation (<code>V_approach</code> = 0),
 or rolling at <code>V_approach</code> with the tyre touching the corner at t = 0.</li>
+<li>With <code>motor</code> = true each driven axle has a DC motor, gearbox and current-limited driver
+(<code>motor_R</code> ... <code>motor_I_max</code>, the current algebraic) commanded by <code>T</code> as its
+wheel torque; the states <code>E_electric</code>, <code>E_copper</code>, <code>E_gear</code>,
+<code>E_friction</code> (J) and <code>t_saturated</code> (s) accumulate the drivers' electrical energy, the
+losses and the time a limit was active from t = 0 (0 without a motor).</li>
 </ul>
 <h2>Use</h2>
 <p>Connect a torque to <code>T</code> (N m). The climb is complete when <code>x</code> reaches 0 (the wheel

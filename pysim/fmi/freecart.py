@@ -66,7 +66,16 @@ STATES = [
                                  "|v_g| while slipping)", 1e-3),
     ("E_floor", "J", "energy dissipated by the floor's friction since t = 0 (part of E_dissipated)", 1.0),
     ("E_roll", "J", "energy dissipated by the other axle's rolling resistance since t = 0 (part of E_dissipated)", 1.0),
+    # the drive train (motor = true; 0 without): every driven axle's together, since t = 0
+    ("E_electric", "J", "electrical energy the drivers supplied since t = 0 (integral of v i over the driven axles; "
+                        "0 without a motor)", 1.0),
+    ("E_copper", "J", "copper loss of the motors since t = 0 (integral of R i^2)", 1.0),
+    ("E_gear", "J", "gear loss since t = 0 (motor power less the power at the wheels)", 1.0),
+    ("E_friction", "J", "motor friction loss since t = 0 (the no-load friction's power)", 1.0),
+    ("t_saturated", "s", "time a driver limit (current or supply voltage) was active since t = 0", 1.0),
 ]
+# the drive train's states and freesim's quadratures of the same integrands (freesim.DRIVE_QUADS)
+DRIVE_STATES = {"E_electric": "EL", "E_copper": "CU", "E_gear": "GE", "E_friction": "FR", "t_saturated": "TS"}
 _DUNITS = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2", "J": "W", "s": "1"}
 
 # outputs of freecart_out, in this order (then the monitor values R_* of freecart.c, not exposed)
@@ -160,7 +169,7 @@ def variables() -> list[Var]:
     out.append(Var("T", "input", 0, "N.m", "drive torque between cart and each driven wheel (positive climbs)",
                    "input", "continuous", None, P.T0))
     for i, (name, unit, doc, nom) in enumerate(STATES):
-        caus = "output" if i in (0, 1, 2, 6, 7, 8, 9, 10, 11, 12, 13) else "local"
+        caus = "local" if name in ("x_dot", "y_dot", "phi_dot") else "output"
         out.append(Var(name, "state", i, unit, doc, caus, "continuous", "calculated", nominal=nom))
     for i, (name, unit, _, _) in enumerate(STATES):
         out.append(Var(f"der({name})", "deriv", i, _DUNITS[unit], f"time derivative of {name}", "local",
@@ -227,7 +236,8 @@ def _expressions() -> dict:
                     2 * o["D"] - o["slip_power"] - o["floor_power"] - o["roll_power"] + (1 - kappa) * heat,
                     kappa * (1 - st) * s * o["v_s"], kappa * (1 - st) * s * s,
                     kappa * o["c_d"] + (1 - kappa) * relax,
-                    gamma * (1 - st_g) * s_g * o["v_g"], -o["floor_power"], -o["roll_power"])
+                    gamma * (1 - st_g) * s_g * o["v_g"], -o["floor_power"], -o["roll_power"],
+                    *[o[freesim.DRIVE_QUADS[q]] for q in DRIVE_STATES.values()])
     g = free.rules()(q=q, qd=qd, c_tyre=c_tyre, p=p, mode=mv, T=T)["g"]
     vals = {**{k_: o[k_] for k_ in o}, "vxB": mon["vxB"], "s": kappa * (1 - st) * s, "s_g": gamma * (1 - st_g) * s_g, "s_o": (1 - st_o) * s_o,
             "E_tyre": (1 - kappa) * 0.5 * k_c * c_tyre ** 2,
@@ -293,7 +303,7 @@ def rules_function(e: dict | None = None) -> ca.Function:
 
 # freesim's quadratures start at 0 in every start; the rest of the start state (stick statics or
 # the rolling approach) is computed from the parameters and the torque
-_INTEGRALS = ("W_torque", "E_dissipated", "slip_distance", "slip_time")
+_INTEGRALS = ("W_torque", "E_dissipated", "slip_distance", "slip_time", *DRIVE_STATES)
 
 
 def initial_state_deps(vars_: list[Var]) -> dict[str, list[str]]:
@@ -323,7 +333,7 @@ def build(out_dir: Path | None = None, only_if_changed: bool = False) -> dict:
 _REAL_PARAMS = tuple(v.name for v in variables() if v.kind == "param")
 _BOOL_PARAMS = ("drive_climb", "drive_other", "motor")
 _READ = ("x", "y", "phi", "x_dot", "y_dot", "phi_dot", "W_torque", "E_dissipated", "slip_distance", "slip_time",
-         "c_tyre", "E_tyre", "floor_slip_distance", "E_floor", "E_roll",
+         "c_tyre", "E_tyre", "floor_slip_distance", "E_floor", "E_roll", *DRIVE_STATES,
          "c", "s", "s_g", "s_o", "z_domain", "z_top")
 
 
@@ -426,12 +436,16 @@ def _result(params, h, tin, options, rows, events, verdict, invalid_reason, stat
     M = np.array([[r[k] for r in rows] for k in ("ground_contact", "corner_contact", "sticking", "s", "floor_sticking",
                                                  "s_g", "axle_held", "s_o")])
     col = lambda k: np.array([r[k] for r in rows])
+    # the drive's energies since the torque starts to change (the FMU integrates the preload's
+    # standstill current before it, which IDAS and native do not)
+    since = lambda k: np.where(t < tin.t_start, 0.0, col(k) - np.interp(tin.t_start, t, col(k)))
+    energies = {q: since(k) for k, q in DRIVE_STATES.items()} if options.motor is not None else None
     return freesim.FreeResult(verdict=verdict, params=params, h=h, torque_input=tin, options=options, events=events,
                               t=t, x=X, mode=M, work_in=col("W_torque"), dissipated=col("E_dissipated"),
                               slip_distance=col("slip_distance"), slip_time=col("slip_time"), torque=col("T"),
                               tyre_energy=col("E_tyre"), floor_slip_distance=col("floor_slip_distance"),
                               floor_dissipated=col("E_floor"), rolling_dissipated=col("E_roll"), stats=stats, invalid_reason=invalid_reason,
-                              backend=backend)
+                              backend=backend, drive_energies=energies)
 
 
 def _check(params, h, tin: TorqueInput, options, t_max):

@@ -53,9 +53,15 @@ def test_unbounded_motor_no_slip_threshold_on_native():
     assert motor["torque"] == pytest.approx(ideal["torque"], abs=1e-3)
 
 
+DRIVE_ENERGIES = ("electrical_energy", "copper_loss", "gear_loss", "friction_loss")
+
+
 @pytest.mark.parametrize("name", D.motor_names())
 @pytest.mark.parametrize("T", [3.0, 3.92])
 def test_native_agrees_with_idas_with_a_motor(name, T):
+    """The same verdict and events; the drive's energies, which the native engine integrates as states of
+    the generated code (the FreeWheelCart FMU's E_electric ... t_saturated) and IDAS as quadratures of the
+    same integrands, within 1e-7 of each other."""
     motor = D.load_motor(name)
     a, b = _run(T, motor), _run(T, motor, sim=simulate_free_native)
     assert a.verdict == b.verdict
@@ -66,6 +72,9 @@ def test_native_agrees_with_idas_with_a_motor(name, T):
     sa, sb = a.summary(), b.summary()
     assert sb["slip_distance"] == pytest.approx(sa["slip_distance"], rel=1e-6)
     assert sb["drive"]["peak_current"] == pytest.approx(sa["drive"]["peak_current"], rel=1e-3)
+    for key in DRIVE_ENERGIES:
+        assert sb["drive"][key] > 0 and sb["drive"][key] == pytest.approx(sa["drive"][key], rel=1e-7), key
+    assert sb["drive"]["time_saturated"] == pytest.approx(sa["drive"]["time_saturated"], abs=1e-7)
 
 
 @pytest.mark.parametrize("case", ["maxon_353297", "current_limited", "both_axles_floor"])

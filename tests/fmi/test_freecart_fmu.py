@@ -247,6 +247,11 @@ def test_d_a_motor_acts_as_in_idas(fmus):
     assert abs(f.t_top - r.t_top) < 2e-8
     assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
     assert math.isclose(f.work_in[-1], r.work_in[-1], rel_tol=1e-6)
+    # the drive's energies: states of the FMU (since the torque step), quadratures of IDAS
+    da, db = r.summary()["drive"], f.summary()["drive"]
+    for key in ("electrical_energy", "copper_loss", "gear_loss", "friction_loss"):
+        assert db[key] > 0 and math.isclose(db[key], da[key], rel_tol=1e-6), key
+    assert db["saturated"] and abs(db["time_saturated"] - da["time_saturated"]) < 1e-7
     real, flags = freecart.parameter_values(P, H, CASES["d"][1])
     assert flags["motor"] and real["motor_I_max"] == 3.3
 
