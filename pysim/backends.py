@@ -35,12 +35,12 @@ def _modelica():
 
 
 def _fmu_cs():
-    from .fmi.cart import simulate_cs
+    from .fmi.climbfmu import simulate_cs
     return simulate_cs
 
 
 def _fmu_me():
-    from .fmi.cart import simulate_me
+    from .fmi.climbfmu import simulate_me
     return simulate_me
 
 

@@ -240,7 +240,7 @@ def _drive_lines(summary: dict) -> list[str]:
              f"{summary['peak_motor_speed']:.4g} rad/s, ")
     if summary["electrical_energy"] is None:      # a backend that does not integrate the drive's energies
         return [peaks + ("saturated" if summary["saturated"] else "never saturated")
-                + " (energies: run climb on the casadi backend)"]
+                + " (this backend does not integrate the drive's energies)"]
     return [peaks + f"electrical energy {summary['electrical_energy']:.4g} J "
             f"(copper {summary['copper_loss']:.3g} J, gear {summary['gear_loss']:.3g} J, friction "
             f"{summary['friction_loss']:.3g} J), " + (f"saturated for {summary['time_saturated']:.3g} s"

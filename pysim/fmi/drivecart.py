@@ -182,7 +182,7 @@ SPEC = Spec(key="drivecart", id=MODEL_ID,
 
 
 # ----------------------------------------------------------------------------------------------
-# What the FMU drivers (pysim.fmi.cart.simulate_cs / simulate_me with drive=) read and set
+# What the FMU drivers (pysim.fmi.climbfmu.simulate_cs / simulate_me with drive=) read and set
 # ----------------------------------------------------------------------------------------------
 STATE_NAMES = tuple(v.name for v in variables() if v.kind == "state")
 OUTPUT_NAMES = STATE_NAMES + tuple(name for name, _, _ in OUTPUTS)

@@ -1,5 +1,5 @@
 """The driven cart FMU (StepClimbingCartDriven, pysim.fmi.drivecart) behind the fmu-cs and fmu-me backends
-(pysim.fmi.cart.simulate_cs / simulate_me with drive=, ``backends.with_drive(drive, "fmu-cs")``): fmpy's
+(pysim.fmi.climbfmu.simulate_cs / simulate_me with drive=, ``backends.with_drive(drive, "fmu-cs")``): fmpy's
 validation; its climbs (the FMU's own Dormand-Prince solver with the events located by bisecting the
 communication step; fmpy's CVODE on the model-exchange interface) against the IDAS drive model
 (pysim.climb.simulate, drive=: an implicit DAE solver on the same equations); and the 16 mm step threshold
@@ -21,7 +21,7 @@ from pysim.climb import inputs
 from pysim.climb.params import WILHELM2007 as P
 from pysim.climb.simulate import simulate as simulate_idas
 from pysim.fmi import drivecart
-from pysim.fmi.cart import simulate_cs, simulate_me
+from pysim.fmi.climbfmu import simulate_cs, simulate_me
 from pysim.fmi.run import fmu_file
 
 H = 0.016

@@ -19,7 +19,7 @@ import fmpy  # noqa: E402  (pinned: a missing one is a failure, not a skip)
 from pysim import backends                                           # noqa: E402
 from pysim.app import cosim                                          # noqa: E402
 from pysim.climb import inputs, simulate as S                        # noqa: E402
-from pysim.fmi import build as fmubuild, cart as fmucart, models as fmumodels  # noqa: E402
+from pysim.fmi import build as fmubuild, cart as fmucart, climbfmu, models as fmumodels  # noqa: E402
 from pysim.climb.result import ClimbResult                           # noqa: E402
 from pysim.climb.thresholds import min_torque                        # noqa: E402
 from pysim.core.resources import fmu_build_dir                       # noqa: E402
@@ -91,7 +91,7 @@ def _compare(a: ClimbResult, b: ClimbResult, th_deg=0.1, event_s=2e-3):
 @pytest.mark.parametrize("T", [3.92, 3.85])
 def test_fmu_trajectories_match_idas(cart, fmus, version, interface, T):
     tin = inputs.step(T, cart.T0, cart.t_step)
-    fn = fmucart.simulate_cs if interface == "cs" else fmucart.simulate_me
+    fn = climbfmu.simulate_cs if interface == "cs" else climbfmu.simulate_me
     kw = {} if T > 3.91 else {"t_max": tin.t_const + 2.0, "stop_at_failure": False}
     res = fn(cart, 0.016, tin, version=version, **kw)
     ref = S.simulate(cart, 0.016, tin, **kw)
@@ -104,7 +104,7 @@ def test_fmu_trajectories_match_idas(cart, fmus, version, interface, T):
 def test_fmu_ramp_matches_idas(cart, fmus):
     tin = inputs.ramp(4.6, 0.5, cart.T0, cart.t_step)
     # the co-simulation master holds the ramp at its mid-step value over each 1 ms step: 6e-7 s at the top
-    _compare(fmucart.simulate_cs(cart, 0.016, tin), S.simulate(cart, 0.016, tin), th_deg=1e-3, event_s=1e-6)
+    _compare(climbfmu.simulate_cs(cart, 0.016, tin), S.simulate(cart, 0.016, tin), th_deg=1e-3, event_s=1e-6)
 
 
 @pytest.mark.parametrize("h,kind,rate", [(0.016, "step", None), (0.00842, "step", None), (0.016, "ramp", 0.5)])
@@ -118,8 +118,8 @@ def test_a_parameter_set_through_the_fmu_acts_as_in_idas(cart, fmus):
     tin = inputs.step(3.92, cart.T0, cart.t_step)
     changed = cart.replace(k_v=2 * cart.k_v, m=22.0)
     kw = {"t_max": 5.0, "stop_at_failure": False}      # whole trajectories, whatever the verdict
-    base = fmucart.simulate_cs(cart, 0.016, tin, **kw)
-    a = fmucart.simulate_cs(changed, 0.016, tin, **kw)
+    base = climbfmu.simulate_cs(cart, 0.016, tin, **kw)
+    a = climbfmu.simulate_cs(changed, 0.016, tin, **kw)
     b = S.simulate(changed, 0.016, tin, **kw)
     _compare(a, b, th_deg=1e-3, event_s=1e-6)
     assert a.verdict != base.verdict                   # heavier cart, stiffer tyre: 3.92 N m fails now

@@ -339,10 +339,10 @@ def test_nominals_make_model_exchange_accurate_at_a_loose_tolerance(cart, fmus):
     """fmpy's CVODE scales its absolute tolerance by the nominals: at rtol 1e-4 (a common default)
     the top now comes within 1.5 ms of IDAS's (5.9 ms early with all nominals 1)."""
     from pysim.climb import inputs, simulate as S
-    from pysim.fmi import cart as fmucart
+    from pysim.fmi import climbfmu
     tin = inputs.step(3.92, cart.T0, cart.t_step)
     ref = S.simulate(cart, 0.016, tin)
-    res = fmucart.simulate_me(cart, 0.016, tin, rtol=1e-4)
+    res = climbfmu.simulate_me(cart, 0.016, tin, rtol=1e-4)
     sel = (res.t >= 3.0) & (res.t <= min(res.t_top, ref.t_top))
     dth = float(np.max(np.abs(res.x[0, sel] - np.interp(res.t[sel], ref.t, ref.x[0]))))
     print(f"ME at rtol 1e-4: top {1e3 * (res.t_top - ref.t_top):+.2f} ms vs IDAS, largest |dth| {dth:.2e} rad")
