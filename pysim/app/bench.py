@@ -320,10 +320,10 @@ def free_backend_times(name: str, repeat: int) -> dict:
             "free_slip_distance": float(first.slip_distance[-1]), "free_repeats": [rc, rt]}
 
 
-DRIVE_BENCH_BACKENDS = ("native", "casadi")
+DRIVE_BENCH_BACKENDS = ("native", "casadi", "fmu-cs")
 DRIVE_MOTOR = "maxon_353297"     # the driven case: this example drive, current algebraic (as every threshold search)
 T_DRIVE = 4.3                    # N m: the driven climb's step command (its threshold is 4.110 N m)
-_DRIVE_REPS = {"native": (20, 2), "casadi": (1, 0.2)}
+_DRIVE_REPS = {"native": (20, 2), "casadi": (1, 0.2), "fmu-cs": (0.2, 0.2)}
 
 
 def drive_backend_times(name: str, repeat: int) -> dict:
