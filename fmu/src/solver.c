@@ -34,6 +34,13 @@ static int rhs(Solver *s, Model *m, double t, const double *x, double *dx) {
     return model_derivatives(m, x, dx);
 }
 
+/* the states whose errors enter the step-size control: the first MODEL_NX_NORM(m) (a model's
+ * variables.h may leave out states that an option switches off, e.g. the free-wheel cart's drive
+ * energies without a motor, so that the integration is the one of the model without them) */
+#ifndef MODEL_NX_NORM
+#define MODEL_NX_NORM(m) N
+#endif
+
 /* one Dormand-Prince step of size h from (t, y) (k1 = f(t, y) given); writes y1, k7 = f(t + h, y1)
  * and the error norm; returns -1 if the right-hand side failed */
 static int dp_step(Solver *s, Model *m, double t, const double *y, const double *k1, double h,
@@ -55,12 +62,12 @@ static int dp_step(Solver *s, Model *m, double t, const double *y, const double 
     for (i = 0; i < N; i++) y1[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
     RHS(t + h, y1, k7);
 #undef RHS
-    for (i = 0; i < N; i++) {
+    for (i = 0; i < MODEL_NX_NORM(m); i++) {
         double sc = s->atol + s->rtol * fmax(fabs(y[i]), fabs(y1[i]));
         double ei = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) / sc;
         e += ei * ei;
     }
-    *err = sqrt(e / N);
+    *err = sqrt(e / MODEL_NX_NORM(m));
     return isfinite(*err) ? 0 : -1;
 }
 

@@ -76,6 +76,7 @@ STATES = [
 ]
 # the drive train's states and freesim's quadratures of the same integrands (freesim.DRIVE_QUADS)
 DRIVE_STATES = {"E_electric": "EL", "E_copper": "CU", "E_gear": "GE", "E_friction": "FR", "t_saturated": "TS"}
+assert [row[0] for row in STATES[-len(DRIVE_STATES):]] == list(DRIVE_STATES)    # last: see MODEL_NX_NORM
 _DUNITS = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2", "J": "W", "s": "1"}
 
 # outputs of freecart_out, in this order (then the monitor values R_* of freecart.c, not exposed)
@@ -201,7 +202,10 @@ def _extra() -> list[str]:
               "monitors */", f"#define FREE_NCOND {len(free.CONDITIONS)}", f"#define FREE_NSWITCH {len(free.SWITCHES)}",
               *[f"#define G_{k.upper()} {i}" for i, k in enumerate(free.CONDITIONS)],
               "#define MON_SPEED 0", "#define MON_REST_STABLE 1", "#define MON_THROWN 2",
-              f"#define FREE_VS_BAND {free.VS_BAND!r}", f"#define FREE_V_REST {free.V_REST!r}"]
+              f"#define FREE_VS_BAND {free.VS_BAND!r}", f"#define FREE_V_REST {free.V_REST!r}",
+              "/* the solver's error norm (solver.c): the drive train's states, the last ones, count only with a",
+              " * motor, so that without one the integration is step for step that of the model before them */",
+              f"#define MODEL_NX_NORM(m) ((m)->p[P_motor] != 0.0 ? MODEL_NX : {len(STATES) - len(DRIVE_STATES)})"]
     return lines
 
 
