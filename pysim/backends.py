@@ -35,12 +35,12 @@ def _modelica():
 
 
 def _fmu_cs():
-    from .fmi.cart import simulate_cs
+    from .fmi.climbfmu import simulate_cs
     return simulate_cs
 
 
 def _fmu_me():
-    from .fmi.cart import simulate_me
+    from .fmi.climbfmu import simulate_me
     return simulate_me
 
 
@@ -83,19 +83,22 @@ def names() -> list[str]:
     return list(BACKENDS)
 
 
-DRIVE_BACKENDS = ("casadi", "native", "modelica")     # the backends that run the paper's model with a real drive
+# the backends that run the paper's model with a real drive (the FMU backends on StepClimbingCartDriven,
+# modelica on the library's driven carts)
+DRIVE_BACKENDS = ("casadi", "native", "fmu-cs", "fmu-me", "modelica")
 
 
 def with_drive(drive, backend: str | Backend = "casadi") -> Backend:
     """The backend that simulates the paper's model with a real drive (``pysim.climb.drive.Drive``):
-    CasADi/IDAS, ``native`` (the same drive equations generated into C, ``pysim.fmi.drivecart``) or
-    ``modelica`` (the library's driven carts, the motor's values as modifiers, step commands); the FMU
-    backends have the ideal torque source and are refused.  Its name says the
-    motor combination; it pickles, so studies send it to their worker processes."""
+    CasADi/IDAS, ``native`` (the same drive equations generated into C, ``pysim.fmi.drivecart``), the
+    FMU backends ``fmu-cs`` / ``fmu-me`` (the driven cart FMU built from that C code) or ``modelica``
+    (the library's driven carts, the motor's values as modifiers, step commands); a backend without
+    the drive is refused.  Its name says the motor combination; it pickles, so studies send it to
+    their worker processes."""
     base = get(get(backend).name.partition("+")[0])      # a driven backend: its toolchain, with this drive
     if base.name not in DRIVE_BACKENDS:
         raise InputError(f"a motor (--motor) runs on the {', '.join(DRIVE_BACKENDS)} backends, not {base.name}: "
-                         "the other backends have the ideal torque source")
+                         f"{base.name} has the ideal torque source only")
     import hashlib
     m = drive.motor
     values = hashlib.sha256(repr(m.vector()).encode()).hexdigest()[:8]     # every value (a sweep's resume key)

@@ -178,11 +178,11 @@ def _free_backend(args):
 
 
 def _drive_args(p, voltage: bool = False):
-    """A real drive instead of the ideal torque source (pysim.climb.drive; the paper's model on the casadi and
-    native backends, and on modelica with a step command)."""
+    """A real drive instead of the ideal torque source (pysim.climb.drive; the paper's model on the backends of
+    backends.DRIVE_BACKENDS, modelica with a step command)."""
     g = p.add_argument_group("drive (a DC motor, gearbox and current-controlled driver instead of the ideal torque "
-                             "source; the paper's model, on the casadi and native backends, and on modelica with a "
-                             "step command; without --motor nothing changes)")
+                             f"source; the paper's model, on the {', '.join(backends.DRIVE_BACKENDS)} backends "
+                             "(modelica with a step command); without --motor nothing changes)")
     g.add_argument("--motor", metavar="FILE.toml",
                    help="motor + gearbox + driver file (schema in pysim.climb.drive, examples/motors/*.toml; a "
                         "shipped example by name, e.g. maxon_353297); the torque input becomes the driver's wheel "
@@ -246,7 +246,7 @@ def _drive_lines(summary: dict) -> list[str]:
              f"{summary['peak_motor_speed']:.4g} rad/s, ")
     if summary["electrical_energy"] is None:      # a backend that does not integrate the drive's energies
         return [peaks + ("saturated" if summary["saturated"] else "never saturated")
-                + " (energies: run climb on the casadi backend)"]
+                + " (this backend does not integrate the drive's energies)"]
     return [peaks + f"electrical energy {summary['electrical_energy']:.4g} J "
             f"(copper {summary['copper_loss']:.3g} J, gear {summary['gear_loss']:.3g} J, friction "
             f"{summary['friction_loss']:.3g} J), " + (f"saturated for {summary['time_saturated']:.3g} s"

@@ -1,45 +1,22 @@
 """The step-climbing cart as an FMU: its variable table and generated code (from the CasADi
-equations of ``pysim.climb.model``), and the ``fmu-cs`` / ``fmu-me`` backends that drive it.
-
-* ``fmu-cs``: a Python master on fmpy's low-level API steps the Co-Simulation interface at a fixed
-  communication step (1 ms); the FMU's embedded Dormand-Prince solver handles the contact switches
-  inside each step.  A step at whose end a contact switch, the top or a domain limit (model.rules)
-  shows is taken again from a saved FMU state, its size bisected to 1e-10 s (``CoSimFMU.
-  step_locating``, the free-wheel driver's strategy too), so every event is located, not
-  interpolated.  The input is held over each step at its value at the step's midpoint.
-* ``fmu-me``: ``fmpy.simulate_fmu`` integrates the Model Exchange interface with its CVODE, with
-  the contact switches located through the FMU's event indicator; the input is given as a table.
-  fmpy 0.3 applies a continuous input only at its output points, so a ramp reaches CVODE as a
-  staircase of 1 ms steps (slow: every stair restarts the step-size control); a step input is an
-  input event and exact.
-
-Both return ``simulate.ClimbResult`` through ``simulate.sampled_result``: the same verdicts (top at
-th = 90 deg; failure proven by the energy barrier applied to the FMU's own output H).
+equations of ``pysim.climb.model``), and ``CoSimCart``, a co-simulation instance of it.  The
+``fmu-cs`` / ``fmu-me`` backends that drive it (and its driven variant, ``pysim.fmi.drivecart``) are
+``pysim.fmi.climbfmu``.
 """
 
 from __future__ import annotations
 
-import math
-import time
 from pathlib import Path
 
 import casadi as ca
-import numpy as np
 
 from ..climb import model
-from ..climb.inputs import TorqueInput
 from ..climb.params import SPECS, WILHELM2007, CartParams
-from ..climb.result import ClimbResult
-from ..climb.sampled import horizons, sampled_result
-from ..climb.domain import check_case, check_start, rule_values
-from ..climb.simulate import energy_barrier, equilibrium
-from ..core.errors import InputError, SimulationError
 from . import docs as _docs
 from .build import ROOT_SHIFT, Spec, Var, generate_functions
-from .run import DEFAULT_RTOL, CoSimFMU, fmu_file
+from .run import DEFAULT_RTOL, CoSimFMU
 
-__all__ = ["SPEC", "variables", "OUTPUTS", "FMU_PARAMS", "OUTPUT_NAMES", "parameter_values", "CoSimCart",
-           "simulate_cs", "simulate_me"]
+__all__ = ["SPEC", "variables", "OUTPUTS", "FMU_PARAMS", "OUTPUT_NAMES", "parameter_values", "CoSimCart"]
 
 MODEL_ID = "StepClimbingCart"
 DEFAULT_H = 0.016                  # m, the published 16 mm step
@@ -219,8 +196,10 @@ class CoSimCart(CoSimFMU):
         super().__init__(SPEC, {**parameter_values(params, h), "T": float(T_init)}, version=version,
                          rtol=rtol, t0=t0)
 
+    names = OUTPUT_NAMES
+
     def outputs(self) -> dict[str, float]:
-        out = dict(zip(OUTPUT_NAMES, self.get(OUTPUT_NAMES)))
+        out = dict(zip(self.names, self.get(self.names)))
         out["contact"] = float(bool(self.fmu.getBoolean([self.vr["contact"]])[0]))
         return out
 
@@ -229,128 +208,3 @@ class CoSimCart(CoSimFMU):
         self.set({"T": float(T)})
         self.do_step(dt)
         return self.outputs()
-
-
-def _check(params: CartParams, h: float, tin: TorqueInput, t_max):
-    h = check_case(params, h, tin)
-    check_start(params, h, equilibrium(params, h, tin.T0)[0])
-    if tin.kind not in ("step", "ramp"):
-        raise InputError("the FMU backends take step and ramp inputs (drive the FMU yourself for others)")
-    t_max = tin.horizon(t_max)
-    return h, t_max
-
-
-def _columns(rows: list[dict], torque: list[float]) -> dict[str, np.ndarray]:
-    cols = {k: np.array([r[k] for r in rows]) for k in rows[0]}
-    cols["torque"] = np.array(torque)
-    return cols
-
-
-# series keys the FMU reports itself -> its output columns; the rest (energies) come from its
-# states through the CasADi output functions; work and dissipation are not FMU outputs
-_MEASURED = {"th": "th", "c": "c", "th_dot": "th_dot", "c_dot": "c_dot", "al": "al", "d": "d",
-             "F_ground": "F_ground", "F_N": "F_N", "F_T": "F_T", "mu_c": "mu_c", "F_ground_vert": "F_ground",
-             "torque": "torque", "contact": "contact"}
-
-
-def _measured(cols: dict) -> dict:
-    out = {key: cols[col] for key, col in _MEASURED.items()}
-    # pysim's series keep "undefined" as NaN: the FMU's 0 where its validity flag is 0
-    out["mu_c"] = np.where(np.asarray(cols["mu_c_valid"]) > 0.5, cols["mu_c"], math.nan)
-    return out
-
-
-def _event(params: CartParams, h: float, before: dict, out: dict) -> str | None:
-    """What happened between two co-simulation samples, by model.rules: the end of the run (the top
-    or a domain limit, ``"top"`` / ``"invalid"``), a contact switch (``"contact"``), or None."""
-    g = rule_values(params, h, out["th"], out["c"], out["contact"])
-    if g["compressed"][0] > 0 or g["left_corner"][0] > 0:
-        return "invalid"
-    if g["top"][0] > 0:
-        return "top"
-    return "contact" if out["contact"] != before["contact"] else None
-
-
-def simulate_cs(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
-                rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT, version: str = "3",
-                stop_at_failure: bool = True) -> ClimbResult:
-    """The climb through the Co-Simulation FMU stepped at ``dt``; see the module docstring."""
-    tin = torque_input
-    h, t_max = _check(params, h, tin, t_max)
-    wall0 = time.perf_counter()
-    q0, _ = equilibrium(params, h, tin.T0)
-    barrier = energy_barrier(params, h, tin.T1, float(q0[0]))
-    rows, torque, times = [], [], []
-
-    def record(out, T, t):
-        rows.append(out)
-        torque.append(T)
-        times.append(t)
-
-    with CoSimCart(params, h, tin.T0, version=version, rtol=rtol) as cart:
-        record(cart.outputs(), tin.T0, 0.0)
-        if tin.t_on > 0:                          # at rest until the torque changes: one long step
-            record(cart.step(tin.t_on, tin.T0), tin.T0, tin.t_on)
-        n_located = 0
-        grid = tin.t_on + dt * np.arange(1, int(math.ceil((t_max - tin.t_on) / dt - 1e-9)) + 1)
-        k = 0
-        while cart.t < t_max - 1e-12:
-            while k < grid.size - 1 and grid[k] <= cart.t + 1e-12:
-                k += 1
-            t_next = min(grid[k], t_max)
-            span = t_next - cart.t
-            T = tin.value(cart.t + 0.5 * span)
-            cart.set({"T": float(T)})
-            before = rows[-1]
-            out, located, n = cart.step_locating(span, lambda o: _event(params, h, before, o) is not None)
-            n_located += n
-            record(out, T, cart.t)
-            if located and _event(params, h, before, out) != "contact":
-                break               # the top or a domain limit, located: sampled_result judges the run
-            if stop_at_failure and cart.t >= tin.t_const - 1e-12:
-                H1 = out["H"] + (T - tin.T1) * (out["al"] - out["th"])
-                if barrier.proves_failure(np.array([out["th"]]), np.array([H1]))[0]:
-                    break
-        messages = list(cart.messages)
-    t = np.array(times)
-    cols = _columns(rows, torque)
-    stats = {"fmu": fmu_file(SPEC, version), "fmi_version": version, "interface": "CoSimulation",
-             "communication_step": dt, "steps": len(rows) - 1, "locating_steps": n_located, "rtol": rtol,
-             "wall_s": time.perf_counter() - wall0, "log_messages": messages[-5:]}
-    return sampled_result(params, h, tin, "fmu-cs", t, cols, stop_at_failure=stop_at_failure, stats=stats,
-                          series=_measured(cols))
-
-
-def simulate_me(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: float | None = None,
-                rtol: float = DEFAULT_RTOL, dt: float = DEFAULT_DT, version: str = "3",
-                stop_at_failure: bool = True) -> ClimbResult:
-    """The climb through the Model Exchange FMU with fmpy's CVODE; see the module docstring."""
-    import fmpy
-    tin = torque_input
-    h, t_max = _check(params, h, tin, t_max)
-    wall0 = time.perf_counter()
-    if tin.kind == "step":
-        table = [(0.0, tin.T0), (tin.t_on, tin.T0), (tin.t_on, tin.T1), (t_max + 1.0, tin.T1)]
-    else:
-        table = [(0.0, tin.T0), (tin.t_on, tin.T0), (tin.t_const, tin.T1), (t_max + 1.0, tin.T1)]
-    signal = np.array(table, dtype=[("time", np.float64), ("T", np.float64)])
-    start = parameter_values(params, h)
-    start["T"] = tin.T0
-    for runs, horizon in enumerate(horizons(tin, t_max, stop_at_failure), start=1):
-        try:
-            out = fmpy.simulate_fmu(fmu_file(SPEC, version), fmi_type="ModelExchange", start_time=0.0, stop_time=horizon,
-                                    output_interval=dt, relative_tolerance=rtol, start_values=start,
-                                    input=signal, output=list(OUTPUT_NAMES) + ["contact", "T"])
-        except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status
-            raise SimulationError(f"the model-exchange FMU failed: {str(exc).splitlines()[0]}") from None
-        t = np.asarray(out["time"], dtype=float)
-        cols = {k: np.asarray(out[k], dtype=float) for k in OUTPUT_NAMES + ("contact",)}
-        cols["torque"] = np.asarray(out["T"], dtype=float)      # as applied (fmpy holds it between outputs)
-        stats = {"fmu": fmu_file(SPEC, version), "fmi_version": version, "interface": "ModelExchange", "runs": runs,
-                 "output_interval": dt, "rtol": rtol, "wall_s": time.perf_counter() - wall0}
-        res = sampled_result(params, h, tin, "fmu-me", t, cols, stop_at_failure=stop_at_failure, stats=stats,
-                             series=_measured(cols))
-        if res.verdict != "undecided":
-            break
-    return res
-

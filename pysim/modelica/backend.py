@@ -355,7 +355,7 @@ def simulate(params: CartParams, h: float, torque_input: TorqueInput, *, t_max: 
         # the energy function of the failure proof: with a drive the rotor's kinetic energy too
         H = c["H"] + (d["E_rotor"] if drive is not None else 0.0)
         cols = {"th": c["th"], "c": c["c"], "th_dot": c["th_dot"], "c_dot": c["c_dot"], "d": c["d"],
-                "contact": c["ground.contact"], "al": c["al"], "H": H, "torque": c["T"],
+                "contact": c["ground.contact"], "al": c["al"], "H": H, "torque": c["T"], "H_torque": c["T"],
                 "W_torque": c["W_torque"], "E_dissipated": c["E_dissipated"]}
         F_T = c["T"] / c["tyre.slide.s"]          # tangential corner force T / R
         series = {
