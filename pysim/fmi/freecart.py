@@ -212,11 +212,9 @@ def _extra() -> list[str]:
 _PART_BITS = ((0,), (1,), (2,), (3, 4), (5,), (6, 7), (8,), (9, 10))   # a part's bit, or its (+1, -1) bits
 
 
-_PART_MATRIX = np.zeros((len(_PART_BITS), 11))                          # parts = this @ bits
-for _i, _b in enumerate(_PART_BITS):
-    _PART_MATRIX[_i, _b[0]] = 1.0
-    if len(_b) == 2:
-        _PART_MATRIX[_i, _b[1]] = -1.0
+# mode_parts: a part is its bit less its (-1) bit; bit 11 of an integer mode is always 0
+_POS = np.array([b[0] for b in _PART_BITS])
+_NEG = np.array([b[1] if len(b) == 2 else 11 for b in _PART_BITS])
 
 
 def _decode(mode):
@@ -292,7 +290,8 @@ def generate_casadi(dest: Path) -> Path:
 def mode_parts(mode) -> np.ndarray:
     """The mode vectors of ``_decode`` as rows (8, n) of the integer modes ``mode`` (n,), in numbers."""
     m = np.asarray(mode, dtype=float).ravel().astype(np.int64)
-    return _PART_MATRIX @ ((m[None, :] >> np.arange(11)[:, None]) & 1)
+    bits = (m[None, :] >> np.arange(12)[:, None]) & 1                 # no BLAS: it wakes its threads
+    return (bits[_POS] - bits[_NEG]).astype(float)
 
 
 def _encode(mv):
