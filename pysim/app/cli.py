@@ -21,6 +21,7 @@ from ..core.errors import InputError, SimulationError
 from ..core.fileio import check_distinct, check_output_dir, check_output_file
 from ..core.jsonutil import jsonable
 from ..core.version import __version__
+from ..fmi import MODEL_NAMES as FMU_MODEL_NAMES
 
 __all__ = ["build_parser", "main", "emit", "write_csv_atomic", "COMMANDS"]
 
@@ -344,6 +345,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "file is missing or not a zip archive; validate: bring them up to date, then fmpy's "
                         "validator on each (exit 1 on a finding)")
     p.add_argument("--force", action="store_true", help="build: rebuild every FMU, up to date or not")
+    p.add_argument("--model", action="append", metavar="NAME",
+                   help="only this model's FMUs (both FMI versions; repeatable): " + ", ".join(FMU_MODEL_NAMES) +
+                        " (default: every model; freecart takes most of a full build's compile time)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
     p = sub.add_parser("cosim", help="closed-loop co-simulation: raise the torque until lift-off is seen, "
@@ -842,12 +846,12 @@ def _fmu_model(name: str) -> str:
 def cmd_fmu(args):
     from ..fmi.models import build_all
     if args.action == "build":
-        res = build_all(only_if_changed=not args.force)
+        res = build_all(only_if_changed=not args.force, models=args.model)
         emit(args, res, [f"{'wrote' if _fmu_model(name) in res['rebuilt'] else 'up to date:'} {path}"
                          for name, path in res["fmus"].items()])
         return 0
     from fmpy.validation import validate_fmu
-    findings = {Path(p).name: validate_fmu(p) for p in build_all(only_if_changed=True)["fmus"].values()}
+    findings = {Path(p).name: validate_fmu(p) for p in build_all(only_if_changed=True, models=args.model)["fmus"].values()}
     emit(args, {"findings": findings, "ok": not any(findings.values())},
          [f"{name}: {len(f)} findings" + "".join(f"\n  {x}" for x in f) for name, f in findings.items()])
     return 0 if not any(findings.values()) else 1

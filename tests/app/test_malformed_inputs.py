@@ -207,6 +207,7 @@ CASES = {
     "cosim step zero": (["cosim", *H, "--dt", "0"], '--dt must be in (0, 0.1]'),
     "cosim ends before the step": (["cosim", *H, "--t-end", "1"], '--t-end must be after t_step'),
     "fmu unknown action": (["fmu", "flash"], "invalid choice: 'flash'"),
+    "fmu unknown model": (["fmu", "build", "--model", "bogus"], "unknown FMU model 'bogus' (known: cart,"),
     "modelica unknown action": (["modelica", "compile"], "invalid choice: 'compile'"),
     "unknown command": (["fly"], "invalid choice: 'fly'"),
     "no command": ([], 'required: command'),

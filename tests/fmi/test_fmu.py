@@ -185,19 +185,26 @@ def test_cosimulation_with_an_online_controller_matches_idas(cart, fmus):
     assert np.max(T) == pytest.approx(a["torque_held"]) and np.max(T) < 10.0
 
 
-@pytest.mark.slow          # every FMU built from scratch (make fmu, which test-fast runs first, builds them too)
+@pytest.mark.slow          # an FMU built from scratch and two climbs, each a process of its own
 def test_cli_fmu_build_and_cs_backend(tmp_path):
-    """`pysim fmu build` into a folder of its own (PYSIM_FMU_DIR), not the shared fmu/build that the
-    other tests read while this one would rewrite it; the CS backend then runs those FMUs."""
+    """`pysim fmu build --model cart` into an empty folder of its own (PYSIM_FMU_DIR), not the shared
+    fmu/build that the other tests read while this one would write it; the CS backend then runs those
+    FMUs as they were written (nothing rebuilt) and agrees with IDAS.  One model is enough for the
+    command's path: every model goes through the same ``build`` (folder, sources, gcc and mingw-w64),
+    ``--model`` only shortens its list.  Every model's build from scratch is ``make fmu``'s, the step
+    before the suite (and the ``fmus`` fixture's when sources change); that ``pysim fmu build`` lists
+    every model's FMUs is in test_fmu_rebuild, on a copy of the build."""
     import os
-    env = {**os.environ, "PYSIM_FMU_DIR": str(tmp_path / "fmu")}
-    p = subprocess.run([sys.executable, "-m", "pysim", "fmu", "build", "--json"], cwd=ROOT, capture_output=True,
-                       text=True, timeout=600, env=env)
+    folder = tmp_path / "fmu"
+    env = {**os.environ, "PYSIM_FMU_DIR": str(folder)}
+    p = subprocess.run([sys.executable, "-m", "pysim", "fmu", "build", "--model", "cart", "--json"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=600, env=env)
     assert p.returncode == 0, p.stderr
-    paths = json.loads(p.stdout)["fmus"]
-    assert set(paths) == {"fmi3", "fmi2", "drivecart_fmi3", "drivecart_fmi2", "forklift_fmi3", "forklift_fmi2",
-                          "freecart_fmi3", "freecart_fmi2",
-                          "liftoff_controller_fmi2"}
+    res = json.loads(p.stdout)
+    assert res["rebuilt"] == ["cart"]
+    assert res["fmus"] == {f"fmi{v}": str(fmubuild.fmu_path(fmucart.SPEC, v, folder)) for v in ("3", "2")}
+    written = {f.name: f.stat().st_mtime_ns for f in folder.glob("*.fmu")}
+    assert sorted(written) == sorted(f"{fmucart.MODEL_ID}_fmi{v}.fmu" for v in ("3", "2"))
     runs = {}
     for backend in ("fmu-cs", "casadi"):
         q = subprocess.run([sys.executable, "-m", "pysim", "climb", "--backend", backend, "--step-height", "0.016",
@@ -205,6 +212,7 @@ def test_cli_fmu_build_and_cs_backend(tmp_path):
                            env=env)
         assert q.returncode == 0, q.stderr
         runs[backend] = json.loads(q.stdout)
+    assert {f.name: f.stat().st_mtime_ns for f in folder.glob("*.fmu")} == written      # run as built
     a, b = runs["fmu-cs"], runs["casadi"]
     assert a["verdict"] == b["verdict"] == "climbed"
     assert abs(a["t_liftoff"] - b["t_liftoff"]) < 2e-3 and abs(a["t_top"] - b["t_top"]) < 2e-3
