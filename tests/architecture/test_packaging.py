@@ -7,7 +7,7 @@ import json
 import subprocess
 import zipfile
 
-from conftest import clean_env
+from conftest import ROOT, clean_env
 
 from pysim import WILHELM2007, min_torque
 
@@ -19,6 +19,11 @@ def test_the_wheel_carries_the_package_data_and_the_console_script(wheel):
                    "pysim/_data/fmu_src/models/cart/cart.c", "pysim/_data/fmu_src/fmi3.c",
                    "pysim/wmr/forklift_loop.c"):                  # the forklift's compiled closed loop
         assert needed in names, needed
+    # everything an FMU build reads from the package data: the C sources of every model and the
+    # FMI layer, and the motor files the driven cart's FMU takes its start values from
+    for folder, inside in ((ROOT / "fmu" / "src", "pysim/_data/fmu_src"), (ROOT / "examples" / "motors", "pysim/_data/motors")):
+        shipped = {f"{inside}/{f.relative_to(folder).as_posix()}" for f in folder.rglob("*") if f.is_file()}
+        assert shipped and shipped <= names, sorted(shipped - names)
     entry = next(n for n in names if n.endswith("entry_points.txt"))
     assert "pysim = pysim.app.cli:main" in zipfile.ZipFile(wheel).read(entry).decode()
 
@@ -47,7 +52,17 @@ def test_the_installed_console_script_answers_from_another_directory(installed_p
 
 
 def test_the_installed_package_builds_its_fmus_into_the_user_cache(installed_python, tmp_path):
-    r = _pysim(installed_python, "fmu", "build", "--json", cwd=tmp_path, XDG_CACHE_HOME=str(tmp_path / "cache"))
+    """The cart's FMUs, compiled from the installed sources into $XDG_CACHE_HOME/pysim/fmu.  One model
+    is enough: the build folder (resources.fmu_build_dir) and the source folder (resources.fmu_sources)
+    are chosen once for every model, and the package data each model's build reads is checked to be
+    in the wheel above; every model's compilation is make fmu's, before the suite."""
+    cache = tmp_path / "cache" / "pysim" / "fmu"
+    r = _pysim(installed_python, "fmu", "build", "--model", "cart", "--json", cwd=tmp_path,
+               XDG_CACHE_HOME=str(tmp_path / "cache"))
     assert r.returncode == 0, r.stderr
-    fmus = json.loads(r.stdout)["fmus"]
-    assert all(str(tmp_path / "cache" / "pysim" / "fmu") in p for p in fmus.values())
+    res = json.loads(r.stdout)
+    assert res["rebuilt"] == ["cart"]
+    assert res["fmus"] == {f"fmi{v}": str(cache / f"StepClimbingCart_fmi{v}.fmu") for v in ("3", "2")}
+    for path in res["fmus"].values():
+        with zipfile.ZipFile(path) as z:
+            assert z.testzip() is None and "modelDescription.xml" in z.namelist(), path
