@@ -17,7 +17,7 @@ from ..climb.scene import scene_from_free, scene_from_result
 from ..climb.simulate import simulate
 from ..studies import beyond
 
-__all__ = ["FIGURES", "ANIMATIONS", "BOUNCE_CASE", "EQUIVALENCE_CASES", "equivalence", "run", "findings", "cell", "scan_note", "scan_findings"]
+__all__ = ["FIGURES", "ANIMATIONS", "QUICK_FRAMES", "BOUNCE_CASE", "EQUIVALENCE_CASES", "equivalence", "run", "findings", "cell", "scan_note", "scan_findings"]
 
 FIGURES = {
     "fig_beyond_mu.png": "Step-input threshold against the corner friction coefficient for both steps (free-wheel "
@@ -38,13 +38,17 @@ ANIMATIONS = {
 BOUNCE_CASE = {"h": 0.016, "torque": 4.0, "approach_speed": 0.2}
 
 
-def _animations(P: CartParams, outdir: Path) -> dict:
-    from .animate import write_gif
+QUICK_FRAMES = 40     # frames of each animation of a quick run (pysim run --quick); else animate's default
+
+
+def _animations(P: CartParams, outdir: Path, quick: bool = False) -> dict:
+    from .animate import DEFAULT_MAX_FRAMES, write_gif
+    frames = QUICK_FRAMES if quick else DEFAULT_MAX_FRAMES
     paper = simulate(P, 0.016, step(3.92, T0=P.T0, t_on=P.t_step))
-    write_gif(scene_from_result(paper), outdir / "anim_climb_16mm.gif", speed=0.25, dpi=80)
+    write_gif(scene_from_result(paper), outdir / "anim_climb_16mm.gif", speed=0.25, dpi=80, max_frames=frames)
     c = BOUNCE_CASE
     run = simulate_free(P, c["h"], approach_input(P, "step", c["torque"]), FreeOptions(approach_speed=c["approach_speed"]))
-    write_gif(scene_from_free(run), outdir / "anim_bounce.gif", speed=0.1, dpi=80)
+    write_gif(scene_from_free(run), outdir / "anim_bounce.gif", speed=0.1, dpi=80, max_frames=frames)
     return {"anim_climb_16mm.gif": paper.summary(), "anim_bounce.gif": {**c, **run.summary()}}
 
 
@@ -90,11 +94,11 @@ def equivalence(P: CartParams) -> list[dict]:
     return rows
 
 
-def run(P: CartParams, outdir: Path) -> dict:
+def run(P: CartParams, outdir: Path, quick: bool = False) -> dict:
     """Compute the section's numbers (with a progress bar on a terminal), draw its figures and
-    animations into outdir; returns the results."""
+    animations into outdir (``quick``: at most QUICK_FRAMES frames each); returns the results."""
     res = beyond.run(P, _progress_bar(2 * (len(beyond.MU_GRID) + 1) + 2 * len(beyond.V_GRID) + 2 * len(beyond.CASES)))
-    res["animations"] = _animations(P, outdir)
+    res["animations"] = _animations(P, outdir, quick)
     res["equivalence"] = equivalence(P)
     return res
 

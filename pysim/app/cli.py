@@ -534,6 +534,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("run", help="the paper's results: Table II, Figs. 2 and 4-7, out/results.json")
     _common(p, height=False)
     p.add_argument("--out", default="out", metavar="DIR", help="output folder (default out)")
+    p.add_argument("--quick", action="store_true",
+                   help="every section, but the slip study on a few runs (its ranking is then not the "
+                        "study's) and each animation with a few frames: a check that the report "
+                        "builds; the report says it is a quick run")
 
     p = sub.add_parser("bench", help="timings of a climb and a threshold search against a scipy baseline")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -1231,7 +1235,7 @@ def cmd_run(args):
     from .report import run_all
     check_output_dir(args.out, "--out")
     P = _params(args)
-    res = run_all(P, args.out)
+    res = run_all(P, args.out, quick=args.quick)
     emit(args, {"out": args.out, "results": str(Path(args.out) / "results.json"), "report": res["report"]},
          res["summary_lines"] + [f"wrote {args.out}/ (report.html, results.json, table2.csv, fig*.png)"])
 

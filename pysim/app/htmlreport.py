@@ -153,6 +153,9 @@ def write(outdir: Path, results: dict) -> Path:
              f"<p>Generated {time.strftime('%Y-%m-%d %H:%M:%S')} on {html.escape(platform.node())} "
              f"({html.escape(platform.machine())}, Python {platform.python_version()}). All quantities SI.</p>",
              _run_time(results.get("run_time")),
+             ("<p><b>A quick run</b> (<code>pysim run --quick</code>): the slip study on a few runs and the "
+              "animations with few frames; run <code>make run</code> for the report's numbers.</p>"
+              if results.get("quick") else ""),
              "<h2>1. Step climbing with an elastic wheel (Wilhelm et al. 2007)</h2>",
              _table(["step height [mm]", "rigid static [N m]", "published static [N m]", "quasi-static elastic [N m]"],
                     static_rows, "Table II, static column: the rigid-wheel torque at the base of the step (virtual "

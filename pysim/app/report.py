@@ -255,10 +255,11 @@ def plot_beyond(res: dict, outdir: Path):
     _save(fig, outdir / "fig_beyond_approach.png")
 
 
-def slip_odometry(outdir: Path) -> dict:
+def slip_odometry(outdir: Path, quick: bool = False) -> dict:
     """The slip-odometry benchmark (Gracia & Tornero, Sec. 4) and its figures: estimated paths of
     all estimators against the truth (rectangle, figure eight, three turns; test experiments of
-    the saturating scenario, calibrated parameters) and the sensor signals of one run (Fig. 6)."""
+    the saturating scenario, calibrated parameters) and the sensor signals of one run (Fig. 6).
+    ``quick``: the slip study on a few runs only (``pysim run --quick``)."""
     from ..wmr import estimators as E, evaluate as V, forklift as F
     plt = _plt()
     bar = _progress(range(30), 30, "slip experiments")
@@ -300,8 +301,7 @@ def slip_odometry(outdir: Path) -> dict:
     from ..wmr import study, studyreport
     sbar = _progress(range(10 ** 6), None, "slip study runs")
     sit = iter(sbar)
-    # PYSIM_SLIP_STUDY=quick: a few runs only (the report test checks that the page builds)
-    quick = os.environ.get("PYSIM_SLIP_STUDY") == "quick"
+    # quick: a few runs only (a check that the page builds; the study's content is test_slip_study's)
     small = dict(budget_train=1, budget_test=1, rank_train=3, rank_test=2, n_lines=1, approx_linear_runs=0,
                  budget_sources=("radius_mismatch",), reps=200) if quick else {}
     # no disk cache: every run of the study is simulated in this run (a compiled closed loop, cheaper
@@ -329,10 +329,10 @@ def _timed_drive(P: CartParams, outdir: Path) -> tuple[dict, float]:
     return res, time.perf_counter() - t0
 
 
-def _timed_slip_odometry(outdir: Path) -> tuple[dict, float]:
+def _timed_slip_odometry(outdir: Path, quick: bool = False) -> tuple[dict, float]:
     """slip_odometry and its wall time (s), for a worker process."""
     t0 = time.perf_counter()
-    res = slip_odometry(outdir)
+    res = slip_odometry(outdir, quick)
     return res, time.perf_counter() - t0
 
 
@@ -378,8 +378,10 @@ class _Clock:
                 "load_average_1min": os.getloadavg()[0]}
 
 
-def run_all(P: CartParams, out: str) -> dict:
-    """Everything ``make run`` writes into ``out``: results.json, Table II, figures, report.html."""
+def run_all(P: CartParams, out: str, quick: bool = False) -> dict:
+    """Everything ``make run`` writes into ``out``: results.json, Table II, figures, report.html.
+    ``quick`` (``pysim run --quick``): every section, but the slip study on a few runs and the
+    animations with at most beyondreport.QUICK_FRAMES frames; the report says so at its top."""
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     clock = _Clock()
@@ -389,7 +391,7 @@ def run_all(P: CartParams, out: str) -> dict:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
     slip_pool = ProcessPoolExecutor(max_workers=2, mp_context=mp.get_context("fork"))
-    slip_future = slip_pool.submit(_timed_slip_odometry, outdir)
+    slip_future = slip_pool.submit(_timed_slip_odometry, outdir, quick)
     fmu_future = slip_pool.submit(_build_fmus)
     drive_future = slip_pool.submit(_timed_drive, P, outdir)     # runs once the FMU build frees its worker
     rows = table2(P)
@@ -427,6 +429,7 @@ def run_all(P: CartParams, out: str) -> dict:
 
     results = {
         "pysim_version": __version__,
+        "quick": quick,
         "params": P.to_dict(),
         "param_sources": P.sources,
         "table2": rows,
@@ -448,7 +451,7 @@ def run_all(P: CartParams, out: str) -> dict:
     fmu_future.result()
     clock.lap("waiting for the FMU build")
     from . import beyondreport
-    results["beyond"] = beyondreport.run(P, outdir)
+    results["beyond"] = beyondreport.run(P, outdir, quick)
     plot_beyond(results["beyond"], outdir)
     clock.lap("beyond the paper")
     from . import bench, htmlreport

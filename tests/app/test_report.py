@@ -15,13 +15,16 @@ from pysim.app import htmlreport
 
 @pytest.mark.slow
 def test_make_run_writes_the_report(tmp_path):
-    env = {**os.environ, "PYSIM_SLIP_STUDY": "quick"}          # the study's content is tested in test_slip_study
-    p = subprocess.run([sys.executable, "-m", "pysim", "run", "--out", str(tmp_path), "--json"], cwd=ROOT,
-                       capture_output=True, text=True, timeout=1800, env=env)
+    """`pysim run --quick`, end to end: every section of make run's report, with the slip study on a few
+    runs (its content is test_slip_study's) and short animations (frames: test_animate)."""
+    p = subprocess.run([sys.executable, "-m", "pysim", "run", "--quick", "--out", str(tmp_path), "--json"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=1800, env=dict(os.environ))
     assert p.returncode == 0, p.stderr[-2000:]
     out = json.loads(p.stdout)
     report = tmp_path / "report.html"
     assert out["report"] == str(report) and report.exists()
+    assert json.loads((tmp_path / "results.json").read_text())["quick"] is True
+    assert "A quick run" in report.read_text()              # a quick report says so
     images = htmlreport.referenced_images(report)
     assert len(images) >= 10
     assert "diagram_StepClimbingCartStep.svg" in images       # the Modelica cart's diagram
