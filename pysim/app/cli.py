@@ -696,8 +696,7 @@ def cmd_climb(args):
     if drive is not None and drive.input == "voltage":
         from ..climb.inputs import TorqueInput
         m = drive.motor
-        V0 = P.T0 * m.R / (m.N * m.eta * m.k)          # the voltage that holds the preload at standstill
-        tin = TorqueInput("ramp" if args.rate is not None else "step", T0=V0, T1=args.voltage, t_on=P.t_step,
+        tin = TorqueInput("ramp" if args.rate is not None else "step", T0=m.rest_voltage(P.T0), T1=args.voltage, t_on=P.t_step,
                           rate=args.rate if args.rate is not None else 0.0)
     else:
         tin = make_input(P, args.input, args.torque, args.rate)

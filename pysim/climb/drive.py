@@ -43,7 +43,7 @@ from ..core.resources import motors_dir
 from .params import Spec, check_value
 
 __all__ = ["peak", "c_model", "c_parameters", "c_layout", "C_FLAGS", "C_STATES", "C_UNLIMITED", "W_F", "W_C", "MOTOR_SPECS", "MOTOR_NAMES", "INPUTS", "Motor", "load_motor", "motor_names",
-           "resolve_motor", "drive_terms", "wheel_torque_function", "steady_wheel_torque", "DRIVE_SERIES_UNITS",
+           "resolve_motor", "drive_terms", "drive_variants", "wheel_torque_function", "steady_wheel_torque", "DRIVE_SERIES_UNITS",
            "DRIVE_SUMMARY_UNITS"]
 
 W_F = 1.0                       # rad/s, regularisation speed of the motor's Coulomb friction
@@ -126,6 +126,11 @@ class Motor:
             return self
         sources = {**self.sources, **{k: "set on the command line" for k in changes}}
         return dataclasses.replace(self, **changes, sources=sources)
+
+    def rest_voltage(self, T: float) -> float:
+        """The voltage (V) that holds the wheel torque T (N m) at standstill: T R / (N eta k) (the
+        friction tanh(0) = 0 and no back-EMF at rest; the start of a voltage input from the preload)."""
+        return T * self.R / (self.N * self.eta * self.k)
 
     def stall_wheel_torque(self) -> float:
         """Largest wheel torque at standstill, N m: N eta k min(I_max, V_s / R)."""
@@ -237,6 +242,25 @@ def drive_terms(u, w_w, i_state, mp, input: str = "torque", inductive: bool = Fa
     T_w = N * T_m * ca.exp(g * ca.log(eta))
     return dict(i=i, v=v, w_m=w_m, T_m=T_m, T_w=T_w, di=di, P_el=v * i, P_cu=R * i ** 2,
                 P_gear=T_m * w_m - T_w * w_w, P_fric=T_fric * w_m, sat=ca.if_else(sat, 1, 0))
+
+
+def drive_variants(u, w_w, i_state, mp, voltage, inductive) -> dict:
+    """drive_terms of the driver variant that the 0/1 expressions ``voltage`` (the input u is the
+    voltage, V; else the wheel torque command, N m) and ``inductive`` (the current i_state is a state)
+    select, by if_else (every variant is evaluated, the others' values discarded: one expression for
+    generated code that serves all four).  L only divides in the inductive variant, which is
+    selected only with L > 0, so it is replaced by 1 where it is 0."""
+    L = mp[MOTOR_NAMES.index("L")]
+    mp_ind = ca.vertcat(*[ca.if_else(L > 0, L, 1.0) if n == "L" else mp[j] for j, n in enumerate(MOTOR_NAMES)])
+    V = {(inp, ind): drive_terms(u, w_w, i_state, mp_ind if ind else mp, input=inp, inductive=ind)
+         for inp in INPUTS for ind in (False, True)}
+    volt, ind = voltage == 1, inductive == 1
+
+    def pick(key):
+        return ca.if_else(volt, ca.if_else(ind, V["voltage", True][key], V["voltage", False][key]),
+                          ca.if_else(ind, V["torque", True][key], V["torque", False][key]))
+
+    return {key: pick(key) for key in V["torque", False]}
 
 
 @lru_cache(maxsize=None)

@@ -47,7 +47,7 @@ from functools import lru_cache
 
 import casadi as ca
 
-from .drive import MOTOR_NAMES, drive_terms
+from .drive import MOTOR_NAMES, drive_variants
 from .model import PARAM_NAMES as PAPER_NAMES, compile_function
 
 __all__ = ["OPTION_NAMES", "PARAM_NAMES", "MODE_NAMES", "FreeSymbols", "geometry", "symbols", "functions",
@@ -55,11 +55,16 @@ __all__ = ["OPTION_NAMES", "PARAM_NAMES", "MODE_NAMES", "FreeSymbols", "geometry
 
 OPTION_NAMES = ["mu", "wheel", "drive_climb", "drive_other", "mu_g", "c_rr"]
 # the drive train (pysim.climb.drive): ``motor`` 1 with a motor (0: the ideal torque source, exactly),
-# then the motor parameters (drive.MOTOR_NAMES, prefixed), one motor + gearbox + driver per driven axle
+# then the motor parameters (drive.MOTOR_NAMES, prefixed), one motor + gearbox + driver per driven axle,
+# and the driver's variant (DRIVER_FLAGS, 0 or 1): the input T is the motor voltage (V), the current a state
 MOTOR_PARAMS = [f"motor_{n}" for n in MOTOR_NAMES]
-OPTION_NAMES += ["motor"] + MOTOR_PARAMS
+DRIVER_FLAGS = ["motor_voltage", "motor_inductive"]
+OPTION_NAMES += ["motor"] + MOTOR_PARAMS + DRIVER_FLAGS
 PARAM_NAMES = PAPER_NAMES + OPTION_NAMES
 MODE_NAMES = ["gamma", "kappa", "stick", "s", "stick_g", "s_g", "stick_o", "s_o"]
+# the armature currents (A) of the climbing wheel's and the other axle's motor: the last input of the
+# model's functions; states only with the inductance (motor_inductive), else unused (pass zeros)
+CURRENTS = ["i_c", "i_o"]
 
 
 @dataclass
@@ -70,6 +75,7 @@ class FreeSymbols:
     p: ca.SX
     mode: ca.SX          # MODE_NAMES
     torque: ca.SX
+    i: ca.SX             # CURRENTS: the motors' armature currents (A), states with the inductance
     e: dict
 
 
@@ -107,6 +113,7 @@ def symbols() -> FreeSymbols:
     mode = ca.SX.sym("mode", len(MODE_NAMES))
     gamma, kappa, st, s, st_g, s_g, st_o, s_o = (mode[i] for i in range(8))
     T = ca.SX.sym("T")
+    cur = ca.SX.sym("i", len(CURRENTS))
     P = _P(p)
     G = geometry(q, p)
 
@@ -128,14 +135,19 @@ def symbols() -> FreeSymbols:
     ang_c = q[2] + G["al"]
     ang_o = G["x_o"] / P["r"] + G["al"]
     drive = P["drive_climb"] * ang_c + P["drive_other"] * ang_o
-    # the drive train (pysim.climb.drive, algebraic current: L = 0): each driven axle's wheel torque from
-    # the command T and that wheel's speed relative to the cart; its rotor and gearbox turn with the wheel
+    # the drive train (pysim.climb.drive): each driven axle's wheel torque from the input T (the wheel
+    # torque command, or the voltage with motor_voltage) and that wheel's speed relative to the cart, the
+    # current algebraic or (motor_inductive) the state cur; its rotor and gearbox turn with the wheel
     # (relative to the cart), so J_r = J_m N^2 + J_g adds J_r w^2 / 2 to the kinetic energy
     motor = P["motor"] == 1
     mp = ca.vertcat(*[p[PARAM_NAMES.index(n)] for n in MOTOR_PARAMS])
+    volt, ind = P["motor_voltage"], P["motor_inductive"]
     w_c, w_o = rate(ang_c), rate(ang_o)
-    d_c, d_o = (drive_terms(T, w, ca.SX(0), mp, input="torque", inductive=False) for w in (w_c, w_o))
-    d_r = drive_terms(T, ca.SX(0), ca.SX(0), mp, input="torque", inductive=False)
+    d_c, d_o = (drive_variants(T, w, i, mp, volt, ind) for w, i in ((w_c, cur[0]), (w_o, cur[1])))
+    d_r = drive_variants(T, ca.SX(0), ca.SX(0), mp, volt, 0)       # at standstill, the current settled
+    # the currents the drive settles to at the wheels' speeds (L di/dt = 0: the algebraic variant), the
+    # start of an inductive current
+    i_steady = [drive_variants(T, w, ca.SX(0), mp, volt, 0)["i"] for w in (w_c, w_o)]
     T_c = ca.if_else(motor, d_c["T_w"], T)                 # wheel torques, N m (= T exactly without a motor)
     T_o = ca.if_else(motor, d_o["T_w"], T)
     T_rest = ca.if_else(motor, d_r["T_w"], T)              # the wheel torque at standstill (statics)
@@ -146,10 +158,17 @@ def symbols() -> FreeSymbols:
     power_in = P["drive_climb"] * T_c * w_c + P["drive_other"] * T_o * w_o
     dc, do = P["drive_climb"], P["drive_other"]
     on = ca.if_else(motor, 1, 0)
+    inductive = on * ca.if_else(ind == 1, 1, 0)
+    L_m = mp[MOTOR_NAMES.index("L")]
     drive_out = {"i_c": on * dc * d_c["i"], "i_o": on * do * d_o["i"], "w_m_c": on * dc * d_c["w_m"],
                  "w_m_o": on * do * d_o["w_m"], "T_w_c": dc * T_c, "T_w_o": do * T_o,
+                 "v_c": on * dc * d_c["v"], "v_o": on * do * d_o["v"],
+                 "E_magnetic": inductive * 0.5 * L_m * (dc * cur[0] ** 2 + do * cur[1] ** 2),
                  "sat_drive": on * ca.fmax(dc * d_c["sat"], do * d_o["sat"]),
                  **{f"{k}_drive": on * (dc * d_c[k] + do * d_o[k]) for k in ("P_el", "P_cu", "P_gear", "P_fric")}}
+    # the currents' rates (A/s; 0 when algebraic, without a motor and on an axle not driven)
+    di = ca.vertcat(inductive * dc * d_c["di"], inductive * do * d_o["di"])
+    i_start = ca.vertcat(inductive * dc * i_steady[0], inductive * do * i_steady[1])
     F_N_raw = P["k_c"] * G["c"] + P["k_d"] * c_d           # radial force the spring-damper would give
     F_N = kappa * F_N_raw
     v_s = G["rho"] * (th_d + phi_d)                        # slip of the tyre's material point at C
@@ -201,8 +220,9 @@ def symbols() -> FreeSymbols:
              power_in=power_in, F_N_raw=F_N_raw, F_N=F_N, v_s=v_s, F_fric=F_fric, slip_power=slip_power,
              F_ground=gamma * F_ground_raw, F_ground_raw=F_ground_raw, N_g=N_g, R_g=R_g, v_g=v_g, F_floor=F_floor,
              floor_power=floor_power, N_o=N_o, F_roll=F_roll, roll_power=roll_power, M=M, f=f, Gc=Gc, Gdot_qd=Gdot_qd,
-             residual=residual, H=kinetic + U - T_rest * drive, T_rest=T_rest, J_r=J_r, **drive_out)
-    return FreeSymbols(q=q, qd=qd, z=z, p=p, mode=mode, torque=T, e=e)
+             residual=residual, H=kinetic + U - T_rest * drive, T_rest=T_rest, J_r=J_r, di=di, i_start=i_start,
+             **drive_out)
+    return FreeSymbols(q=q, qd=qd, z=z, p=p, mode=mode, torque=T, i=cur, e=e)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -244,11 +264,11 @@ def rules() -> ca.Function:
       the corner)."""
     S = symbols()
     f = functions()
-    q, qd, p, mode, T = S.q, S.qd, S.p, S.mode, S.torque
+    q, qd, p, mode, T, cur = S.q, S.qd, S.p, S.mode, S.torque, S.i
     c_tyre = ca.SX.sym("c_tyre")
     P = _P(p)
     gamma, kappa, st, s, st_g, s_g, st_o, s_o = (mode[i] for i in range(8))
-    mon = f["monitor"](q=q, qd=qd, p=p, mode=mode, T=T)
+    mon = f["monitor"](q=q, qd=qd, p=p, mode=mode, T=T, i=cur)
     d, corner, F_N_raw, v_s, F_stick, c = (mon[k] for k in ("d", "corner", "F_N_raw", "v_s", "F_stick", "c"))
     v_g, F_gstick, N_g = mon["v_g"], mon["F_gstick"], mon["N_g"]
     v_o, F_ostick, N_o = mon["v_o"], mon["F_ostick"], mon["N_o"]
@@ -308,9 +328,9 @@ def rules() -> ca.Function:
     free_back = ca.logic_and(P["drive_other"] == 0, ca.logic_or(P["mu_g"] == 0, P["drive_climb"] == 0))
     thrown = ca.if_else(ca.logic_and(ca.logic_and(kappa == 0, free_back), mon["vxB"] < 0),
                         -(mon["xB"] + reach) - P["r"], -1.0)
-    return ca.Function("free_rules", [q, qd, c_tyre, p, mode, T],
+    return ca.Function("free_rules", [q, qd, c_tyre, p, mode, T, cur],
                        [g, nxt, c_next, mon["speed"], rest_stable, thrown],
-                       ["q", "qd", "c_tyre", "p", "mode", "T"],
+                       ["q", "qd", "c_tyre", "p", "mode", "T", "i"],
                        ["g", "next", "c_tyre_next", "speed", "rest_stable", "thrown"])
 
 
@@ -318,7 +338,7 @@ OUTPUTS = ["al", "al_d", "xB", "yB", "x_o", "y_o", "rho", "th", "th_d", "c", "c_
            "F_ground", "v_s", "F_fric", "kinetic", "U_corner", "U_ground", "U_gravity", "H", "power_in",
            "slip_power", "D", "v_g", "F_floor", "N_g", "floor_power", "N_o", "F_roll", "roll_power"]
 DRIVE_OUTPUTS = ["i_c", "i_o", "w_m_c", "w_m_o", "T_w_c", "T_w_o", "sat_drive", "P_el_drive", "P_cu_drive",
-                 "P_gear_drive", "P_fric_drive"]
+                 "P_gear_drive", "P_fric_drive", "v_c", "v_o", "E_magnetic"]
 OUTPUTS += DRIVE_OUTPUTS
 
 
@@ -330,11 +350,14 @@ def functions() -> dict[str, ca.Function]:
     A = ca.jacobian(E["residual"], S.z)                    # the residual is linear in z
     rhs = -ca.substitute(E["residual"], S.z, ca.DM.zeros(6))
     z_expl = ca.solve(A, rhs)
-    args = [S.q, S.qd, S.p, S.mode, S.torque]
-    names = ["q", "qd", "p", "mode", "T"]
-    f = {"residual": ca.Function("free_residual", [S.q, S.qd, S.z, S.p, S.mode, S.torque], [E["residual"]],
-                                 ["q", "qd", "z", "p", "mode", "T"], ["res"]),
-         "accel": ca.Function("free_accel", args, [z_expl], names, ["z"])}
+    args = [S.q, S.qd, S.p, S.mode, S.torque, S.i]
+    names = ["q", "qd", "p", "mode", "T", "i"]
+    f = {"residual": ca.Function("free_residual", [S.q, S.qd, S.z, S.p, S.mode, S.torque, S.i], [E["residual"]],
+                                 ["q", "qd", "z", "p", "mode", "T", "i"], ["res"]),
+         "accel": ca.Function("free_accel", args, [z_expl], names, ["z"]),
+         # the currents' rates (A/s) and the currents the drive settles to at the wheels' speeds (A; the
+         # start of an inductive current): zeros without the inductance
+         "currents": ca.Function("free_currents", args, [E["di"], E["i_start"]], names, ["di", "i_start"])}
     # the stick friction forces whatever the present mode (for the switch tests): at the corner with
     # the floor's mode as it is, at the floor (on it) with the corner's mode as it is
     m = S.mode

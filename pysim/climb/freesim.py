@@ -34,7 +34,7 @@ from ..core.errors import InputError, SimulationError
 from ..core.jit import in_jit_folder, jit_options
 from ..core.newton import damped_newton
 from .free import V_REST, VS_BAND
-from .drive import DRIVE_SUMMARY_UNITS, MOTOR_NAMES, Motor
+from .drive import DRIVE_SUMMARY_UNITS, INPUTS, MOTOR_NAMES, Motor, steady_wheel_torque
 from .domain import (HALF_PI, TORQUE_LIMIT_FACTOR, DomainError, check_step_height, describe_violation,
                      theta_init_rigid)
 from .inputs import TorqueInput
@@ -72,8 +72,10 @@ class FreeOptions:
     friction coefficient of the floor under the climbing wheel ``ground_friction`` (1; 0: frictionless,
     the paper's floor) and the rolling resistance coefficient of the other axle ``rolling_resistance``
     (1, force over the axle's load; 0: none) and the drive train ``motor`` (a ``drive.Motor``: one such
-    motor + gearbox + driver on each driven axle, the torque then the driver's command at the wheel, the
-    current algebraic (the inductance neglected); None: the ideal torque source)."""
+    motor + gearbox + driver on each driven axle; None: the ideal torque source) with ``drive_input``
+    ("torque": the input is the driver's torque command at the wheel, N m; "voltage": the motor voltage,
+    V, the same on every driven axle) and ``inductance`` (True: the current is a state with the motor's
+    L when L > 0; False: algebraic, the inductance neglected)."""
     mu: float = MU_NO_SLIP
     wheel: str = "front"
     drive: str = "front"
@@ -81,10 +83,18 @@ class FreeOptions:
     ground_friction: float = 0.0
     rolling_resistance: float = 0.0
     motor: Motor | None = None
+    drive_input: str = "torque"
+    inductance: bool = True
 
     def __post_init__(self):
         if self.motor is not None and not isinstance(self.motor, Motor):
             raise InputError(f"motor must be a drive.Motor (or None: the ideal torque source), got {self.motor!r}")
+        if self.drive_input not in INPUTS:
+            raise InputError(f"unknown driver input {self.drive_input!r} ({', '.join(INPUTS)})")
+        if self.drive_input == "voltage" and self.motor is None:
+            raise InputError("a voltage input needs a motor (the ideal torque source takes a torque in N m)")
+        if not isinstance(self.inductance, bool):
+            raise InputError(f"inductance must be True or False, got {self.inductance!r}")
         for name, lo, hi in (("mu", 0.0, 1e3), ("approach_speed", 0.0, 5.0), ("ground_friction", 0.0, 1e3),
                              ("rolling_resistance", 0.0, 1.0)):
             v = getattr(self, name)
@@ -107,6 +117,20 @@ class FreeOptions:
             raise InputError(f"unknown drive {self.drive!r} (front, rear, all)")
 
     @property
+    def voltage_input(self) -> bool:
+        """True when the input is the motor voltage (V), not a torque (N m)."""
+        return self.drive_input == "voltage"
+
+    @property
+    def inductive(self) -> bool:
+        """True when the motors' currents are states (a motor with L > 0, the inductance not neglected)."""
+        return self.motor is not None and self.inductance and self.motor.L > 0
+
+    def rest_torque(self, u: float) -> float:
+        """The wheel torque (N m) of the input u at standstill (u itself for a torque input)."""
+        return float(steady_wheel_torque(self.motor, u, 0.0, "voltage")[0]) if self.voltage_input else u
+
+    @property
     def drive_climb(self) -> int:
         """1 if the climbing wheel is driven."""
         return int(self.drive in (self.wheel, "all"))
@@ -121,7 +145,8 @@ class FreeOptions:
         return {"corner_friction": self.mu, "wheel": self.wheel, "drive": self.drive,
                 "approach_speed": self.approach_speed, "ground_friction": self.ground_friction,
                 "rolling_resistance": self.rolling_resistance,
-                **({"motor": self.motor.name} if self.motor is not None else {})}
+                **({"motor": self.motor.name, "drive_input": self.drive_input, "inductance": self.inductive}
+                   if self.motor is not None else {})}
 
 
 # the motor part of the parameter vector without a motor (unused there: the ideal source exactly)
@@ -136,11 +161,16 @@ def motor_vector(motor: Motor | None) -> list[float]:
     return [float(motor is not None)] + [min(float(vals[n]), UNLIMITED) for n in MOTOR_NAMES]
 
 
+def driver_flags(opts: "FreeOptions") -> list[float]:
+    """free.DRIVER_FLAGS of the options: the voltage input, the inductive current (0 or 1)."""
+    return [float(opts.voltage_input), float(opts.inductive)]
+
+
 def free_vector(params: CartParams, h: float, opts: FreeOptions) -> list[float]:
     """The free model's parameter vector (free.PARAM_NAMES)."""
     return param_vector(params, h) + [float(opts.mu), float(opts.wheel == "rear"), float(opts.drive_climb),
                                       float(opts.drive_other), float(opts.ground_friction),
-                                      float(opts.rolling_resistance)] + motor_vector(opts.motor)
+                                      float(opts.rolling_resistance)] + motor_vector(opts.motor) + driver_flags(opts)
 
 
 def _check(params: CartParams, h, opts: FreeOptions) -> float:
@@ -154,14 +184,18 @@ def check_case(params: CartParams, h, tin: TorqueInput, opts: FreeOptions) -> fl
     """Refuse a case outside the model's domain (DomainError naming the rule); returns h (m)."""
     h = _check(params, h, opts)
     limit = TORQUE_LIMIT_FACTOR * params.m * params.g * params.r
-    for what, T in {"preload T0": tin.T0, "torque": tin.T1}.items():
-        if abs(T) > limit:
-            raise DomainError(f"{what} = {T:g} N m is beyond the plausible range |T| <= {limit:.4g} N m "
+    # a voltage input is checked as the wheel torque it gives at standstill
+    volts = (lambda u: f"{u:g} V (a wheel torque of {opts.rest_torque(u):.4g} N m at standstill)") \
+        if opts.voltage_input else (lambda u: f"{u:g} N m")
+    for what, u in {"preload T0": tin.T0, "torque": tin.T1}.items():
+        if abs(opts.rest_torque(u)) > limit:
+            what = {"torque": "voltage"}.get(what, what) if opts.voltage_input else what
+            raise DomainError(f"{what} = {volts(u)} is beyond the plausible range |T| <= {limit:.4g} N m "
                               f"({TORQUE_LIMIT_FACTOR:g} m g r)")
     if opts.approach_speed == 0:
         T_static = _rigid_static_torque(params, h, opts)
-        if tin.T0 >= T_static:
-            raise DomainError(f"the preload T0 = {tin.T0:g} N m is not below the rigid static torque "
+        if opts.rest_torque(tin.T0) >= T_static:
+            raise DomainError(f"the preload T0 = {volts(tin.T0)} is not below the rigid static torque "
                               f"{T_static:.4g} N m at the base of the {h * 1e3:g} mm step: the cart cannot rest "
                               "against the step before the torque changes")
     return h
@@ -250,32 +284,56 @@ def start_state(params: CartParams, h: float, opts: FreeOptions, T0: float):
     return state, [1, 1, 0 if s else 1, s, int(opts.ground_friction > 0), 0, 0, float(opts.rolling_resistance > 0)]
 
 
-def _monitor1(q, qd, p, mode, T) -> dict:
+def _monitor1(q, qd, p, mode, T, i=(0.0, 0.0)) -> dict:
     f = free.compiled("monitor")
-    out = f(q, qd, p, mode, T)
+    out = f(q, qd, p, mode, T, i)
     return {k: float(v) for k, v in zip(f.name_out(), out)}
+
+
+N_Q = 6                  # (x, y, phi, x', y', phi'): the mechanical states; the currents follow with the inductance
+
+
+def currents_of(X) -> np.ndarray:
+    """The motors' currents (free.CURRENTS, A) of states X (columns): the rows after the mechanical six,
+    zeros where the current is not a state."""
+    X = np.asarray(X, dtype=float)
+    X2 = X.reshape(X.shape[0], -1)
+    if X2.shape[0] > N_Q:
+        return X2[N_Q:N_Q + len(free.CURRENTS)]
+    return np.zeros((len(free.CURRENTS), X2.shape[1]))
+
+
+def start_currents(x, p, T) -> np.ndarray:
+    """The currents (A) an inductive run starts with: those the drive settles to at the start state x
+    (the algebraic current at the wheels' speeds under the input T)."""
+    return np.array(free.functions()["currents"](x[:3], x[3:6], p, [0] * len(free.MODE_NAMES), T,
+                                                 [0.0] * len(free.CURRENTS))[1]).ravel()
 
 
 # ----------------------------------------------------------------------------------------------
 # integrator
 # ----------------------------------------------------------------------------------------------
 @lru_cache(maxsize=4)
-def _integrator(rtol: float, atol: float, n_out: int = N_OUT, floor: bool = True, motor: bool = False) -> Integrator:
+def _integrator(rtol: float, atol: float, n_out: int = N_OUT, floor: bool = True, motor: bool = False,
+                currents: bool = False) -> Integrator:
     """IDAS on the free model's DAE with the quadratures QUADS; without floor friction and rolling
     resistance (``floor`` False) the floor's three, which are zero there, are left out, so that IDAS's
     error norm and steps are those of the model before the floor had friction; the drive's five
-    only with a ``motor`` (then the floor's are kept: the quadratures are positional)."""
+    only with a ``motor`` (then the floor's are kept: the quadratures are positional).  With
+    ``currents`` (an inductive drive) the states are followed by the currents free.CURRENTS; without
+    it they are not states (zeros in the equations, where they are not used)."""
     floor = floor or motor
     S = free.symbols()
     E = S.e
     tau = ca.SX.sym("tau")
     a0, a1, t0, span = (ca.SX.sym(n) for n in ("a0", "a1", "t0", "span"))
     torque = a0 + a1 * (t0 + tau * span)
-    sub = lambda e: ca.substitute(e, S.torque, torque)
-    x = ca.vertcat(S.q, S.qd)
+    fixed = (lambda e: e) if currents else (lambda e: ca.substitute(e, S.i, ca.DM.zeros(len(free.CURRENTS))))
+    sub = lambda e: fixed(ca.substitute(e, S.torque, torque))
+    x = ca.vertcat(S.q, S.qd, *([S.i] if currents else []))
     gamma, kappa, st, s, st_g, s_g = (S.mode[i] for i in range(6))
     dae = {"x": x, "z": S.z, "p": ca.vertcat(S.p, S.mode, a0, a1, t0, span), "t": tau,
-           "ode": span * ca.vertcat(S.qd, S.z[:3]),
+           "ode": span * ca.vertcat(S.qd, S.z[:3], *([sub(E["di"])] if currents else [])),
            "alg": sub(E["residual"]),
            "quad": span * ca.vertcat(sub(E["power_in"]), 2 * E["D"] - E["slip_power"] - E["floor_power"] - E["roll_power"],
                                      kappa * (1 - st) * s * E["v_s"], kappa * (1 - st) * s * s,
@@ -296,7 +354,8 @@ def _integrator(rtol: float, atol: float, n_out: int = N_OUT, floor: bool = True
 @dataclass(frozen=True)
 class FreeResult(RunOutcome):
     """One run of the free-wheel model.  ``x`` (6, n): x, y (m, wheel centre from the corner), phi
-    (rad, spin, clockwise), their rates; ``mode`` (4, n): gamma, kappa, stick, s; ``work_in`` (J)
+    (rad, spin, clockwise), their rates, then with an inductive drive (8, n) the currents free.CURRENTS
+    (A); ``mode`` (4, n): gamma, kappa, stick, s; ``work_in`` (J)
     work of the torque; ``dissipated`` (J) by the dampers and the corner friction;
     ``slip_distance`` (m) and ``slip_time`` (s) accumulated at the corner; all since t = 0;
     ``tyre_energy`` (J) the elastic energy of a tyre relaxing off the corner (``Release``);
@@ -330,7 +389,7 @@ class FreeResult(RunOutcome):
         f = free.functions()["outputs"]
         n = self.t.size
         p = np.tile(np.array(free_vector(self.params, self.h, self.options))[:, None], (1, n))
-        out = f.map(n)(self.x[:3], self.x[3:], p, self.mode, self.torque[None, :])
+        out = f.map(n)(self.x[:3], self.x[3:N_Q], p, self.mode, self.torque[None, :], currents_of(self.x))
         o = {k: np.array(v).ravel() for k, v in zip(f.name_out(), out)}
         o.update(t=self.t, x=self.x[0], y=self.x[1], phi=self.x[2], torque=self.torque,
                  W_torque=self.work_in, E_dissipated=self.dissipated, slip_distance=self.slip_distance,
@@ -377,14 +436,14 @@ class FreeResult(RunOutcome):
         of the electrical energy from the cart's energy change, its dissipation and the drive's losses."""
         s, m = self.series(), self.options.motor
         q = self.drive_energies
-        summary = {"motor": m.name, "input": "torque", "inductance": False,
+        summary = {"motor": m.name, "input": self.options.drive_input, "inductance": self.options.inductive,
                    "peak_current": float(np.max(np.abs(np.r_[s["i_c"], s["i_o"]]))),
                    "peak_motor_speed": float(np.max(np.abs(np.r_[s["w_m_c"], s["w_m_o"]]))),
                    "saturated": bool(np.any(s["sat_drive"] > 0) or (q is not None and q["TS"][-1] > 0))}
         if q is None:
             return {**summary, **dict.fromkeys(("electrical_energy", "copper_loss", "gear_loss", "friction_loss",
                                                 "time_saturated", "energy_balance_error")), "units": DRIVE_SUMMARY_UNITS}
-        E = s["kinetic"] + s["U_corner"] + s["U_ground"] + s["U_gravity"] + s["E_tyre"]
+        E = s["kinetic"] + s["U_corner"] + s["U_ground"] + s["U_gravity"] + s["E_tyre"] + s["E_magnetic"]
         balance = q["EL"] - (E - E[0] + self.dissipated + q["CU"] + q["GE"] + q["FR"])
         return {**summary, "electrical_energy": float(q["EL"][-1]), "copper_loss": float(q["CU"][-1]),
                 "gear_loss": float(q["GE"][-1]), "friction_loss": float(q["FR"][-1]),
@@ -439,7 +498,7 @@ def evaluate_rules(X, p, mode, T, c_tyre) -> dict:
     n = X.shape[1]
     f = free.compiled("rules", n) if n > 1 else free.compiled("rules")
     out = f(X[:3], X[3:6], np.asarray(c_tyre, float).reshape(1, -1), np.tile(np.array(p)[:, None], (1, n)),
-            np.tile(np.array(mode, float)[:, None], (1, n)), np.asarray(T, float).reshape(1, -1))
+            np.tile(np.array(mode, float)[:, None], (1, n)), np.asarray(T, float).reshape(1, -1), currents_of(X))
     r = dict(zip(f.name_out(), (np.array(v) for v in out)))
     shape = (len(free.MODE_NAMES), len(free.SWITCHES))
     r["next"] = r["next"].reshape(*shape, n, order="F") if n > 1 else r["next"].reshape(*shape, 1)
@@ -516,6 +575,8 @@ class FreeCase(HybridCase):
         self.params, self.h, self.opts, self.integ, self.max_events = params, h, opts, integ, max_events
         self.p = free_vector(params, h, opts)
         self.x0, self.mode0 = start_state(params, h, opts, T0)
+        if opts.inductive:                       # the currents follow the mechanical states
+            self.x0 = np.r_[self.x0, start_currents(self.x0, self.p, T0)]
         self.release: Release | None = None
         self.D_release = 0.0      # J: tyre energy dissipated off the corner by completed releases
         self._accel = free.compiled("accel")
@@ -524,7 +585,7 @@ class FreeCase(HybridCase):
         return self.x0.copy(), list(self.mode0)
 
     def accel(self, x, mode, T):
-        return np.array(self._accel(x[:3], x[3:], self.p, mode, T)).ravel()
+        return np.array(self._accel(x[:3], x[3:N_Q], self.p, mode, T, currents_of(x))).ravel()
 
     def rules(self, t, X, mode, T):
         return evaluate_rules(X, self.p, mode, T, _c_tyre(self.release, t))
@@ -535,7 +596,7 @@ class FreeCase(HybridCase):
     def end(self, kind, t, x, mode, T):
         if kind == "top":
             return "climbed", "top", ""
-        return "invalid", "invalid", describe_invalid(self.params, self.h, _monitor1(x[:3], x[3:], self.p, mode, T)["c"], t)
+        return "invalid", "invalid", describe_invalid(self.params, self.h, _monitor1(x[:3], x[3:N_Q], self.p, mode, T)["c"], t)
 
     def switch(self, kind, t, x, mode, T):
         new, c_after = _switch(kind, evaluate_rules(x[:, None], self.p, mode, [T], _c_tyre(self.release, t)))
@@ -572,7 +633,7 @@ def simulate_free(params: CartParams, h: float, torque_input: TorqueInput, optio
         raise InputError("the free-wheel model takes step and ramp torque inputs")
     h = check_case(params, h, tin, options)
     integ = _integrator(rtol, atol, floor=options.ground_friction > 0 or options.rolling_resistance > 0,
-                        motor=options.motor is not None)
+                        motor=options.motor is not None, currents=options.inductive)
     case = FreeCase(params, h, options, tin.T0, integ, max_events)
     out = engine.run(case, tin, tin.horizon(t_max))
     d = out.data
@@ -662,5 +723,6 @@ FREE_SERIES_UNITS = {
     "v_g": "m/s", "F_floor": "N", "N_g": "N", "floor_slip_distance": "m", "E_floor": "J",
     # the drive train (0 without a motor; _c the climbing wheel's drive, _o the other axle's)
     "i_c": "A", "i_o": "A", "w_m_c": "rad/s", "w_m_o": "rad/s", "T_w_c": "N m", "T_w_o": "N m", "sat_drive": "1",
-    "P_el_drive": "W", "P_cu_drive": "W", "P_gear_drive": "W", "P_fric_drive": "W",
+    "P_el_drive": "W", "P_cu_drive": "W", "P_gear_drive": "W", "P_fric_drive": "W", "v_c": "V", "v_o": "V",
+    "E_magnetic": "J",
 }
