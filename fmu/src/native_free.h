@@ -51,9 +51,9 @@ typedef struct {
     long n_steps, n_rejected, n_rhs, n_windows;
 } NativeFreeResult;
 
-/* output rows: t, the 14 states of the model layer, the integer mode, the torque, the FMU's output
+/* output rows: t, the 16 states of the model layer (MODEL_NX), the integer mode, the torque, the FMU's output
  * E_tyre (J) */
-#define NFREE_NCOL 18
+#define NFREE_NCOL 20
 /* events: ev_t[i] and ev_info[3 i .. 3 i + 2] = kind and its two numbers (NFREE_EV_*) */
 int native_free_climb(const double *p, const NativeFreeOptions *opt, double *ev_t, int *ev_info, int ev_cap,
                       double *out, int out_cap, NativeFreeResult *res, char *msg, int msg_len);

@@ -168,7 +168,8 @@ def _free_options(args, drive=None):
                        approach_speed=getattr(args, "approach_speed", 0.0),
                        ground_friction=getattr(args, "ground_friction", 0.0),
                        rolling_resistance=getattr(args, "rolling_resistance", 0.0),
-                       motor=None if drive is None else drive.motor)
+                       **({} if drive is None else dict(motor=drive.motor, drive_input=drive.input,
+                                                        inductance=drive.inductance)))
 
 
 def _free_backend(args):
@@ -190,7 +191,7 @@ def _drive_args(p, voltage: bool = False):
                         "peak_current (A), peak_motor_speed (rad/s), electrical_energy, copper_loss, gear_loss, "
                         "friction_loss (J), saturated (bool: a current or voltage limit was active), time_saturated (s). "
                         "With the free-wheel options (any backend of the free model) one such drive on each driven "
-                        "axle, its current algebraic (the inductance neglected) and the torque input only")
+                        "axle, the same input (torque command or voltage) to each")
     g.add_argument("--gear-ratio", type=_finite_float, default=None, metavar="N",
                    help="gear ratio N = motor speed / wheel speed (overrides the motor file)")
     g.add_argument("--supply-voltage", type=_finite_float, default=None, metavar="V",
@@ -217,14 +218,17 @@ def _drive(args, threshold: bool = False):
                              "needs --motor FILE.toml (a motor, gearbox and driver)")
         return None
     from ..climb.drive import Drive, load_motor
-    free_model = _free_given(args)
-    if free_model and voltage:
-        raise InputError("--input voltage drives the paper's model only: the free-wheel model's drive takes the "
-                         "wheel torque command (--input step or ramp, --torque in N m)")
     motor = load_motor(args.motor).with_overrides(args.gear_ratio, args.supply_voltage, args.current_limit)
-    # the free-wheel model's drive has the algebraic current (the inductance neglected) always
     return Drive(motor, input="voltage" if voltage else "torque",
-                 inductance=not (args.neglect_inductance or threshold or free_model))
+                 inductance=not (args.neglect_inductance or threshold))
+
+
+def _voltage_input(P, motor, args, t_on: float):
+    """--input voltage: a step at t_on (s) from the voltage that holds the preload T0 at standstill to
+    --voltage V, or a ramp from it at --rate V/s, capped at --voltage."""
+    from ..climb.inputs import TorqueInput
+    return TorqueInput("ramp" if args.rate is not None else "step", T0=motor.rest_voltage(P.T0), T1=args.voltage,
+                       t_on=t_on, rate=args.rate if args.rate is not None else 0.0)
 
 
 def _drive_backend(args, drive):
@@ -236,7 +240,9 @@ def _drive_backend(args, drive):
 
 
 def _drive_lines(summary: dict) -> list[str]:
-    peaks = (f"drive {summary['motor']}: peak current {summary['peak_current']:.3g} A, peak motor speed "
+    how = (f" ({summary['input']} input, current {'a state (inductance)' if summary['inductance'] else 'algebraic'})"
+           if "input" in summary else "")
+    peaks = (f"drive {summary['motor']}{how}: peak current {summary['peak_current']:.3g} A, peak motor speed "
              f"{summary['peak_motor_speed']:.4g} rad/s, ")
     if summary["electrical_energy"] is None:      # a backend that does not integrate the drive's energies
         return [peaks + ("saturated" if summary["saturated"] else "never saturated")
@@ -613,8 +619,11 @@ def _free_climb(args, P, opts):
     runs = {}
     for wheel in wheels:
         o = dataclasses.replace(opts, wheel=wheel)
-        tin = (approach_input(P, args.input, args.torque, args.rate) if o.approach_speed > 0
-               else make_input(P, args.input, args.torque, args.rate))
+        if o.voltage_input:               # from the impact (t = 0) on with an approach, as a torque input
+            tin = _voltage_input(P, o.motor, args, 0.0 if o.approach_speed > 0 else P.t_step)
+        else:
+            tin = (approach_input(P, args.input, args.torque, args.rate) if o.approach_speed > 0
+                   else make_input(P, args.input, args.torque, args.rate))
         runs[wheel] = sim(P, args.step_height, tin, o, t_max=args.t_max)
     return runs
 
@@ -694,10 +703,7 @@ def cmd_climb(args):
         emit(args, out, lines)
         return
     if drive is not None and drive.input == "voltage":
-        from ..climb.inputs import TorqueInput
-        m = drive.motor
-        tin = TorqueInput("ramp" if args.rate is not None else "step", T0=m.rest_voltage(P.T0), T1=args.voltage, t_on=P.t_step,
-                          rate=args.rate if args.rate is not None else 0.0)
+        tin = _voltage_input(P, drive.motor, args, P.t_step)
     else:
         tin = make_input(P, args.input, args.torque, args.rate)
     be = _drive_backend(args, drive)

@@ -685,6 +685,9 @@ def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOpt
     from .thresholds import threshold_result, threshold_scan, verdict_of, make_input
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InputError(f"tolerance must be > 0 N m, got {tol!r}")
+    if options.voltage_input:
+        raise InputError("a threshold search varies the wheel torque command: it takes the torque input, not a "
+                         "voltage input")
     n = 0
 
     def make(T):

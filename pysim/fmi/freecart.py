@@ -66,8 +66,13 @@ STATES = [
                                  "|v_g| while slipping)", 1e-3),
     ("E_floor", "J", "energy dissipated by the floor's friction since t = 0 (part of E_dissipated)", 1.0),
     ("E_roll", "J", "energy dissipated by the other axle's rolling resistance since t = 0 (part of E_dissipated)", 1.0),
+    ("i_c", "A", "armature current of the climbing wheel's motor while it is a state (motor and motor_inductive "
+                 "true, the climbing wheel driven; else 0)", 1.0),
+    ("i_o", "A", "armature current of the other axle's motor while it is a state (motor and motor_inductive "
+                 "true, the other axle driven; else 0)", 1.0),
 ]
-_DUNITS = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2", "J": "W", "s": "1"}
+X_CURRENTS = len(STATES) - 2              # the currents' place in the state vector (free.CURRENTS)
+_DUNITS = {"m": "m/s", "rad": "rad/s", "m/s": "m/s2", "rad/s": "rad/s2", "J": "W", "s": "1", "A": "A/s"}
 
 # outputs of freecart_out, in this order (then the monitor values R_* of freecart.c, not exposed)
 OUTPUTS = [
@@ -110,6 +115,7 @@ INDICATORS = [
     ("z_top", "m", "x: the top is reached where it turns positive"),
 ]
 _MONITOR = ["d", "corner", "F_N_raw", "v_s", "F_stick", "c"]
+_START = ["i_c0", "i_o0"]      # the currents an inductive start takes (free "currents": i_start; 0 without)
 
 
 def variables() -> list[Var]:
@@ -144,9 +150,16 @@ def variables() -> list[Var]:
                            "parameter", "fixed", "exact", start))
         elif name == "motor":
             out.append(Var(name, "pflag", i, None, "a DC motor + gearbox + current-limited driver on each driven "
-                           "axle (motor_* parameters; the current algebraic, the inductance neglected): T is then "
-                           "the driver's torque command at the wheel; false: T is the ideal wheel torque",
+                           "axle (motor_* parameters): T is then the driver's torque command at the wheel, or the "
+                           "motor voltage with motor_voltage; false: T is the ideal wheel torque",
                            "parameter", "fixed", "exact", False))
+        elif name == "motor_voltage":
+            out.append(Var(name, "pflag", i, None, "with motor: the input T is the motor voltage in V (clipped to "
+                           "motor_V_s), not a wheel torque command", "parameter", "fixed", "exact", False))
+        elif name == "motor_inductive":
+            out.append(Var(name, "pflag", i, None, "with motor (and motor_L > 0): the armature currents are the "
+                           "states i_c, i_o (L di/dt = v - R i - k w_m; the torque command through a 1 kHz current "
+                           "loop); false: the current is algebraic", "parameter", "fixed", "exact", False))
         elif name in ("drive_climb", "drive_other"):
             doc = "the torque T acts on the climbing wheel" if name == "drive_climb" else \
                 "the torque T acts on the other axle"
@@ -160,7 +173,7 @@ def variables() -> list[Var]:
     out.append(Var("T", "input", 0, "N.m", "drive torque between cart and each driven wheel (positive climbs)",
                    "input", "continuous", None, P.T0))
     for i, (name, unit, doc, nom) in enumerate(STATES):
-        caus = "output" if i in (0, 1, 2, 6, 7, 8, 9, 10, 11, 12, 13) else "local"
+        caus = "output" if i in (0, 1, 2, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15) else "local"
         out.append(Var(name, "state", i, unit, doc, caus, "continuous", "calculated", nominal=nom))
     for i, (name, unit, _, _) in enumerate(STATES):
         out.append(Var(f"der({name})", "deriv", i, _DUNITS[unit], f"time derivative of {name}", "local",
@@ -185,9 +198,11 @@ def _p_default() -> list[float]:
 
 def _extra() -> list[str]:
     n = len(OUTPUTS) + len(INDICATORS)
-    lines = ["/* positions in the output vector of freecart_out: outputs, indicators, then the monitor values */",
-             f"#define Y_Z_GROUND {len(OUTPUTS)}", f"#define FREE_NRAW {n + len(_MONITOR)}"]
-    lines += [f"#define R_{k.upper()} {n + i}" for i, k in enumerate(_MONITOR)]
+    lines = ["/* positions in the output vector of freecart_out: outputs, indicators, then the monitor values and "
+             "the start currents; the currents' places in the state vector */",
+             f"#define Y_Z_GROUND {len(OUTPUTS)}", f"#define FREE_NRAW {n + len(_MONITOR) + len(_START)}"]
+    lines += [f"#define R_{k.upper()} {n + i}" for i, k in enumerate(_MONITOR + _START)]
+    lines += [f"#define X_{k.upper()} {X_CURRENTS + i}" for i, k in enumerate(free.CURRENTS)]
     lines += ["/* freecart_rules (free.rules): switching functions (free.CONDITIONS), switches (free.SWITCHES), "
               "monitors */", f"#define FREE_NCOND {len(free.CONDITIONS)}", f"#define FREE_NSWITCH {len(free.SWITCHES)}",
               *[f"#define G_{k.upper()} {i}" for i, k in enumerate(free.CONDITIONS)],
@@ -207,13 +222,14 @@ def _decode(mode, lib=ca):
 def _expressions() -> dict:
     f = free.functions()
     x = ca.SX.sym("x", len(STATES))
-    q, qd = x[:3], x[3:6]
+    q, qd, cur = x[:3], x[3:6], x[X_CURRENTS:X_CURRENTS + len(free.CURRENTS)]
     p = ca.SX.sym("p", len(free.PARAM_NAMES))
     mode, T = ca.SX.sym("mode"), ca.SX.sym("T")
     mv = _decode(mode)
-    z = f["accel"](q, qd, p, mv, T)
-    o = f["outputs"](q=q, qd=qd, p=p, mode=mv, T=T)
-    mon = f["monitor"](q=q, qd=qd, p=p, mode=mv, T=T)
+    z = f["accel"](q, qd, p, mv, T, cur)
+    o = f["outputs"](q=q, qd=qd, p=p, mode=mv, T=T, i=cur)
+    mon = f["monitor"](q=q, qd=qd, p=p, mode=mv, T=T, i=cur)
+    currents = f["currents"](q=q, qd=qd, p=p, mode=mv, T=T, i=cur)
     gamma, kappa, st, s, st_g, s_g, st_o, s_o = (mv[i] for i in range(8))
     k = lambda n: p[free.PARAM_NAMES.index(n)]
     # the tyre off the corner (freesim.Release): massless, it relaxes through its damper from the
@@ -227,14 +243,14 @@ def _expressions() -> dict:
                     2 * o["D"] - o["slip_power"] - o["floor_power"] - o["roll_power"] + (1 - kappa) * heat,
                     kappa * (1 - st) * s * o["v_s"], kappa * (1 - st) * s * s,
                     kappa * o["c_d"] + (1 - kappa) * relax,
-                    gamma * (1 - st_g) * s_g * o["v_g"], -o["floor_power"], -o["roll_power"])
-    g = free.rules()(q=q, qd=qd, c_tyre=c_tyre, p=p, mode=mv, T=T)["g"]
+                    gamma * (1 - st_g) * s_g * o["v_g"], -o["floor_power"], -o["roll_power"], currents["di"])
+    g = free.rules()(q=q, qd=qd, c_tyre=c_tyre, p=p, mode=mv, T=T, i=cur)["g"]
     vals = {**{k_: o[k_] for k_ in o}, "vxB": mon["vxB"], "s": kappa * (1 - st) * s, "s_g": gamma * (1 - st_g) * s_g, "s_o": (1 - st_o) * s_o,
             "E_tyre": (1 - kappa) * 0.5 * k_c * c_tyre ** 2,
             **{f"z_{'domain' if kind == 'invalid' else kind}": g[i] - ROOT_SHIFT
                for i, kind in enumerate(free.CONDITIONS)}}
     y = ca.vertcat(*[vals[row[0]] for row in OUTPUTS + INDICATORS])
-    extra = ca.vertcat(*[mon[k] for k in _MONITOR])
+    extra = ca.vertcat(*[mon[k] for k in _MONITOR], currents["i_start"])
     return {"x": x, "u": T, "p": p, "mode": mode, "dx": dx, "y": y, "extra": extra, "f": f}
 
 
@@ -283,7 +299,8 @@ def rules_function(e: dict | None = None) -> ca.Function:
     here: none is written in C."""
     e = e or _expressions()
     x, p, mode, T = e["x"], e["p"], e["mode"], e["u"]
-    R = free.rules()(q=x[:3], qd=x[3:6], c_tyre=x[10], p=p, mode=_decode(mode), T=T)
+    R = free.rules()(q=x[:3], qd=x[3:6], c_tyre=x[10], p=p, mode=_decode(mode), T=T,
+                     i=x[X_CURRENTS:X_CURRENTS + len(free.CURRENTS)])
     nxt = ca.vertcat(*[_encode(R["next"][:, i]) for i in range(len(free.SWITCHES))])
     return ca.Function("freecart_rules", [x, p, mode, T],
                        [ca.densify(R["g"]), ca.densify(nxt), ca.densify(R["c_tyre_next"]),
@@ -321,9 +338,10 @@ def build(out_dir: Path | None = None, only_if_changed: bool = False) -> dict:
 # driver
 # ----------------------------------------------------------------------------------------------
 _REAL_PARAMS = tuple(v.name for v in variables() if v.kind == "param")
-_BOOL_PARAMS = ("drive_climb", "drive_other", "motor")
+_BOOL_PARAMS = ("drive_climb", "drive_other", "motor", *free.DRIVER_FLAGS)
+_X = ("x", "y", "phi", "x_dot", "y_dot", "phi_dot", *free.CURRENTS)     # freesim's state rows (the currents: 0 unless states)
 _READ = ("x", "y", "phi", "x_dot", "y_dot", "phi_dot", "W_torque", "E_dissipated", "slip_distance", "slip_time",
-         "c_tyre", "E_tyre", "floor_slip_distance", "E_floor", "E_roll",
+         "c_tyre", "E_tyre", "floor_slip_distance", "E_floor", "E_roll", *free.CURRENTS,
          "c", "s", "s_g", "s_o", "z_domain", "z_top")
 
 
@@ -400,7 +418,7 @@ class _Windows:
             return None
         why = None
         if t >= self.t_const - 1e-12:      # free.rules' verdict monitors at the sample
-            x = np.array([[out[k]] for k in ("x", "y", "phi", "x_dot", "y_dot", "phi_dot")])
+            x = np.array([[out[k]] for k in _X])
             rules = freesim.evaluate_rules(x, self.p, _mode_of(out), [out["T"]], [out["c_tyre"]])
             if rules["thrown"].ravel()[0] > 0:
                 why = "thrown back"
@@ -422,7 +440,7 @@ def _ends(out: dict) -> str | None:
 
 def _result(params, h, tin, options, rows, events, verdict, invalid_reason, stats, backend):
     t = np.array([r["t"] for r in rows])
-    X = np.array([[r[k] for r in rows] for k in ("x", "y", "phi", "x_dot", "y_dot", "phi_dot")])
+    X = np.array([[r[k] for r in rows] for k in _X[:freesim.N_Q + (len(free.CURRENTS) if options.inductive else 0)]])
     M = np.array([[r[k] for r in rows] for k in ("ground_contact", "corner_contact", "sticking", "s", "floor_sticking",
                                                  "s_g", "axle_held", "s_o")])
     col = lambda k: np.array([r[k] for r in rows])

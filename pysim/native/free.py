@@ -36,7 +36,9 @@ DEFAULT_RTOL = 1e-8            # relative tolerance (absolute 1e-10, as IDAS): e
 DEFAULT_DT_OUT = 1e-3          # s, output grid (events are recorded besides)
 MAX_SEG = 4
 MAX_ENDS = 4
-NCOL = 18                      # t, the 14 states of the model layer, the integer mode, the torque, E_tyre
+NX = len(freecart.STATES)      # the model layer's states
+NCOL = NX + 4                  # t, the states, the integer mode, the torque, E_tyre (NFREE_NCOL of native_free.h)
+C_MODE, C_T, C_E_TYRE = NX + 1, NX + 2, NX + 3
 EV_SWITCH, EV_END, EV_AT_REST, EV_THROWN = 1, 2, 3, 4
 ERR_SIM, ERR_CAP, ERR_START, ERR_CHATTER = -1, -2, -3, -4
 VERDICTS = {0: "undecided", 1: "climbed", 2: "failed", 3: "invalid"}
@@ -137,22 +139,27 @@ def simulate_free_native(params: CartParams, h: float, torque_input: TorqueInput
     if rc != 0:
         raise SimulationError(f"native engine: {text}")
     rows = out[:res.n_out]
-    mode = freecart.mode_parts(rows[:, 15])
+    mode = freecart.mode_parts(rows[:, C_MODE])
+    # freesim's states: the mechanical six, then the currents while they are states
+    X = rows[:, 1:7].T
+    if options.inductive:
+        X = np.vstack([X, rows[:, 1 + freecart.X_CURRENTS:1 + freecart.X_CURRENTS + len(free.CURRENTS)].T])
     events = _events(ev_t, ev_info, res.n_events)
     if len(events) > max_events:
         raise SimulationError(f"more than {max_events} switching events (chattering) by t = {events[-1]['t']:.6g} s")
     verdict = VERDICTS[res.verdict]
     reason = ""
     if verdict == "invalid":
-        x_end = rows[-1, 1:7]
+        x_end = X[:, -1]
         f = free.compiled("monitor")
-        c = float(dict(zip(f.name_out(), f(x_end[:3], x_end[3:], p, mode[:, -1], rows[-1, 16])))["c"])
+        c = float(dict(zip(f.name_out(), f(x_end[:3], x_end[3:6], p, mode[:, -1], rows[-1, C_T],
+                                           freesim.currents_of(x_end)[:, 0])))["c"])
         reason = freesim.describe_invalid(params, h, c, float(rows[-1, 0]))
     stats = {"steps": int(res.n_steps), "rejected_steps": int(res.n_rejected), "rhs_evaluations": int(res.n_rhs),
              "windows": int(res.n_windows), "rtol": rtol, "atol": rtol * 1e-2, "wall_s": time.perf_counter() - wall0}
     return freesim.FreeResult(verdict=verdict, params=params, h=h, torque_input=tin, options=options, events=events,
-                              t=rows[:, 0], x=rows[:, 1:7].T, mode=mode, work_in=rows[:, 7], dissipated=rows[:, 8],
-                              slip_distance=rows[:, 9], slip_time=rows[:, 10], torque=rows[:, 16],
-                              tyre_energy=rows[:, 17], floor_slip_distance=rows[:, 12], floor_dissipated=rows[:, 13],
+                              t=rows[:, 0], x=X, mode=mode, work_in=rows[:, 7], dissipated=rows[:, 8],
+                              slip_distance=rows[:, 9], slip_time=rows[:, 10], torque=rows[:, C_T],
+                              tyre_energy=rows[:, C_E_TYRE], floor_slip_distance=rows[:, 12], floor_dissipated=rows[:, 13],
                               rolling_dissipated=rows[:, 14],
                               stats=stats, invalid_reason=reason, backend="native")

@@ -41,7 +41,7 @@ def test_stick_mode_is_the_papers_model(seed):
     thd, cd = rng.normal(0, 0.5), rng.normal(0, 0.02)
     T, contact = 0.5 + 4 * rng.random(), int(rng.integers(0, 2))
     q, qd = _polar_to_free(th, c, thd, cd)
-    z = np.array(free.functions()["accel"](q, qd, free_vector(MASSLESS, H16, FreeOptions()), [contact, 1, 1, 0, 0, 0, 0, 0], T)).ravel()
+    z = np.array(free.functions()["accel"](q, qd, free_vector(MASSLESS, H16, FreeOptions()), [contact, 1, 1, 0, 0, 0, 0, 0], T, [0, 0])).ravel()
     pp = param_vector(P, H16)
     thdd, cdd = np.array(model.functions()["accel"]([th, c], [thd, cd], pp, contact, T)).ravel()
     R, Rd, Rdd = P.r - c, -cd, -cdd
@@ -179,7 +179,7 @@ def test_rigid_statics_by_force_balance(wheel, drive):
     for T in (0.9 * Ts, 0.95 * Ts):
         q, mode = equilibrium_free(stiff, H16, opts, T)
         assert mode[0] == 1
-        d.append(float(mon(q, np.zeros(3), p, list(mode), T)[0]))
+        d.append(float(mon(q, np.zeros(3), p, list(mode), T, [0, 0])[0]))
     T0 = 0.9 * Ts - d[0] * (0.05 * Ts) / (d[1] - d[0])          # d is linear in T: extrapolate to d = 0
     assert T0 == pytest.approx(Ts, rel=2e-4)
 

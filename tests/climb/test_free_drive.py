@@ -101,13 +101,6 @@ def test_cli_climb_with_a_motor_and_corner_friction():
     assert out["t_top"] == pytest.approx(ref["t_top"], abs=1e-9)
 
 
-def test_cli_refuses_a_voltage_input_in_the_free_model():
-    r = _cli("climb", "--step-height", "0.016", "--corner-friction", "1.2", "--motor", "maxon_353297",
-             "--input", "voltage", "--voltage", "6")
-    assert r.returncode == 2 and "Traceback" not in r.stderr
-    assert "--input voltage drives the paper's model only" in r.stderr
-
-
 def test_no_motor_is_the_ideal_source_bit_for_bit():
     """Without a motor the parameter vector's motor part is unused: changing it changes nothing."""
     from pysim.climb import free, freesim
@@ -121,11 +114,11 @@ def test_no_motor_is_the_ideal_source_bit_for_bit():
     other = list(p)
     for n in free.MOTOR_PARAMS:
         other[free.PARAM_NAMES.index(n)] *= 3.0
-    a = np.array(f(x, xd, p, mode, 3.0)).ravel()
-    b = np.array(f(x, xd, other, mode, 3.0)).ravel()
+    a = np.array(f(x, xd, p, mode, 3.0, [0, 0])).ravel()
+    b = np.array(f(x, xd, other, mode, 3.0, [0, 0])).ravel()
     assert np.array_equal(a, b)
     with_motor = dataclasses.replace(FreeOptions(mu=1.2), motor=D.load_motor("maxon_353297"))
-    c = np.array(f(x, xd, freesim.free_vector(P, H16, with_motor), mode, 3.0)).ravel()
+    c = np.array(f(x, xd, freesim.free_vector(P, H16, with_motor), mode, 3.0, [0, 0])).ravel()
     assert not np.allclose(a, c)                  # and a motor does change the accelerations
 
 

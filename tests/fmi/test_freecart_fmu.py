@@ -72,7 +72,7 @@ def reference_at(r, tq):
     ends = []
     for k in (slice(0, n - 1), slice(1, n)):
         X = r.x[:, k]
-        A = np.array(acc(X[:3], X[3:], p, r.mode[:, :-1], r.torque[None, :-1]))[:3]
+        A = np.array(acc(X[:3], X[3:], p, r.mode[:, :-1], r.torque[None, :-1], np.zeros((2, n - 1))))[:3]
         ends.append((X, np.vstack([X[3:], A])))
     (Y0, F0), (Y1, F1) = ends
     out = np.empty((6, tq.size))

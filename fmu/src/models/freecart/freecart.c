@@ -11,7 +11,8 @@
  *
  * Model fields: x = (x, y, phi, x', y', phi', W_torque, E_dissipated, slip_distance, slip_time,
  * c_tyre: the tyre's own compression, = c on the corner, relaxing off it as freesim.Release,
- * floor_slip_distance, E_floor, E_roll), u[0] = drive torque T (N m), aux[0] = V_approach (m/s).
+ * floor_slip_distance, E_floor, E_roll, i_c, i_o: the motors' currents while they are states, else 0),
+ * u[0] = drive torque T (N m; the motor voltage in V with motor_voltage), aux[0] = V_approach (m/s).
  * The mode is one integer: bit 0 gamma (ground contact), bit 1 kappa (corner contact), bit 2 stick,
  * bit 3 slip direction s = +1, bit 4 s = -1, bit 5 stick on the floor, bits 6/7 floor slip direction
  * +1/-1, bit 8 the other axle held, bits 9/10 its rolling direction +1/-1 (the generated functions
@@ -237,6 +238,8 @@ static int equilibrium(Model *m, char *msg, int n) {
             return -1;
         }
         x[10] = raw[R_C];                                 /* the tyre's compression is the corner's */
+        x[X_I_C] = raw[R_I_C0];                           /* inductive currents: settled under T (else 0) */
+        x[X_I_O] = raw[R_I_O0];
         memcpy(m->x, x, sizeof x);
         m->mode = mode;
         return 0;
@@ -276,6 +279,8 @@ static int approach(Model *m, char *msg, int n) {
     }
     s = fabs(raw[R_V_S]) > FREE_VS_BAND ? sign(raw[R_V_S]) : 0.0;
     x[10] = raw[R_C];                                     /* 0: touching */
+    x[X_I_C] = raw[R_I_C0];                               /* inductive currents: settled at the start speeds */
+    x[X_I_O] = raw[R_I_O0];
     memcpy(m->x, x, sizeof x);
     m->mode = encode(1, 1, s == 0.0, s, floor_friction(m), 0, rolling_resistance(m) ? 1.0 : 0.0);   /* rolling: the floor
                                                                        sticks, the other axle rolls forward */
