@@ -6,6 +6,10 @@
 #include "solver.h"
 
 #define N MODEL_NX
+#ifndef MODEL_NX_NORM
+#define MODEL_NX_NORM MODEL_NX    /* the error norm is the root of the sum of squares over MODEL_NX_NORM: a model may
+                                     count states that are zero in most of its runs out of the mean */
+#endif
 #define MAX_STEPS 2000000L
 #define MAX_EVENTS_PER_CALL 1000
 
@@ -60,7 +64,7 @@ static int dp_step(Solver *s, Model *m, double t, const double *y, const double 
         double ei = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) / sc;
         e += ei * ei;
     }
-    *err = sqrt(e / N);
+    *err = sqrt(e / MODEL_NX_NORM);
     return isfinite(*err) ? 0 : -1;
 }
 

@@ -203,6 +203,9 @@ def _extra() -> list[str]:
              f"#define Y_Z_GROUND {len(OUTPUTS)}", f"#define FREE_NRAW {n + len(_MONITOR) + len(_START)}"]
     lines += [f"#define R_{k.upper()} {n + i}" for i, k in enumerate(_MONITOR + _START)]
     lines += [f"#define X_{k.upper()} {X_CURRENTS + i}" for i, k in enumerate(free.CURRENTS)]
+    # the Dormand-Prince error norm's mean over the states before the currents (which are 0 unless the
+    # drive is inductive): a run without them takes the steps it took before they were states
+    lines += [f"#define MODEL_NX_NORM {X_CURRENTS}"]
     lines += ["/* freecart_rules (free.rules): switching functions (free.CONDITIONS), switches (free.SWITCHES), "
               "monitors */", f"#define FREE_NCOND {len(free.CONDITIONS)}", f"#define FREE_NSWITCH {len(free.SWITCHES)}",
               *[f"#define G_{k.upper()} {i}" for i, k in enumerate(free.CONDITIONS)],

@@ -19,8 +19,8 @@ import fmpy  # noqa: E402  (pinned)
 
 from pysim.climb import free, inputs                                 # noqa: E402
 from pysim.climb.drive import load_motor                             # noqa: E402
-from pysim.climb.freesim import (FreeOptions, approach_input, equilibrium_free, free_vector,  # noqa: E402
-                                 rigid_static_free, simulate_free)
+from pysim.climb.freesim import (FreeOptions, approach_input, currents_of, equilibrium_free,  # noqa: E402
+                                 free_vector, rigid_static_free, simulate_free)
 from pysim.climb.params import WILHELM2007 as P                      # noqa: E402
 from pysim.fmi import freecart                                       # noqa: E402
 
@@ -36,7 +36,11 @@ CASES = {
     "b": (STEP, FreeOptions(mu=1.2)),                                    # slips at once, climbs
     "c": (approach_input(P, "step", 2.0), FreeOptions(mu=100.0, approach_speed=0.1)),   # thrown back
     # a real drive (the maxon example, its current limit lowered so that the driver saturates): slips, sticks, climbs
-    "d": (STEP, FreeOptions(mu=1.2, motor=load_motor("maxon_353297").with_overrides(current_limit=3.3))),
+    "d": (STEP, FreeOptions(mu=1.2, motor=load_motor("maxon_353297").with_overrides(current_limit=3.3),
+                            inductance=False)),
+    # the same motor on a voltage step (from the 0.24 V that holds the preload to 1.6 V), its current a state
+    "e": (inputs.step(1.6, T0=load_motor("maxon_353297").rest_voltage(0.73), t_on=3.0),
+          FreeOptions(mu=1.2, motor=load_motor("maxon_353297"), drive_input="voltage")),
 }
 SWITCHES = ("lift-off", "touch-down", "corner contact", "corner released", "stick", "slip +", "slip -")
 
@@ -63,19 +67,22 @@ def run_fmu(case, **kw):
 
 def reference_at(r, tq):
     """The reference's states at times tq: cubic Hermite on its samples with the derivatives
-    (velocities, accelerations), both ends of an interval in the mode and torque of its left sample
-    (a switch is recorded twice, in the old mode at the end of one interval and in the new mode at
-    the start of the next)."""
+    (velocities, accelerations; the currents' rates where they are states), both ends of an interval
+    in the mode and torque of its left sample (a switch is recorded twice, in the old mode at the end
+    of one interval and in the new mode at the start of the next)."""
     n = r.t.size
     acc = free.compiled("accel", n - 1)
+    rates = free.compiled("currents", n - 1)
     p = np.tile(np.array(free_vector(r.params, r.h, r.options))[:, None], (1, n - 1))
     ends = []
     for k in (slice(0, n - 1), slice(1, n)):
         X = r.x[:, k]
-        A = np.array(acc(X[:3], X[3:], p, r.mode[:, :-1], r.torque[None, :-1], np.zeros((2, n - 1))))[:3]
-        ends.append((X, np.vstack([X[3:], A])))
+        args = (X[:3], X[3:6], p, r.mode[:, :-1], r.torque[None, :-1], currents_of(X))
+        A = np.array(acc(*args))[:3]
+        di = [np.array(rates(*args)[0])] if X.shape[0] > 6 else []
+        ends.append((X, np.vstack([X[3:], A, *di])))
     (Y0, F0), (Y1, F1) = ends
-    out = np.empty((6, tq.size))
+    out = np.empty((r.x.shape[0], tq.size))
     for j, t in enumerate(tq):
         i = min(max(int(np.searchsorted(r.t, t, side="right")) - 1, 0), n - 2)
         while r.t[i + 1] <= r.t[i]:
@@ -93,7 +100,8 @@ def state_errors(r, f) -> np.ndarray:
     relative to the state's range in the reference."""
     tq = f.t[f.t <= min(r.t[-1], f.t[-1])]
     err = np.max(np.abs(reference_at(r, tq) - f.x[:, :tq.size]), axis=1)
-    return err / np.ptp(r.x, axis=1)
+    span = np.ptp(r.x, axis=1)
+    return err / np.where(span > 0, span, 1.0)          # a state that stays put (an axle's unused current): absolute
 
 
 def switches(res):
@@ -248,7 +256,23 @@ def test_d_a_motor_acts_as_in_idas(fmus):
     assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
     assert math.isclose(f.work_in[-1], r.work_in[-1], rel_tol=1e-6)
     real, flags = freecart.parameter_values(P, H, CASES["d"][1])
-    assert flags["motor"] and real["motor_I_max"] == 3.3
+    assert flags["motor"] and real["motor_I_max"] == 3.3 and not flags["motor_inductive"]
+
+
+def test_e_a_voltage_step_with_the_inductive_current_acts_as_in_idas(fmus):
+    """The voltage input and the current as a state are in the generated equations: the FMU's states
+    i_c, i_o (its start: the current settled under the preload's voltage) follow IDAS's currents."""
+    r, f = reference("e"), run_fmu("e")
+    assert r.verdict == f.verdict == "climbed"
+    assert r.x.shape[0] == f.x.shape[0] == 8
+    assert f.x[6, 0] == pytest.approx(load_motor("maxon_353297").rest_voltage(0.73) / 0.365, rel=1e-12)
+    assert len(switches(f)) >= 3
+    assert assert_same_events(r, f, 1e-8) < 1e-8
+    assert abs(f.t_top - r.t_top) < 2e-8
+    assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
+    assert math.isclose(f.work_in[-1], r.work_in[-1], rel_tol=1e-6)
+    real, flags = freecart.parameter_values(P, H, CASES["e"][1])
+    assert flags["motor"] and flags["motor_voltage"] and flags["motor_inductive"]
 
 
 def test_bad_parameters_are_refused(fmus):
