@@ -23,12 +23,15 @@ climbs, the front axle rolls on the upper ground), ``drive_climb`` and ``drive_o
 torque T acts: on the climbing wheel, on the other axle), ``mu_g`` (floor friction coefficient) and
 ``c_rr`` (rolling resistance coefficient of the other axle), then the drive train: ``motor`` (1: a DC
 motor + gearbox + current-limited driver of ``pysim.climb.drive`` on each driven axle, 0: the ideal
-torque source, exactly) and its values ``motor_R`` ... ``motor_I_max`` (drive.MOTOR_NAMES).  With a
-motor, T is the driver's torque command at the wheel; each driven wheel gets drive.drive_terms' wheel
-torque at its own speed relative to the cart (the climbing wheel phi' + al', the other axle
-x_o'/r + al'), the current algebraic (the inductance neglected, L = 0), and the rotor and gearbox
-add J_r w^2 / 2 (J_r = J_m N^2 + J_g) to the kinetic energy, so the reflected inertia acts on the
-wheel's spin.  The statics take the drive's wheel torque at standstill.
+torque source, exactly), its values ``motor_R`` ... ``motor_I_max`` (drive.MOTOR_NAMES) and the
+driver's variant DRIVER_FLAGS: ``motor_voltage`` (1: T is the motor voltage in V; 0: the driver's
+wheel torque command in N m) and ``motor_inductive`` (1: the currents CURRENTS are states, the last
+input of every function here, with the rates ``currents`` gives; 0: the current is algebraic and
+that input unused).  Each driven wheel gets drive.drive_terms' wheel torque (drive.drive_variants)
+at its own speed relative to the cart (the climbing wheel phi' + al', the other axle x_o'/r + al'),
+and the rotor and gearbox add J_r w^2 / 2 (J_r = J_m N^2 + J_g) to the kinetic energy, so the
+reflected inertia acts on the wheel's spin.  The statics take the drive's wheel torque at standstill
+with the current settled.
 
 The equations of motion follow from the Lagrangian by automatic differentiation; in stick the
 constraint is adjoined with its multiplier:

@@ -22,6 +22,7 @@ wheel can no longer reach the corner.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -680,14 +681,17 @@ def min_torque_free(params: CartParams, h: float, options: FreeOptions = FreeOpt
     seen to climb, ``all_above`` the torque above which every scanned torque climbs, ``windows`` the
     climbing stretches below it.  A run that stays undecided (with slip the wheel can keep stick-slipping
     against the corner, neither climbing nor coming to rest) counts as not climbing and its torque is
-    listed in ``undecided``: every bracket's lower end then reads "does not climb".
-    ``simulate`` (default ``simulate_free``) runs one climb: another toolchain's, e.g. the FMU's."""
+    listed in ``undecided``: every bracket's lower end then reads "does not climb".  With a motor the
+    search takes the torque input and the current algebraic (``inductance`` False, as every threshold
+    search of the paper's model).  ``simulate`` (default ``simulate_free``) runs one climb: another toolchain's, e.g. the FMU's."""
     from .thresholds import threshold_result, threshold_scan, verdict_of, make_input
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InputError(f"tolerance must be > 0 N m, got {tol!r}")
     if options.voltage_input:
         raise InputError("a threshold search varies the wheel torque command: it takes the torque input, not a "
                          "voltage input")
+    # the current algebraic in every threshold search, as in the paper's model (drive.Drive.barrier_torque)
+    options = dataclasses.replace(options, inductance=False)
     n = 0
 
     def make(T):

@@ -80,7 +80,7 @@ def reference_at(r, tq):
         args = (X[:3], X[3:6], p, r.mode[:, :-1], r.torque[None, :-1], currents_of(X))
         A = np.array(acc(*args))[:3]
         di = [np.array(rates(*args)[0])] if X.shape[0] > 6 else []
-        ends.append((X, np.vstack([X[3:], A, *di])))
+        ends.append((X, np.vstack([X[3:6], A, *di])))
     (Y0, F0), (Y1, F1) = ends
     out = np.empty((r.x.shape[0], tq.size))
     for j, t in enumerate(tq):
@@ -101,7 +101,8 @@ def state_errors(r, f) -> np.ndarray:
     tq = f.t[f.t <= min(r.t[-1], f.t[-1])]
     err = np.max(np.abs(reference_at(r, tq) - f.x[:, :tq.size]), axis=1)
     span = np.ptp(r.x, axis=1)
-    return err / np.where(span > 0, span, 1.0)          # a state that stays put (an axle's unused current): absolute
+    # a state that stays put (the undriven axle's current: 0, IDAS's corrector leaves 1e-24 A): absolute
+    return err / np.where(span > 1e-9, span, 1.0)
 
 
 def switches(res):
@@ -244,17 +245,24 @@ def test_standing_start_is_freesims_equilibrium(fmus):
             out["s_g"], out["axle_held"], out["s_o"]) == mode
 
 
-def test_d_a_motor_acts_as_in_idas(fmus):
-    """The drive train is in the generated equations: the FMU follows IDAS with a motor whose driver
-    saturates (current limit) through slip, stick and lift-off."""
-    r, f = reference("d"), run_fmu("d")
+def _driven_case_as_in_idas(case):
+    """A driven case's FMU run against IDAS: verdict, switches, top, states (the currents too where they
+    are states) and the drive's work."""
+    r, f = reference(case), run_fmu(case)
     assert r.verdict == f.verdict == "climbed"
-    assert r.summary()["drive"]["saturated"]
     assert len(switches(f)) >= 3
     assert assert_same_events(r, f, 1e-8) < 1e-8
     assert abs(f.t_top - r.t_top) < 2e-8
     assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
     assert math.isclose(f.work_in[-1], r.work_in[-1], rel_tol=1e-6)
+    return r, f
+
+
+def test_d_a_motor_acts_as_in_idas(fmus):
+    """The drive train is in the generated equations: the FMU follows IDAS with a motor whose driver
+    saturates (current limit) through slip, stick and lift-off."""
+    r, f = _driven_case_as_in_idas("d")
+    assert r.summary()["drive"]["saturated"]
     real, flags = freecart.parameter_values(P, H, CASES["d"][1])
     assert flags["motor"] and real["motor_I_max"] == 3.3 and not flags["motor_inductive"]
 
@@ -262,15 +270,9 @@ def test_d_a_motor_acts_as_in_idas(fmus):
 def test_e_a_voltage_step_with_the_inductive_current_acts_as_in_idas(fmus):
     """The voltage input and the current as a state are in the generated equations: the FMU's states
     i_c, i_o (its start: the current settled under the preload's voltage) follow IDAS's currents."""
-    r, f = reference("e"), run_fmu("e")
-    assert r.verdict == f.verdict == "climbed"
+    r, f = _driven_case_as_in_idas("e")
     assert r.x.shape[0] == f.x.shape[0] == 8
     assert f.x[6, 0] == pytest.approx(load_motor("maxon_353297").rest_voltage(0.73) / 0.365, rel=1e-12)
-    assert len(switches(f)) >= 3
-    assert assert_same_events(r, f, 1e-8) < 1e-8
-    assert abs(f.t_top - r.t_top) < 2e-8
-    assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
-    assert math.isclose(f.work_in[-1], r.work_in[-1], rel_tol=1e-6)
     real, flags = freecart.parameter_values(P, H, CASES["e"][1])
     assert flags["motor"] and flags["motor_voltage"] and flags["motor_inductive"]
 
