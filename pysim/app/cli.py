@@ -189,7 +189,8 @@ def _drive_args(p, voltage: bool = False):
                         "shipped example by name, e.g. maxon_353297); the torque input becomes the driver's wheel "
                         "torque command, delivered only inside the motor's torque-speed envelope. JSON 'drive': "
                         "peak_current (A), peak_motor_speed (rad/s), electrical_energy, copper_loss, gear_loss, "
-                        "friction_loss (J), saturated (bool: a current or voltage limit was active), time_saturated (s). "
+                        "friction_loss (J), saturated (bool: a current or voltage limit was active), time_saturated (s), "
+                        "input (torque or voltage), inductance (bool: the current a state). "
                         "With the free-wheel options (any backend of the free model) one such drive on each driven "
                         "axle, the same input (torque command or voltage) to each")
     g.add_argument("--gear-ratio", type=_finite_float, default=None, metavar="N",

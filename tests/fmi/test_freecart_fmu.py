@@ -42,6 +42,9 @@ CASES = {
     "e": (inputs.step(1.6, T0=load_motor("maxon_353297").rest_voltage(0.73), t_on=3.0),
           FreeOptions(mu=1.2, motor=load_motor("maxon_353297"), drive_input="voltage")),
 }
+# measured on case e (the stiff current state): IDAS's top at rtol 1e-10 is 2.0e-8 s early, at 1e-11 3.3e-9 s,
+# at 1e-12 1.4e-9 s against the FMU's and native's 5.8466527794 s (the same to 6e-11 s from rtol 1e-8 to 1e-12)
+REF_TOL_CASE = {"e": {"rtol": 1e-12, "atol": 1e-14}}
 SWITCHES = ("lift-off", "touch-down", "corner contact", "corner released", "stick", "slip +", "slip -")
 
 
@@ -56,7 +59,7 @@ _refs: dict = {}
 def reference(case):
     if case not in _refs:
         tin, opts = CASES[case]
-        _refs[case] = simulate_free(P, H, tin, opts, **REF_TOL)
+        _refs[case] = simulate_free(P, H, tin, opts, **REF_TOL_CASE.get(case, REF_TOL))
     return _refs[case]
 
 
