@@ -164,7 +164,8 @@ def _motor(motor):
 def climb_free(cart: CartParams, h: float, torque: float, input: str = "step", *, rate: float | None = None,
                corner_friction: float = _freesim.MU_NO_SLIP, approach_speed: float = 0.0, wheel: str = "front",
                drive: str = "front", ground_friction: float = 0.0, rolling_resistance: float = 0.0,
-               motor=None, t_max: float | None = None, backend: str = _backends.DEFAULT) -> FreeResult:
+               motor=None, inductance: bool = True, t_max: float | None = None,
+               backend: str = _backends.DEFAULT) -> FreeResult:
     """One climb with the free-wheel model (docs/free_model.md): Coulomb friction at the corner
     (``corner_friction``, 1), a corner the tyre may leave and hit again, an approach at
     ``approach_speed`` (m/s; the torque input then starts at the impact), the ``wheel`` that meets the
@@ -175,11 +176,20 @@ def climb_free(cart: CartParams, h: float, torque: float, input: str = "step", *
     with the slip distance (m) and time (s), the floor's slip (m) and heat (J).  ``motor`` (a
     ``drive.Motor``, or a motor file / shipped name as ``drive.load_motor`` takes it) puts a DC motor,
     gearbox and driver on each driven axle (``torque`` is then the driver's command at the wheel; the
-    summary's ``drive`` block has its peaks, energies and losses); None: the ideal torque source."""
+    summary's ``drive`` block has its peaks, energies and losses), its current a state with the motor's
+    inductance (``inductance`` False: algebraic); ``input="voltage"`` with a motor: ``torque`` is then
+    the motor voltage V (V), a step from the voltage that holds the preload at standstill (or with
+    ``rate``, V/s, a ramp); None: the ideal torque source."""
+    voltage = input == "voltage"
     opts = FreeOptions(mu=corner_friction, wheel=wheel, drive=drive, approach_speed=approach_speed,
-                       ground_friction=ground_friction, rolling_resistance=rolling_resistance, motor=_motor(motor))
-    tin = (_freesim.approach_input(cart, input, torque, rate) if approach_speed > 0
-           else _thresholds.make_input(cart, input, torque, rate))
+                       ground_friction=ground_friction, rolling_resistance=rolling_resistance, motor=_motor(motor),
+                       drive_input="voltage" if voltage else "torque", inductance=inductance)
+    if voltage:
+        from .climb.drive import voltage_input
+        tin = voltage_input(opts.motor, cart.T0, torque, 0.0 if approach_speed > 0 else cart.t_step, rate)
+    else:
+        tin = (_freesim.approach_input(cart, input, torque, rate) if approach_speed > 0
+               else _thresholds.make_input(cart, input, torque, rate))
     return _backends.simulate("free", cart, h, tin, backend, options=opts, t_max=t_max)
 
 

@@ -227,9 +227,8 @@ def _drive(args, threshold: bool = False):
 def _voltage_input(P, motor, args, t_on: float):
     """--input voltage: a step at t_on (s) from the voltage that holds the preload T0 at standstill to
     --voltage V, or a ramp from it at --rate V/s, capped at --voltage."""
-    from ..climb.inputs import TorqueInput
-    return TorqueInput("ramp" if args.rate is not None else "step", T0=motor.rest_voltage(P.T0), T1=args.voltage,
-                       t_on=t_on, rate=args.rate if args.rate is not None else 0.0)
+    from ..climb.drive import voltage_input
+    return voltage_input(motor, P.T0, args.voltage, t_on, args.rate)
 
 
 def _drive_backend(args, drive):

@@ -43,7 +43,7 @@ from ..core.resources import motors_dir
 from .params import Spec, check_value
 
 __all__ = ["peak", "c_model", "c_parameters", "c_layout", "C_FLAGS", "C_STATES", "C_UNLIMITED", "W_F", "W_C", "MOTOR_SPECS", "MOTOR_NAMES", "INPUTS", "Motor", "load_motor", "motor_names",
-           "resolve_motor", "drive_terms", "drive_variants", "wheel_torque_function", "steady_wheel_torque", "DRIVE_SERIES_UNITS",
+           "resolve_motor", "drive_terms", "drive_variants", "voltage_input", "wheel_torque_function", "steady_wheel_torque", "DRIVE_SERIES_UNITS",
            "DRIVE_SUMMARY_UNITS"]
 
 W_F = 1.0                       # rad/s, regularisation speed of the motor's Coulomb friction
@@ -141,6 +141,15 @@ class Motor:
             return v if math.isfinite(v) else None      # JSON has no inf: null = unlimited
         return {"name": self.name, **{k: num(v) for k, v in self.values().items()},
                 "J_reflected": self.J_reflected, "T_f": self.T_f, "stall_wheel_torque": num(self.stall_wheel_torque())}
+
+
+def voltage_input(motor: Motor, T0: float, V: float, t_on: float, rate: float | None = None):
+    """The driver's voltage input (an ``inputs.TorqueInput`` whose values are volts): from the voltage
+    that holds the preload torque T0 (N m) at standstill, a step at t_on (s) to V (V), or with ``rate``
+    (V/s) a ramp from there capped at V."""
+    from .inputs import TorqueInput
+    return TorqueInput("ramp" if rate is not None else "step", T0=motor.rest_voltage(T0), T1=V, t_on=t_on,
+                       rate=rate if rate is not None else 0.0)
 
 
 def motor_names() -> list[str]:

@@ -144,7 +144,9 @@ def symbols() -> FreeSymbols:
     # (relative to the cart), so J_r = J_m N^2 + J_g adds J_r w^2 / 2 to the kinetic energy
     motor = P["motor"] == 1
     mp = ca.vertcat(*[p[PARAM_NAMES.index(n)] for n in MOTOR_PARAMS])
-    volt, ind = P["motor_voltage"], P["motor_inductive"]
+    # the current is a state only with an inductance (motor_inductive with motor_L = 0 is the algebraic current)
+    volt = P["motor_voltage"]
+    ind = ca.if_else(ca.logic_and(P["motor_inductive"] == 1, P["motor_L"] > 0), 1, 0)
     w_c, w_o = rate(ang_c), rate(ang_o)
     d_c, d_o = (drive_variants(T, w, i, mp, volt, ind) for w, i in ((w_c, cur[0]), (w_o, cur[1])))
     d_r = drive_variants(T, ca.SX(0), ca.SX(0), mp, volt, 0)       # at standstill, the current settled
@@ -161,7 +163,7 @@ def symbols() -> FreeSymbols:
     power_in = P["drive_climb"] * T_c * w_c + P["drive_other"] * T_o * w_o
     dc, do = P["drive_climb"], P["drive_other"]
     on = ca.if_else(motor, 1, 0)
-    inductive = on * ca.if_else(ind == 1, 1, 0)
+    inductive = on * ind
     L_m = mp[MOTOR_NAMES.index("L")]
     drive_out = {"i_c": on * dc * d_c["i"], "i_o": on * do * d_o["i"], "w_m_c": on * dc * d_c["w_m"],
                  "w_m_o": on * do * d_o["w_m"], "T_w_c": dc * T_c, "T_w_o": do * T_o,

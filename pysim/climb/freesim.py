@@ -188,9 +188,8 @@ def check_case(params: CartParams, h, tin: TorqueInput, opts: FreeOptions) -> fl
     # a voltage input is checked as the wheel torque it gives at standstill
     volts = (lambda u: f"{u:g} V (a wheel torque of {opts.rest_torque(u):.4g} N m at standstill)") \
         if opts.voltage_input else (lambda u: f"{u:g} N m")
-    for what, u in {"preload T0": tin.T0, "torque": tin.T1}.items():
+    for what, u in (("preload T0", tin.T0), ("voltage" if opts.voltage_input else "torque", tin.T1)):
         if abs(opts.rest_torque(u)) > limit:
-            what = {"torque": "voltage"}.get(what, what) if opts.voltage_input else what
             raise DomainError(f"{what} = {volts(u)} is beyond the plausible range |T| <= {limit:.4g} N m "
                               f"({TORQUE_LIMIT_FACTOR:g} m g r)")
     if opts.approach_speed == 0:

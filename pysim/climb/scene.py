@@ -133,8 +133,9 @@ def scene_from_free(result) -> Scene:
     the corner)."""
     s = result.series()
     P, o, tin = result.params, result.options, result.torque_input
-    drive = (f"ramp {tin.T0:g} -> {tin.T1:g} N m at {tin.rate:g} N m/s" if tin.kind == "ramp"
-             else f"step {tin.T0:g} -> {tin.T1:g} N m at {tin.t_on:g} s")
+    u = "V" if o.voltage_input else "N m"            # a voltage input's values are volts
+    drive = (f"ramp {tin.T0:g} -> {tin.T1:g} {u} at {tin.rate:g} {u}/s" if tin.kind == "ramp"
+             else f"step {tin.T0:g} -> {tin.T1:g} {u} at {tin.t_on:g} s")
     extra = [f"mu = {o.mu:g}"] + ([f"approach {o.approach_speed:g} m/s"] if o.approach_speed else []) + \
             ([f"{o.wheel} wheel climbs"] if o.wheel != "front" else []) + ([f"{o.drive} drive"] if o.drive != "front" else [])
     title = f"{P.name}: h = {result.h * 1e3:.3g} mm, {drive}, {', '.join(extra)}: {result.verdict}"

@@ -157,7 +157,7 @@ def variables() -> list[Var]:
             out.append(Var(name, "pflag", i, None, "with motor: the input T is the motor voltage in V (clipped to "
                            "motor_V_s), not a wheel torque command", "parameter", "fixed", "exact", False))
         elif name == "motor_inductive":
-            out.append(Var(name, "pflag", i, None, "with motor (and motor_L > 0): the armature currents are the "
+            out.append(Var(name, "pflag", i, None, "with motor and motor_L > 0: the armature currents are the "
                            "states i_c, i_o (L di/dt = v - R i - k w_m; the torque command through a 1 kHz current "
                            "loop); false: the current is algebraic", "parameter", "fixed", "exact", False))
         elif name in ("drive_climb", "drive_other"):

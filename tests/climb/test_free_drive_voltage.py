@@ -175,3 +175,14 @@ def test_cli_climbs_on_a_voltage_step_as_the_api(neglect):
     ref = run(MAXON, 1.6, inductance=not neglect).summary()
     assert out["t_top"] == pytest.approx(ref["t_top"], abs=1e-9)
     assert out["drive"]["peak_current"] == pytest.approx(ref["drive"]["peak_current"], rel=1e-12)
+
+
+def test_api_takes_the_voltage_input_and_the_inductance():
+    import pysim
+    r = pysim.climb_free(P, H16, 1.6, "voltage", corner_friction=1.2, motor="maxon_353297", backend="casadi")
+    assert r.t_top == run(MAXON, 1.6).t_top and r.x.shape[0] == 8
+    a = pysim.climb_free(P, H16, 1.6, "voltage", corner_friction=1.2, motor="maxon_353297", inductance=False,
+                         backend="casadi")
+    assert a.t_top == run(MAXON, 1.6, inductance=False).t_top and a.x.shape[0] == 6
+    with pytest.raises(InputError, match="a voltage input needs a motor"):
+        pysim.climb_free(P, H16, 1.6, "voltage", corner_friction=1.2)
