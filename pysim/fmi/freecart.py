@@ -560,6 +560,15 @@ def _judge_rows(rows, params, h, options, tin, t_max):
     return rows[:keep], events, verdict, invalid_reason
 
 
+def _cvode_rtol(rtol: float, options: freesim.FreeOptions) -> float:
+    """The relative tolerance handed to fmpy's CVODE.  Its error norm is the root mean square over every
+    state (absolute tolerances rtol x nominal); without an inductive drive the currents i_c, i_o stay 0
+    with zero error, and would only dilute the mean: rtol is scaled by sqrt(X_CURRENTS / len(STATES)) so
+    that the norm over the other states, and with it every step, is the one before they were states
+    (the solver.c engine does the same with MODEL_NX_NORM)."""
+    return rtol if options.inductive else rtol * math.sqrt(X_CURRENTS / len(STATES))
+
+
 def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
     import fmpy
     real, flags = parameter_values(params, h, options)
@@ -591,7 +600,8 @@ def _simulate_me(params, h, tin, options, version, t_max, rtol, dt):
 
     try:
         res = fmpy.simulate_fmu(path, fmi_type="ModelExchange", start_time=0.0, stop_time=t_max,
-                                output_interval=dt, relative_tolerance=rtol, start_values=start, input=signal,
+                                output_interval=dt, relative_tolerance=_cvode_rtol(rtol, options),
+                                start_values=start, input=signal,
                                 output=names, step_finished=finished)
     except Exception as exc:  # noqa: BLE001 - fmpy raises on an error status
         raise SimulationError(f"the model-exchange FMU failed: {str(exc).splitlines()[0]}") from None

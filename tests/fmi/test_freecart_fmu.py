@@ -295,6 +295,9 @@ def test_bad_parameters_are_refused(fmus):
     with pytest.raises(Exception):
         Logged(freecart.SPEC, {"motor_eta": 1.5}, flags={"motor": True})
     assert any("0 < motor_eta <= 1" in m for m in log), log
+    with pytest.raises(Exception):
+        Logged(freecart.SPEC, {"motor_L": -1e-3}, flags={"motor": True, "motor_inductive": True})
+    assert any("motor_L, motor_J_m, motor_J_g and motor_I0 >= 0" in m for m in log), log
     with pytest.raises(SimulationError, match="friction factor .* > mu = 0.01"):
         # the preload cannot hold the wheel sticking against the corner with mu = 0.01
         freecart.FreeCartCS(P, H, FreeOptions(mu=0.01), 0.73)

@@ -160,9 +160,9 @@ int model_check_parameters(const Model *m, char *msg, int n) {
     else if (!bad && !(p[P_motor] == 0.0 || (p[P_motor_R] > 0 && p[P_motor_k] > 0 && p[P_motor_N] > 0
                                               && p[P_motor_eta] > 0 && p[P_motor_eta] <= 1 && p[P_motor_V_s] > 0
                                               && p[P_motor_I_max] > 0 && p[P_motor_J_m] >= 0 && p[P_motor_J_g] >= 0
-                                              && p[P_motor_I0] >= 0)))
+                                              && p[P_motor_I0] >= 0 && p[P_motor_L] >= 0)))
         bad = "with motor = true: motor_R, motor_k, motor_N, motor_V_s and motor_I_max must be > 0, "
-              "0 < motor_eta <= 1, motor_J_m, motor_J_g and motor_I0 >= 0";
+              "0 < motor_eta <= 1, motor_L, motor_J_m, motor_J_g and motor_I0 >= 0";
     else if (!bad && !(isfinite(m->aux[0]) && m->aux[0] >= 0 && m->aux[0] <= 5))
         bad = "the approach speed V_approach must be between 0 and 5 m/s";
     if (bad) {
