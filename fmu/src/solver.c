@@ -34,8 +34,9 @@ static int rhs(Solver *s, Model *m, double t, const double *x, double *dx) {
     return model_derivatives(m, x, dx);
 }
 
-/* the states whose errors enter the step-size control: the first MODEL_NX_NORM(m) (a model's
- * variables.h may leave out states that an option switches off, e.g. the free-wheel cart's drive
+/* the error norm: the root of the sum of squares over every state divided by MODEL_NX_NORM(m), the
+ * number of states that count (a model's variables.h may leave out of the mean the states that an
+ * option keeps at 0, e.g. the free-wheel cart's currents without an inductive drive and its drive
  * energies without a motor, so that the integration is the one of the model without them) */
 #ifndef MODEL_NX_NORM
 #define MODEL_NX_NORM(m) N
@@ -62,7 +63,7 @@ static int dp_step(Solver *s, Model *m, double t, const double *y, const double 
     for (i = 0; i < N; i++) y1[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
     RHS(t + h, y1, k7);
 #undef RHS
-    for (i = 0; i < MODEL_NX_NORM(m); i++) {
+    for (i = 0; i < N; i++) {
         double sc = s->atol + s->rtol * fmax(fabs(y[i]), fabs(y1[i]));
         double ei = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]) / sc;
         e += ei * ei;

@@ -19,8 +19,8 @@ import fmpy  # noqa: E402  (pinned)
 
 from pysim.climb import free, inputs                                 # noqa: E402
 from pysim.climb.drive import load_motor                             # noqa: E402
-from pysim.climb.freesim import (FreeOptions, approach_input, equilibrium_free, free_vector,  # noqa: E402
-                                 rigid_static_free, simulate_free)
+from pysim.climb.freesim import (FreeOptions, approach_input, currents_of, equilibrium_free,  # noqa: E402
+                                 free_vector, rigid_static_free, simulate_free)
 from pysim.climb.params import WILHELM2007 as P                      # noqa: E402
 from pysim.fmi import freecart                                       # noqa: E402
 
@@ -36,8 +36,15 @@ CASES = {
     "b": (STEP, FreeOptions(mu=1.2)),                                    # slips at once, climbs
     "c": (approach_input(P, "step", 2.0), FreeOptions(mu=100.0, approach_speed=0.1)),   # thrown back
     # a real drive (the maxon example, its current limit lowered so that the driver saturates): slips, sticks, climbs
-    "d": (STEP, FreeOptions(mu=1.2, motor=load_motor("maxon_353297").with_overrides(current_limit=3.3))),
+    "d": (STEP, FreeOptions(mu=1.2, motor=load_motor("maxon_353297").with_overrides(current_limit=3.3),
+                            inductance=False)),
+    # the same motor on a voltage step (from the 0.24 V that holds the preload to 1.6 V), its current a state
+    "e": (inputs.step(1.6, T0=load_motor("maxon_353297").rest_voltage(0.73), t_on=3.0),
+          FreeOptions(mu=1.2, motor=load_motor("maxon_353297"), drive_input="voltage")),
 }
+# measured on case e (the stiff current state): IDAS's top at rtol 1e-10 is 2.0e-8 s early, at 1e-11 3.3e-9 s,
+# at 1e-12 1.4e-9 s against the FMU's and native's 5.8466527794 s (the same to 6e-11 s from rtol 1e-8 to 1e-12)
+REF_TOL_CASE = {"e": {"rtol": 1e-12, "atol": 1e-14}}
 SWITCHES = ("lift-off", "touch-down", "corner contact", "corner released", "stick", "slip +", "slip -")
 
 
@@ -52,7 +59,7 @@ _refs: dict = {}
 def reference(case):
     if case not in _refs:
         tin, opts = CASES[case]
-        _refs[case] = simulate_free(P, H, tin, opts, **REF_TOL)
+        _refs[case] = simulate_free(P, H, tin, opts, **REF_TOL_CASE.get(case, REF_TOL))
     return _refs[case]
 
 
@@ -63,19 +70,22 @@ def run_fmu(case, **kw):
 
 def reference_at(r, tq):
     """The reference's states at times tq: cubic Hermite on its samples with the derivatives
-    (velocities, accelerations), both ends of an interval in the mode and torque of its left sample
-    (a switch is recorded twice, in the old mode at the end of one interval and in the new mode at
-    the start of the next)."""
+    (velocities, accelerations; the currents' rates where they are states), both ends of an interval
+    in the mode and torque of its left sample (a switch is recorded twice, in the old mode at the end
+    of one interval and in the new mode at the start of the next)."""
     n = r.t.size
     acc = free.compiled("accel", n - 1)
+    rates = free.compiled("currents", n - 1)
     p = np.tile(np.array(free_vector(r.params, r.h, r.options))[:, None], (1, n - 1))
     ends = []
     for k in (slice(0, n - 1), slice(1, n)):
         X = r.x[:, k]
-        A = np.array(acc(X[:3], X[3:], p, r.mode[:, :-1], r.torque[None, :-1]))[:3]
-        ends.append((X, np.vstack([X[3:], A])))
+        args = (X[:3], X[3:6], p, r.mode[:, :-1], r.torque[None, :-1], currents_of(X))
+        A = np.array(acc(*args))[:3]
+        di = [np.array(rates(*args)[0])] if X.shape[0] > 6 else []
+        ends.append((X, np.vstack([X[3:6], A, *di])))
     (Y0, F0), (Y1, F1) = ends
-    out = np.empty((6, tq.size))
+    out = np.empty((r.x.shape[0], tq.size))
     for j, t in enumerate(tq):
         i = min(max(int(np.searchsorted(r.t, t, side="right")) - 1, 0), n - 2)
         while r.t[i + 1] <= r.t[i]:
@@ -93,7 +103,9 @@ def state_errors(r, f) -> np.ndarray:
     relative to the state's range in the reference."""
     tq = f.t[f.t <= min(r.t[-1], f.t[-1])]
     err = np.max(np.abs(reference_at(r, tq) - f.x[:, :tq.size]), axis=1)
-    return err / np.ptp(r.x, axis=1)
+    span = np.ptp(r.x, axis=1)
+    # a state that stays put (the undriven axle's current: 0, IDAS's corrector leaves 1e-24 A): absolute
+    return err / np.where(span > 1e-9, span, 1.0)
 
 
 def switches(res):
@@ -236,24 +248,40 @@ def test_standing_start_is_freesims_equilibrium(fmus):
             out["s_g"], out["axle_held"], out["s_o"]) == mode
 
 
-def test_d_a_motor_acts_as_in_idas(fmus):
-    """The drive train is in the generated equations: the FMU follows IDAS with a motor whose driver
-    saturates (current limit) through slip, stick and lift-off."""
-    r, f = reference("d"), run_fmu("d")
+def _driven_case_as_in_idas(case):
+    """A driven case's FMU run against IDAS: verdict, switches, top, states (the currents too where they
+    are states) and the drive's work."""
+    r, f = reference(case), run_fmu(case)
     assert r.verdict == f.verdict == "climbed"
-    assert r.summary()["drive"]["saturated"]
     assert len(switches(f)) >= 3
     assert assert_same_events(r, f, 1e-8) < 1e-8
     assert abs(f.t_top - r.t_top) < 2e-8
     assert np.all(state_errors(r, f) < CS_STATE_TOL), state_errors(r, f)
     assert math.isclose(f.work_in[-1], r.work_in[-1], rel_tol=1e-6)
+    return r, f
+
+
+def test_d_a_motor_acts_as_in_idas(fmus):
+    """The drive train is in the generated equations: the FMU follows IDAS with a motor whose driver
+    saturates (current limit) through slip, stick and lift-off."""
+    r, f = _driven_case_as_in_idas("d")
     # the drive's energies: states of the FMU (since the torque step), quadratures of IDAS
     da, db = r.summary()["drive"], f.summary()["drive"]
     for key in ("electrical_energy", "copper_loss", "gear_loss", "friction_loss"):
         assert db[key] > 0 and math.isclose(db[key], da[key], rel_tol=1e-6), key
-    assert db["saturated"] and abs(db["time_saturated"] - da["time_saturated"]) < 1e-7
+    assert da["saturated"] and db["saturated"] and abs(db["time_saturated"] - da["time_saturated"]) < 1e-7
     real, flags = freecart.parameter_values(P, H, CASES["d"][1])
-    assert flags["motor"] and real["motor_I_max"] == 3.3
+    assert flags["motor"] and real["motor_I_max"] == 3.3 and not flags["motor_inductive"]
+
+
+def test_e_a_voltage_step_with_the_inductive_current_acts_as_in_idas(fmus):
+    """The voltage input and the current as a state are in the generated equations: the FMU's states
+    i_c, i_o (its start: the current settled under the preload's voltage) follow IDAS's currents."""
+    r, f = _driven_case_as_in_idas("e")
+    assert r.x.shape[0] == f.x.shape[0] == 8
+    assert f.x[6, 0] == pytest.approx(load_motor("maxon_353297").rest_voltage(0.73) / 0.365, rel=1e-12)
+    real, flags = freecart.parameter_values(P, H, CASES["e"][1])
+    assert flags["motor"] and flags["motor_voltage"] and flags["motor_inductive"]
 
 
 def test_bad_parameters_are_refused(fmus):
@@ -271,6 +299,9 @@ def test_bad_parameters_are_refused(fmus):
     with pytest.raises(Exception):
         Logged(freecart.SPEC, {"motor_eta": 1.5}, flags={"motor": True})
     assert any("0 < motor_eta <= 1" in m for m in log), log
+    with pytest.raises(Exception):
+        Logged(freecart.SPEC, {"motor_L": -1e-3}, flags={"motor": True, "motor_inductive": True})
+    assert any("motor_L, motor_J_m, motor_J_g and motor_I0 >= 0" in m for m in log), log
     with pytest.raises(SimulationError, match="friction factor .* > mu = 0.01"):
         # the preload cannot hold the wheel sticking against the corner with mu = 0.01
         freecart.FreeCartCS(P, H, FreeOptions(mu=0.01), 0.73)

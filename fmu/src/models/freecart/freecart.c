@@ -11,8 +11,9 @@
  *
  * Model fields: x = (x, y, phi, x', y', phi', W_torque, E_dissipated, slip_distance, slip_time,
  * c_tyre: the tyre's own compression, = c on the corner, relaxing off it as freesim.Release,
- * floor_slip_distance, E_floor, E_roll, and the drive train's E_electric, E_copper, E_gear, E_friction,
- * t_saturated: 0 without a motor), u[0] = drive torque T (N m), aux[0] = V_approach (m/s).
+  * floor_slip_distance, E_floor, E_roll, i_c, i_o: the motors' currents while they are states, else 0,
+  * and the drive train's E_electric, E_copper, E_gear, E_friction, t_saturated: 0 without a motor),
+  * u[0] = drive torque T (N m; the motor voltage in V with motor_voltage), aux[0] = V_approach (m/s).
  * The mode is one integer: bit 0 gamma (ground contact), bit 1 kappa (corner contact), bit 2 stick,
  * bit 3 slip direction s = +1, bit 4 s = -1, bit 5 stick on the floor, bits 6/7 floor slip direction
  * +1/-1, bit 8 the other axle held, bits 9/10 its rolling direction +1/-1 (the generated functions
@@ -186,9 +187,9 @@ int model_check_parameters(const Model *m, char *msg, int n) {
     else if (!bad && !(p[P_motor] == 0.0 || (p[P_motor_R] > 0 && p[P_motor_k] > 0 && p[P_motor_N] > 0
                                               && p[P_motor_eta] > 0 && p[P_motor_eta] <= 1 && p[P_motor_V_s] > 0
                                               && p[P_motor_I_max] > 0 && p[P_motor_J_m] >= 0 && p[P_motor_J_g] >= 0
-                                              && p[P_motor_I0] >= 0)))
+                                              && p[P_motor_I0] >= 0 && p[P_motor_L] >= 0)))
         bad = "with motor = true: motor_R, motor_k, motor_N, motor_V_s and motor_I_max must be > 0, "
-              "0 < motor_eta <= 1, motor_J_m, motor_J_g and motor_I0 >= 0";
+              "0 < motor_eta <= 1, motor_L, motor_J_m, motor_J_g and motor_I0 >= 0";
     else if (!bad && !(isfinite(m->aux[0]) && m->aux[0] >= 0 && m->aux[0] <= 5))
         bad = "the approach speed V_approach must be between 0 and 5 m/s";
     if (bad) {
@@ -264,6 +265,8 @@ static int equilibrium(Model *m, char *msg, int n) {
             return -1;
         }
         x[10] = raw[R_C];                                 /* the tyre's compression is the corner's */
+        x[X_I_C] = raw[R_I_C0];                           /* inductive currents: settled under T (else 0) */
+        x[X_I_O] = raw[R_I_O0];
         memcpy(m->x, x, sizeof x);
         m->mode = mode;
         return 0;
@@ -303,6 +306,8 @@ static int approach(Model *m, char *msg, int n) {
     }
     s = fabs(raw[R_V_S]) > FREE_VS_BAND ? sign(raw[R_V_S]) : 0.0;
     x[10] = raw[R_C];                                     /* 0: touching */
+    x[X_I_C] = raw[R_I_C0];                               /* inductive currents: settled at the start speeds */
+    x[X_I_O] = raw[R_I_O0];
     memcpy(m->x, x, sizeof x);
     m->mode = encode(1, 1, s == 0.0, s, floor_friction(m), 0, rolling_resistance(m) ? 1.0 : 0.0);   /* rolling: the floor
                                                                        sticks, the other axle rolls forward */
