@@ -13,7 +13,8 @@
 
 Each library goes into ``<fmu build dir>/native/`` with a fingerprint of everything it is made of
 (every C source, the Python sources of the generated code, the compiler flags), so it is rebuilt exactly
-when something changed; a fresh checkout builds it on its first native simulation (2-4 s).
+when something changed; `make fmu` builds all three, a fresh checkout otherwise on its first native
+simulation (2-4 s each; the free-wheel library, with its mode classes, some 12 s).
 """
 
 from __future__ import annotations
