@@ -12,7 +12,7 @@ from typing import Callable, Iterable
 
 from ..core.errors import InputError
 
-__all__ = ["SCHEMES", "check_address", "connect", "run_tasks", "ordered_map"]
+__all__ = ["SCHEMES", "check_address", "scheduler_timeout", "connect", "run_tasks", "ordered_map"]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -50,11 +50,32 @@ def check_address(address: str) -> str:
     return str(address).strip()
 
 
-def connect(address: str, timeout: float = 20.0):
+TIMEOUT_VARIABLE = "PYSIM_SCHEDULER_TIMEOUT"
+DEFAULT_TIMEOUT = 20.0     # s
+
+
+def scheduler_timeout() -> float:
+    """How long (s) ``connect`` keeps trying to reach a scheduler: $PYSIM_SCHEDULER_TIMEOUT, else
+    DEFAULT_TIMEOUT; a value that is not a positive finite number of seconds is an InputError."""
+    text = os.environ.get(TIMEOUT_VARIABLE, "").strip()
+    if not text:
+        return DEFAULT_TIMEOUT
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not 0 < value < float("inf"):
+        raise InputError(f"{TIMEOUT_VARIABLE}={text!r} is not a positive number of seconds")
+    return value
+
+
+def connect(address: str, timeout: float | None = None):
     """A dask.distributed Client for ``address``, after checking that the scheduler and every
     worker import the same pysim version as this process (the scheduler unpickles the tasks, the
-    workers run them).  Any problem is one InputError that names the host and what it lacks."""
+    workers run them).  Any problem is one InputError that names the host and what it lacks.
+    ``timeout`` (s, default scheduler_timeout()) bounds the attempts to reach the scheduler."""
     check_address(address)
+    timeout = scheduler_timeout() if timeout is None else timeout
     import logging
     import warnings
     from distributed import Client

@@ -51,23 +51,29 @@ def cluster(tmp_path: Path, scheduler_python: Path, worker_python: Path, workers
         log.close()
 
 
-def _wait_for_workers(python: Path, address: str, n: int):
-    code = (f"from distributed import Client; c = Client({address!r}, timeout='30s'); "
-            f"c.wait_for_workers({n}, timeout=60); c.close()")
-    subprocess.run([str(python), "-c", code], check=True, capture_output=True, timeout=120, env=clean_env())
+def _wait_for_workers(tmp_path: Path, n: int):
+    """Until n workers say in the cluster's log that they registered with the scheduler (dask's
+    worker logs ``Registered to: ADDRESS`` once the scheduler accepted it): reading the log costs
+    nothing, where a Client started to ask the scheduler paid a Python start and dask's import."""
+    log = tmp_path / "cluster.log"
+    deadline = time.monotonic() + 120
+    while log.read_text().count("Registered to:") < n:
+        if time.monotonic() > deadline:
+            pytest.fail(f"{n} dask worker(s) did not register: {log.read_text()[-2000:]}")
+        time.sleep(0.2)
 
 
-def _sweep(python: Path, cwd: Path, *args):
+def _sweep(python: Path, cwd: Path, *args, **env):
     return subprocess.run([str(python.parent / "pysim"), "sweep", "--param", "K=146,500", "--step-height", "0.016",
                            "--quantities", "static,step", "--json", *args], cwd=cwd, capture_output=True,
-                          text=True, timeout=600, env=clean_env())
+                          text=True, timeout=600, env=clean_env(**env))
 
 
 def test_a_cluster_of_dask_processes_gives_the_local_results(tmp_path, installed_python):
     local = _sweep(installed_python, tmp_path, "--out", str(tmp_path / "local"), "--workers", "1")
     assert local.returncode == 0, local.stderr
     with cluster(tmp_path, installed_python, installed_python) as address:
-        _wait_for_workers(installed_python, address, 1)
+        _wait_for_workers(tmp_path, 1)
         remote = _sweep(installed_python, tmp_path, "--out", str(tmp_path / "remote"), "--scheduler", address)
     assert remote.returncode == 0, remote.stderr
     rows = lambda r: {row["key"]: (row["static"], row["step"]) for row in json.loads(r.stdout)["rows"]}
@@ -76,7 +82,7 @@ def test_a_cluster_of_dask_processes_gives_the_local_results(tmp_path, installed
 
 def test_a_scheduler_without_pysim_is_one_clear_error(tmp_path, installed_python, bare_python):
     with cluster(tmp_path, bare_python, installed_python) as address:
-        _wait_for_workers(installed_python, address, 1)
+        _wait_for_workers(tmp_path, 1)
         r = _sweep(installed_python, tmp_path, "--out", str(tmp_path / "out"), "--scheduler", address)
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
@@ -86,6 +92,22 @@ def test_a_scheduler_without_pysim_is_one_clear_error(tmp_path, installed_python
 
 
 def test_a_scheduler_that_is_not_there_is_one_clear_error(tmp_path, installed_python):
-    r = _sweep(installed_python, tmp_path, "--out", str(tmp_path / "out"), "--scheduler", "tcp://127.0.0.1:9")
+    # dask keeps trying for PYSIM_SCHEDULER_TIMEOUT s (default 20 s): 2 s give the same answer sooner
+    r = _sweep(installed_python, tmp_path, "--out", str(tmp_path / "out"), "--scheduler", "tcp://127.0.0.1:9",
+               PYSIM_SCHEDULER_TIMEOUT="2")
     assert r.returncode == 2, r.stderr
     assert r.stderr.count("\n") == 1 and "cannot reach the dask scheduler" in r.stderr
+    assert not (tmp_path / "out" / "sweep.csv").exists()
+
+
+@pytest.mark.parametrize("value", ["0", "-3", "nan", "inf", "soon"])
+def test_a_scheduler_timeout_that_is_not_a_positive_number_of_seconds_is_refused(monkeypatch, value):
+    from pysim.core.errors import InputError
+    from pysim.studies import parallel
+    monkeypatch.setenv("PYSIM_SCHEDULER_TIMEOUT", value)
+    with pytest.raises(InputError, match="PYSIM_SCHEDULER_TIMEOUT=.* is not a positive number of seconds"):
+        parallel.connect("tcp://127.0.0.1:9")
+    monkeypatch.setenv("PYSIM_SCHEDULER_TIMEOUT", "2.5")
+    assert parallel.scheduler_timeout() == 2.5
+    monkeypatch.delenv("PYSIM_SCHEDULER_TIMEOUT")
+    assert parallel.scheduler_timeout() == parallel.DEFAULT_TIMEOUT == 20.0
