@@ -1,7 +1,12 @@
+import fcntl
+import hashlib
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
+import zipfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -57,3 +62,55 @@ def clean_env(**extra) -> dict:
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     env.update(extra)
     return env
+
+
+def shared_folder(tmp_path_factory, name: str) -> Path:
+    """A folder that every pytest-xdist worker of this run sees (the parent of the workers' own
+    base temporary folders; the base folder itself without xdist)."""
+    base = tmp_path_factory.getbasetemp()
+    folder = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / name
+    folder.mkdir(exist_ok=True)
+    return folder
+
+
+@contextmanager
+def locked(path: Path):
+    """An exclusive lock (flock on PATH.lock) for building a file that several workers may want."""
+    with open(f"{path}.lock", "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        yield
+
+
+@pytest.fixture(scope="session")
+def source_binary(tmp_path_factory):
+    """FMU path -> the Linux shared library that cc builds from the FMU's sources/ alone (every .c
+    at the top of sources/ and the standard FMI headers, nothing else), as an importer does.
+    Compiled once per test run whatever the number of workers or tests that need it (a library of
+    the free-wheel cart costs about 10 CPU s); the cache key is the sources' content and the
+    command, so a rebuilt FMU gets a new library."""
+    from pysim.fmi import build as fmubuild
+    root = shared_folder(tmp_path_factory, "source_builds")
+    cc = shutil.which("cc") or shutil.which("gcc")
+
+    def build(fmu_path) -> Path:
+        if cc is None:
+            pytest.skip("no C compiler (cc) installed")
+        with zipfile.ZipFile(fmu_path) as z:
+            names = sorted(n for n in z.namelist() if n.startswith("sources/") and not n.endswith("/"))
+            digest = hashlib.sha256(b"".join(n.encode() + b"\0" + z.read(n) for n in names)
+                                    + repr((cc, fmubuild.fmi_headers())).encode()).hexdigest()[:20]
+            so = root / f"{digest}.so"
+            with locked(so):
+                if not so.exists():
+                    unz = root / digest
+                    for n in names:
+                        z.extract(n, unz)
+                    src = unz / "sources"
+                    cfiles = sorted(str(p) for p in src.glob("*.c"))
+                    part = root / f"{digest}.part.so"
+                    subprocess.run([cc, "-shared", "-fPIC", "-O2", "-std=c99", f"-I{src}",
+                                    f"-I{fmubuild.fmi_headers()}", "-o", str(part), *cfiles, "-lm"],
+                                   check=True, capture_output=True, text=True)
+                    part.rename(so)
+        return so
+    return build

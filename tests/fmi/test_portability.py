@@ -10,6 +10,7 @@ import re
 import shutil
 import subprocess
 import zipfile
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -68,6 +69,14 @@ def _trajectory(path: str) -> np.ndarray:
     return np.array([r[k][sel] for k in out])
 
 
+@lru_cache(maxsize=None)
+def _shipped_trajectory(path: str) -> np.ndarray:
+    """_trajectory of a shipped FMU, computed once: both rebuilds (cc, fmpy's CMake) compare with it."""
+    out = _trajectory(path)
+    out.flags.writeable = False
+    return out
+
+
 def _repack(path: str, dest: Path, binary: Path, key: str) -> Path:
     """A copy of the FMU whose Linux binary is the rebuilt one (and nothing else changed)."""
     out = dest / Path(path).name
@@ -90,12 +99,9 @@ def _sources_only(path: str, dest: Path) -> Path:
 
 
 @pytest.mark.parametrize("key", KEYS)
-def test_every_file_of_sources_compiles_to_the_same_fmu(fmus, key, tmp_path):
+def test_every_file_of_sources_compiles_to_the_same_fmu(fmus, key, tmp_path, source_binary):
     """cc on every .c of sources/ (nothing else but the standard FMI headers) gives a binary with
     the same trajectory, to the last bit or to 1e-12 where libm versions differ."""
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        pytest.skip("no C compiler (cc) installed")
     src = _sources_only(fmus[key], tmp_path / "unz")
     cfiles = sorted(str(p) for p in src.glob("*.c"))
     if _version(key) == "3":            # the build description lists exactly these files
@@ -105,11 +111,9 @@ def test_every_file_of_sources_compiles_to_the_same_fmu(fmus, key, tmp_path):
         md = fmpy.read_model_description(fmus[key])
         listed = md.buildConfigurations[0].sourceFileSets[0].sourceFiles
         assert sorted(listed) == sorted(Path(c).name for c in cfiles)
-    so = tmp_path / "rebuilt.so"
-    subprocess.run([cc, "-shared", "-fPIC", "-O2", "-std=c99", f"-I{src}", f"-I{fmubuild.fmi_headers()}",
-                    "-o", str(so), *cfiles, "-lm"], check=True, capture_output=True, text=True)
+    so = source_binary(fmus[key])           # cc on those files alone (conftest; shared with the strict importers)
     rebuilt = _repack(fmus[key], tmp_path, so, key)
-    a, b = _trajectory(fmus[key]), _trajectory(str(rebuilt))
+    a, b = _shipped_trajectory(fmus[key]), _trajectory(str(rebuilt))
     assert a.shape == b.shape
     assert np.max(np.abs(a - b) / (np.abs(a) + 1e-300)) < 1e-12
 
@@ -133,7 +137,7 @@ def test_fmpys_builder_compiles_the_source_fmu(fmus, key, tmp_path):
         os.environ["PATH"] = env_path
     assert built.exists()
     rebuilt = _repack(fmus[key], tmp_path, built, key)
-    a, b = _trajectory(fmus[key]), _trajectory(str(rebuilt))
+    a, b = _shipped_trajectory(fmus[key]), _trajectory(str(rebuilt))
     assert np.max(np.abs(a - b) / (np.abs(a) + 1e-300)) < 1e-12
 
 

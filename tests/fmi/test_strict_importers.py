@@ -22,6 +22,7 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 import zipfile
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -29,8 +30,7 @@ import pytest
 
 from conftest import ROOT
 
-fmpy = pytest.importorskip("fmpy")
-
+import fmpy  # noqa: F401  (pinned: a missing one is a failure, not a skip)
 from fmpy import extract, read_model_description         # noqa: E402
 from fmpy.fmi2 import FMU2Slave                           # noqa: E402
 from fmpy.fmi3 import FMU3Slave                           # noqa: E402
@@ -379,23 +379,14 @@ def _exports(so: Path) -> set[str]:
     return {line.split()[-1] for line in out.splitlines() if line.strip()}
 
 
-def _source_build(unz: str, dest: Path, *flags: str) -> Path:
-    """cc on every .c at the top of sources/, as the README says an importer does."""
-    src = Path(unz) / "sources"
-    cfiles = sorted(str(p) for p in src.glob("*.c"))
-    subprocess.run([_cc(), "-shared", "-fPIC", "-O2", "-std=c99", f"-I{src}", f"-I{fmubuild.fmi_headers()}",
-                    *flags, "-o", str(dest), *cfiles, "-lm"], check=True, capture_output=True, text=True)
-    return dest
-
-
 @pytest.mark.parametrize("key", ALL)
-def test_linux_binaries_and_source_builds_export_only_fmi_functions(fmus, unzipped, key, tmp_path):
+def test_linux_binaries_and_source_builds_export_only_fmi_functions(fmus, unzipped, key, source_binary):
     md = read_model_description(fmus[key])
     version = md.fmiVersion[0]
     api = fmubuild.fmi_function_names(version)
     platform = fmubuild.PLATFORM3 if version == "3" else fmubuild.PLATFORM2
     shipped = Path(unzipped[key]) / "binaries" / platform / f"{md.coSimulation.modelIdentifier}.so"
-    rebuilt = _source_build(unzipped[key], tmp_path / "rebuilt.so")
+    rebuilt = source_binary(fmus[key])                  # cc on sources/ alone (conftest)
     for so in (shipped, rebuilt):
         exported = _exports(so)
         print(f"{key} {so.name}: {len(exported)} symbols exported")
@@ -431,8 +422,10 @@ def _token(md) -> str:
     return md.instantiationToken if md.fmiVersion.startswith("3") else md.guid
 
 
+@lru_cache(maxsize=None)
 def _cs_alone(path: str, unz: str, out: str, n: int = 3300, dt: float = 1e-3) -> np.ndarray:
-    """The same run as fmu/tests/two_fmus.c, through fmpy, with nothing else loaded."""
+    """The same run as fmu/tests/two_fmus.c, through fmpy, with nothing else loaded (once per
+    FMU: the linked program and both RTLD_GLOBAL runs compare with it; read-only)."""
     inst = Inst(path, unz)
     inst.enter_init()
     inst.fmu.exitInitializationMode()
@@ -444,7 +437,9 @@ def _cs_alone(path: str, unz: str, out: str, n: int = 3300, dt: float = 1e-3) ->
         ys.append(inst.get(out))
     inst.fmu.terminate()
     inst.close()
-    return np.array(ys)
+    ys = np.array(ys)
+    ys.flags.writeable = False
+    return ys
 
 
 PAIR = (("fmi3", "th"), ("freecart_fmi3", "x"))     # two FMI 3.0 FMUs of different models
@@ -533,7 +528,7 @@ def _global_run(spec: list) -> list[np.ndarray]:
 
 
 @pytest.mark.parametrize("build", ["shipped", "from sources"])
-def test_two_fmus_loaded_rtld_global_run_as_they_run_alone(fmus, unzipped, build, tmp_path):
+def test_two_fmus_loaded_rtld_global_run_as_they_run_alone(fmus, unzipped, build, source_binary):
     spec = []
     for key, out in PAIR:
         md = read_model_description(fmus[key])
@@ -541,7 +536,7 @@ def test_two_fmus_loaded_rtld_global_run_as_they_run_alone(fmus, unzipped, build
         if build == "shipped":
             so = Path(unzipped[key]) / "binaries" / fmubuild.PLATFORM3 / f"{md.coSimulation.modelIdentifier}.so"
         else:
-            so = _source_build(unzipped[key], tmp_path / f"{key}.so")
+            so = source_binary(fmus[key])
         spec.append([str(so), _token(md), vr["T"], vr[out]])
     together = _global_run(spec)                      # both in one process, both RTLD_GLOBAL
     for i, (key, out) in enumerate(PAIR):
