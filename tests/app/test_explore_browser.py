@@ -23,6 +23,8 @@ import pytest
 
 from conftest import clean_env
 
+pytestmark = pytest.mark.slow      # a headless chromium drives the explorer page
+
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 DRIVER = shutil.which("chromedriver")
 if CHROMIUM is None or DRIVER is None:

@@ -7,6 +7,8 @@ import json
 import subprocess
 import zipfile
 
+import pytest
+
 from conftest import clean_env
 
 from pysim import WILHELM2007, min_torque
@@ -29,6 +31,7 @@ def _pysim(python, *args, cwd, **env):
                           env=clean_env(**env))
 
 
+@pytest.mark.slow          # pysim installed from its wheel into a new environment
 def test_the_installed_console_script_answers_from_another_directory(installed_python, tmp_path):
     r = _pysim(installed_python, "min-torque", "--step-height", "0.016", "--json", cwd=tmp_path)
     assert r.returncode == 0, r.stderr

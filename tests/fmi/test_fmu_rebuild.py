@@ -10,6 +10,8 @@ import subprocess
 import sys
 import zipfile
 
+import pytest
+
 from conftest import ROOT, clean_env
 from pysim.fmi import cart as fmucart, controller
 from pysim.fmi.build import fmu_path
@@ -31,6 +33,7 @@ def _fmu_build(folder, *extra):
                           text=True, timeout=600, env=clean_env(PYSIM_FMU_DIR=str(folder)))
 
 
+@pytest.mark.slow          # an FMU built from scratch
 def test_a_damaged_fmu_is_rebuilt_and_the_up_to_date_ones_are_left(tmp_path):
     folder = _copy_of_the_build(tmp_path / "fmu")
     damaged = fmu_path(fmucart.SPEC, "3", folder)

@@ -98,6 +98,7 @@ def _sources_only(path: str, dest: Path) -> Path:
     return dest / "sources"
 
 
+@pytest.mark.slow          # cc builds every FMU from its sources
 @pytest.mark.parametrize("key", KEYS)
 def test_every_file_of_sources_compiles_to_the_same_fmu(fmus, key, tmp_path, source_binary):
     """cc on every .c of sources/ (nothing else but the standard FMI headers) gives a binary with
@@ -118,6 +119,7 @@ def test_every_file_of_sources_compiles_to_the_same_fmu(fmus, key, tmp_path, sou
     assert np.max(np.abs(a - b) / (np.abs(a) + 1e-300)) < 1e-12
 
 
+@pytest.mark.slow          # fmpy's CMake builds every FMU from its sources
 @pytest.mark.parametrize("key", KEYS)
 def test_fmpys_builder_compiles_the_source_fmu(fmus, key, tmp_path):
     """fmpy's own platform-binary builder (CMake) reads the build description / SourceFiles."""
@@ -185,6 +187,7 @@ def _wine():
     return None
 
 
+@pytest.mark.slow          # mingw and wine
 def test_windows_dll_climbs_the_step_under_wine(fmus, tmp_path):
     """A mingw-built master loads the FMI 3.0 DLL under wine and runs the 16 mm climb; the same
     master built with gcc runs the Linux binary: same events, the same trajectory to the solver's

@@ -379,6 +379,7 @@ def _exports(so: Path) -> set[str]:
     return {line.split()[-1] for line in out.splitlines() if line.strip()}
 
 
+@pytest.mark.slow          # cc builds every FMU from its sources
 @pytest.mark.parametrize("key", ALL)
 def test_linux_binaries_and_source_builds_export_only_fmi_functions(fmus, unzipped, key, source_binary):
     md = read_model_description(fmus[key])
@@ -445,6 +446,7 @@ def _cs_alone(path: str, unz: str, out: str, n: int = 3300, dt: float = 1e-3) ->
 PAIR = (("fmi3", "th"), ("freecart_fmi3", "x"))     # two FMI 3.0 FMUs of different models
 
 
+@pytest.mark.slow          # cc builds two FMUs from their sources
 def test_two_source_built_fmus_link_into_one_program(fmus, unzipped, tmp_path):
     cc = _cc()
     objs = []
@@ -527,6 +529,7 @@ def _global_run(spec: list) -> list[np.ndarray]:
     return [np.array(c) for c in json.loads(p.stdout)]
 
 
+@pytest.mark.slow          # cc builds two FMUs from their sources
 @pytest.mark.parametrize("build", ["shipped", "from sources"])
 def test_two_fmus_loaded_rtld_global_run_as_they_run_alone(fmus, unzipped, build, source_binary):
     spec = []

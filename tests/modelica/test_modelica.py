@@ -60,6 +60,7 @@ def library_report():
 
 
 # --- the library as Modelica source ----------------------------------------------------------
+@pytest.mark.slow          # rumoca compiles every class of the library, simulates every example
 def test_every_class_compiles_without_errors(library_report):
     bad = [(c["class"], c["errors"]) for c in library_report["classes"] if c["errors"]]
     assert not bad
@@ -71,6 +72,7 @@ def test_every_class_compiles_without_errors(library_report):
         assert required in names
 
 
+@pytest.mark.slow          # rumoca compiles every class of the library, simulates every example
 def test_every_example_is_balanced(library_report):
     by_name = {c["class"]: c for c in library_report["classes"]}
     assert len(M.examples()) >= 6
@@ -80,6 +82,7 @@ def test_every_example_is_balanced(library_report):
         assert entry["equations"] == entry["unknowns"]
 
 
+@pytest.mark.slow          # rumoca compiles every class of the library, simulates every example
 def test_examples_match_their_reference_trajectories(library_report):
     for ex in library_report["examples"]:
         assert ex["ok"], ex

@@ -189,6 +189,7 @@ def test_calibrate_kv_on_native_reproduces_the_preset():
     assert abs(res["threshold"] - 3.91) <= res["tol_torque"]
 
 
+@pytest.mark.slow          # the engine compiled and run under ASan and UBSan
 def test_engine_is_clean_under_address_and_undefined_behaviour_sanitizers(tmp_path):
     """fmu/tests/native_check.c drives native_climb through its verdicts and error returns."""
     from sanitized import run_check

@@ -274,6 +274,7 @@ def test_bad_input_is_refused_like_freesim():
         simulate_free_native(P, 0.2, step(3.92, T0=P.T0, t_on=3.0), o)
 
 
+@pytest.mark.slow          # the engine compiled and run under ASan and UBSan
 def test_engine_is_clean_under_address_and_undefined_behaviour_sanitizers(tmp_path):
     """fmu/tests/native_free_check.c drives native_free_climb through its verdicts and error returns."""
     from sanitized import run_check

@@ -69,6 +69,7 @@ def _sweep(python: Path, cwd: Path, *args, **env):
                           text=True, timeout=600, env=clean_env(**env))
 
 
+@pytest.mark.slow          # pysim installed from its wheel, dask scheduler and worker processes
 def test_a_cluster_of_dask_processes_gives_the_local_results(tmp_path, installed_python):
     local = _sweep(installed_python, tmp_path, "--out", str(tmp_path / "local"), "--workers", "1")
     assert local.returncode == 0, local.stderr
@@ -80,6 +81,7 @@ def test_a_cluster_of_dask_processes_gives_the_local_results(tmp_path, installed
     assert rows(remote) == rows(local) and len(rows(local)) == 2
 
 
+@pytest.mark.slow          # pysim installed from its wheel, dask scheduler and worker processes
 def test_a_scheduler_without_pysim_is_one_clear_error(tmp_path, installed_python, bare_python):
     with cluster(tmp_path, bare_python, installed_python) as address:
         _wait_for_workers(tmp_path, 1)
@@ -91,6 +93,7 @@ def test_a_scheduler_without_pysim_is_one_clear_error(tmp_path, installed_python
     assert not (tmp_path / "out" / "sweep.csv").exists()
 
 
+@pytest.mark.slow          # pysim installed from its wheel
 def test_a_scheduler_that_is_not_there_is_one_clear_error(tmp_path, installed_python):
     # dask keeps trying for PYSIM_SCHEDULER_TIMEOUT s (default 20 s): 2 s give the same answer sooner
     r = _sweep(installed_python, tmp_path, "--out", str(tmp_path / "out"), "--scheduler", "tcp://127.0.0.1:9",

@@ -52,6 +52,7 @@ def test_local_sweep_csv_and_json_agree(tmp_path):
         assert b["step"] > a["step"]
 
 
+@pytest.mark.slow          # a dask LocalCluster of worker processes
 def test_dask_cluster_gives_exactly_the_local_results(tmp_path, monkeypatch):
     import distributed
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
@@ -65,6 +66,7 @@ def test_dask_cluster_gives_exactly_the_local_results(tmp_path, monkeypatch):
     _same(local["rows"], remote["rows"])
 
 
+@pytest.mark.slow          # a 36-point sweep command interrupted and resumed
 def test_an_interrupted_sweep_keeps_its_points_and_resumes(tmp_path):
     out = tmp_path / "sw"
     cmd = [sys.executable, "-m", "pysim", "sweep", "--param", "K=100,146,300,500,1000,2000", "--h-over-r", "0.1:0.35:6",

@@ -102,6 +102,7 @@ def test_cli_bad_input_is_one_line_and_exit_2(args, msg, tmp_path):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow          # a dask LocalCluster of worker processes
 def test_uncertainty_on_a_dask_cluster_gives_exactly_the_local_results(monkeypatch):
     import os
     import distributed

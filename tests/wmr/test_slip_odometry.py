@@ -260,6 +260,7 @@ def test_calibration_fits_and_holds_out(fk, geo):
         assert np.sum(r ** 2) == pytest.approx(cal["J"])
 
 
+@pytest.mark.slow          # the simulate, estimate and benchmark commands end to end
 def test_cli_simulate_estimate_and_benchmark(tmp_path):
     f = tmp_path / "rect.csv"
     run = lambda *a: subprocess.run([sys.executable, "-m", "pysim", *a], cwd=ROOT, capture_output=True, text=True,

@@ -105,6 +105,7 @@ def run_cli(*a):
     return subprocess.run([sys.executable, "-m", "pysim", *a], cwd=ROOT, capture_output=True, text=True, timeout=900)
 
 
+@pytest.mark.slow          # the whole slip-benchmark study through the command line
 def test_cli_study_keys_and_bad_input(tmp_path):
     p = run_cli("slip-benchmark", "--scenario", "linear", "--train", "1", "--test", "1", "--rank-train", "3",
                 "--rank-test", "2", "--lines", "1", "--budget-train", "1", "--budget-test", "1",
