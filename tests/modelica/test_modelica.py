@@ -188,8 +188,9 @@ def test_cart_example_starts_in_equilibrium_and_stays_at_rest(cls):
 
 @pytest.mark.parametrize("cls", CART_EXAMPLES, ids=lambda c: c.name.rsplit(".", 1)[-1])
 def test_cart_energy_balance(cls):
-    t, _, _ = M.simulate_example(cls)
-    res = M.run(cls.name, t[-1], dt=1e-3)
+    # to the experiment's stop time on a 1 ms output grid (a climbing cart terminates at the top, as
+    # its example does: running the example first only to learn that end time simulated it twice)
+    res = M.run(cls.name, M.experiment(cls)["StopTime"], dt=1e-3)
     E = sum(np.asarray(res[k]) for k in ("body.E_kin", "body.E_pot", "tyre.E_spring", "ground.E_spring"))
     W, D = np.asarray(res["W_torque"]), np.asarray(res["E_dissipated"])
     assert np.max(W) > 0.1 and np.max(D) > 1e-4          # the check is not vacuous
