@@ -107,6 +107,7 @@ def test_model_exchange_backend_with_a_drive_agrees_with_idas(built, idas):
     assert b.stats["drive"]["energy_balance_error"] < 1e-6 * b.stats["drive"]["electrical_energy"]
 
 
+@pytest.mark.slow       # the FAULHABER cart creeps for 40 s of 1 ms co-simulation steps near its threshold (63 s)
 @pytest.mark.parametrize("name", D.motor_names())
 def test_step_threshold_brackets_of_fmu_cs_and_native_overlap(built, name):
     """The 16 mm step threshold with each example drive (inductance neglected, as every threshold search):
