@@ -11,9 +11,9 @@
  *
  * Model fields: x = (x, y, phi, x', y', phi', W_torque, E_dissipated, slip_distance, slip_time,
  * c_tyre: the tyre's own compression, = c on the corner, relaxing off it as freesim.Release,
-  * floor_slip_distance, E_floor, E_roll, i_c, i_o: the motors' currents while they are states, else 0,
-  * and the drive train's E_electric, E_copper, E_gear, E_friction, t_saturated: 0 without a motor),
-  * u[0] = drive torque T (N m; the motor voltage in V with motor_voltage), aux[0] = V_approach (m/s).
+ * floor_slip_distance, E_floor, E_roll, i_c, i_o: the motors' currents while they are states, else 0,
+ * and the drive train's E_electric, E_copper, E_gear, E_friction, t_saturated: 0 without a motor),
+ * u[0] = drive torque T (N m; the motor voltage in V with motor_voltage), aux[0] = V_approach (m/s).
  * The mode is one integer: bit 0 gamma (ground contact), bit 1 kappa (corner contact), bit 2 stick,
  * bit 3 slip direction s = +1, bit 4 s = -1, bit 5 stick on the floor, bits 6/7 floor slip direction
  * +1/-1, bit 8 the other axle held, bits 9/10 its rolling direction +1/-1 (the generated functions
